@@ -1,0 +1,91 @@
+//! `make bench`: particle-steps per second of the time loop on the paper's case (300 elements of
+//! 1 m, Δt = 1e-4 s, band-limited Scanlan wind, the paper's damping), against a plain,
+//! straightforward implementation of the same step, measured in the same run. Best of several
+//! repetitions, since these machines are shared and noisy: quote the ratios.
+
+use aeolian_solver::integrator::{advance, Coef, Isa, PowerSums};
+use aeolian_solver::reference::ReferenceChain;
+use aeolian_solver::simulate::initial_chain;
+use aeolian_solver::wind::ScanlanBand;
+use aeolian_solver::{damping, Scene};
+use std::time::Instant;
+
+const SCENE: &str = include_str!("../../../examples/paper.toml");
+
+fn best_of<F: FnMut() -> f64>(reps: usize, mut f: F) -> f64 {
+    (0..reps).map(|_| f()).fold(f64::INFINITY, f64::min)
+}
+
+fn main() {
+    let scene = Scene::from_toml_str(SCENE, "examples/paper.toml", &[("initial.kind".into(), "\"random\"".into())]).expect("paper scene");
+    let steps = 200_000usize;
+    let dt = scene.time.step_s;
+    let f_st = scene.strouhal_frequency_hz().unwrap();
+    let mu = damping::mass_proportional_rate(&scene.self_damping, 0.0, f_st, scene.span.tension_n, scene.conductor.mass_kg_per_m);
+    let aeolian_solver::scene::Wind::Scanlan(wp) = scene.wind.clone() else { unreachable!() };
+    let d = scene.conductor.diameter_m;
+    let np = scene.mesh.elements + 1;
+
+    let kernel = |isa: Isa| {
+        let mut ch = initial_chain(&scene);
+        let ne = ch.elements();
+        let mut wind = ScanlanBand::new(&wp, d, ch.l0_m, dt, &ch.y[1..ne]);
+        let mut fw = vec![0.0; ne - 1];
+        let co = Coef::new(dt, mu, ch.mass_kg);
+        let mut sums = PowerSums::default();
+        let t = Instant::now();
+        // The run loop's chunking: a measuring step every 9 steps, as at 16 Hz.
+        let mut done = 0;
+        while done < steps {
+            let k = 9.min(steps - done);
+            advance(isa, &mut ch, &mut wind, &mut fw, &co, done as f64 * dt, k, true, &mut sums);
+            done += k;
+        }
+        let s = t.elapsed().as_secs_f64();
+        std::hint::black_box(&ch.y);
+        s
+    };
+
+    let plain = || {
+        let ch = initial_chain(&scene);
+        let mut r = ReferenceChain::from_chain(&ch);
+        // The same band-pass resonator, written the obvious way.
+        let w0 = 2.0 * std::f64::consts::PI * f_st * dt;
+        let alpha = w0.sin() / (2.0 * wp.band_q);
+        let (b0, a1, a2) = (alpha / (1.0 + alpha), -2.0 * w0.cos() / (1.0 + alpha), (1.0 - alpha) / (1.0 + alpha));
+        let q = 0.5 * wp.air_density_kg_m3 * wp.speed_mps * wp.speed_mps * d * ch.l0_m;
+        let c1 = q * wp.y1 / wp.speed_mps;
+        let mut yf1 = vec![0.0; np];
+        let mut yf2 = vec![0.0; np];
+        let mut ym2: Vec<f64> = ch.y.clone();
+        let t = Instant::now();
+        for _ in 0..steps {
+            r.step(dt, mu, |i, y, yp| {
+                let yf = b0 * (y - ym2[i]) - a1 * yf1[i] - a2 * yf2[i];
+                let v = (yf - yf1[i]) / dt;
+                yf2[i] = yf1[i];
+                yf1[i] = yf;
+                ym2[i] = yp;
+                c1 * (1.0 - wp.epsilon * yf * yf / (d * d)) * v
+            });
+        }
+        let s = t.elapsed().as_secs_f64();
+        std::hint::black_box(&r.particles);
+        s
+    };
+
+    let work = (np * steps) as f64;
+    let t_plain = best_of(3, plain);
+    println!("paper case: {} particles, {steps} steps, dt = {dt:e} s, band-limited scanlan wind, paper damping", np);
+    println!("{:<22} {:>14} {:>10}", "implementation", "particle-steps/s", "vs plain");
+    println!("{:<22} {:>14.3e} {:>10.2}", "plain reference", work / t_plain, 1.0);
+    for isa in [Isa::Baseline, Isa::Avx2, Isa::Avx512] {
+        if !isa.available() {
+            println!("{:<22} {:>14} {:>10}", format!("kernel {}", isa.name()), "n/a", "-");
+            continue;
+        }
+        let t = best_of(5, || kernel(isa));
+        println!("{:<22} {:>14.3e} {:>10.2}", format!("kernel {}", isa.name()), work / t, t_plain / t);
+    }
+    println!("(detected: {})", Isa::detect().name());
+}

@@ -1,0 +1,52 @@
+//! Conductor properties and the preset catalogue (physics.md §1).
+
+use serde::Serialize;
+
+/// A stranded conductor's section properties, all SI.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Conductor {
+    /// Preset the values came from, if any (explicit fields may override it).
+    pub preset: Option<String>,
+    /// Outer diameter D, m: sets the Strouhal frequency and the aerodynamic force.
+    pub diameter_m: f64,
+    /// Mass per unit length m, kg/m.
+    pub mass_kg_per_m: f64,
+    /// Effective axial modulus E, Pa.
+    pub elastic_modulus_pa: f64,
+    /// Total cross-section area A, m².
+    pub area_m2: f64,
+    /// Rated tensile strength (RTS), N.
+    pub rated_strength_n: f64,
+}
+
+/// Names accepted by `conductor.preset`.
+pub const PRESET_NAMES: &[&str] = &["LGJ-500/45-paper", "LGJ-500/45"];
+
+/// Looks up a preset: `LGJ-500/45-paper` is the paper's Table I (D = 25 mm, which its Table II
+/// frequencies imply); `LGJ-500/45` the real conductor per GB/T 1179 (D = 30 mm), physics.md §1.
+pub fn preset(name: &str) -> Option<Conductor> {
+    let diameter_m = match name {
+        "LGJ-500/45-paper" => 0.025,
+        "LGJ-500/45" => 0.030,
+        _ => return None,
+    };
+    Some(Conductor {
+        preset: Some(name.to_string()),
+        diameter_m,
+        mass_kg_per_m: 1.688,
+        elastic_modulus_pa: 6.3e10,
+        area_m2: 531.68e-6,
+        rated_strength_n: 128_100.0,
+    })
+}
+
+impl Conductor {
+    /// Axial stiffness EA, N.
+    pub fn axial_stiffness_n(&self) -> f64 {
+        self.elastic_modulus_pa * self.area_m2
+    }
+    /// Axial (longitudinal) wave speed √(EA/m), m/s: it sets the explicit step limit (physics.md §2).
+    pub fn axial_wave_speed_mps(&self) -> f64 {
+        (self.axial_stiffness_n() / self.mass_kg_per_m).sqrt()
+    }
+}

@@ -1,0 +1,90 @@
+//! The particle chain as structure-of-arrays: positions at steps n and n−1, bar forces.
+
+/// Particles `0..=elements` at `x_i = i·Δx`, pinned at both ends; massless bars between them.
+///
+/// Only the interior particles `1..elements` move. `x, y` hold step n, `xp, yp` step n−1; the
+/// update writes step n+1 over n−1 and swaps, so nothing is allocated after construction.
+#[derive(Clone, Debug)]
+pub struct Chain {
+    pub x: Vec<f64>,
+    pub y: Vec<f64>,
+    pub xp: Vec<f64>,
+    pub yp: Vec<f64>,
+    /// Bar forces N·e, one per element (scratch of pass 1).
+    pub fx: Vec<f64>,
+    pub fy: Vec<f64>,
+    /// Rest length of every bar l0 (= Δx: the straight pretensioned span is the reference), m.
+    pub l0_m: f64,
+    /// Pretension T0, N.
+    pub tension_n: f64,
+    /// EA/l0, N/m.
+    pub k_n_per_m: f64,
+    /// Lumped mass of an interior particle (m·Δx, its tributary length), kg.
+    pub mass_kg: f64,
+}
+
+impl Chain {
+    /// A straight chain of `elements` bars over `length_m` under `tension_n`.
+    pub fn new(length_m: f64, elements: usize, tension_n: f64, ea_n: f64, mass_kg_per_m: f64) -> Chain {
+        let dx = length_m / elements as f64;
+        let x: Vec<f64> = (0..=elements).map(|i| i as f64 * dx).collect();
+        let y = vec![0.0; elements + 1];
+        Chain {
+            xp: x.clone(),
+            yp: y.clone(),
+            x,
+            y,
+            fx: vec![0.0; elements],
+            fy: vec![0.0; elements],
+            l0_m: dx,
+            tension_n,
+            k_n_per_m: ea_n / dx,
+            mass_kg: mass_kg_per_m * dx,
+        }
+    }
+
+    /// Number of bars.
+    pub fn elements(&self) -> usize {
+        self.fx.len()
+    }
+
+    /// Number of particles, pinned ends included.
+    pub fn particles(&self) -> usize {
+        self.x.len()
+    }
+
+    /// Reference position of particle i along the span, m.
+    pub fn station_m(&self, i: usize) -> f64 {
+        i as f64 * self.l0_m
+    }
+
+    /// Total mechanical energy, J: kinetic (velocity (d_n − d_{n−1})/Δt) plus bar strain energy.
+    pub fn energy_j(&self, dt_s: f64) -> f64 {
+        let mut e = 0.0;
+        for i in 1..self.elements() {
+            let vx = (self.x[i] - self.xp[i]) / dt_s;
+            let vy = (self.y[i] - self.yp[i]) / dt_s;
+            e += 0.5 * self.mass_kg * (vx * vx + vy * vy);
+        }
+        for j in 0..self.elements() {
+            // Mean of the two levels: the half-step energy of the leapfrog scheme.
+            let s = |x: &[f64], y: &[f64]| crate::element::bar_energy(x[j + 1] - x[j], y[j + 1] - y[j], self.tension_n, self.k_n_per_m, self.l0_m);
+            e += 0.5 * (s(&self.x, &self.y) + s(&self.xp, &self.yp));
+        }
+        e
+    }
+
+    /// Transverse displacement at `s_m` along the span, linear between particles (the lever rule of
+    /// paper eqs. 14–15 read backwards).
+    pub fn y_at(&self, s_m: f64) -> f64 {
+        let (i, w) = self.locate(s_m);
+        self.y[i] * (1.0 - w) + self.y[i + 1] * w
+    }
+
+    /// Element index and fractional position of a station: s = (i + w)·Δx, 0 ≤ w ≤ 1.
+    pub fn locate(&self, s_m: f64) -> (usize, f64) {
+        let u = (s_m / self.l0_m).clamp(0.0, self.elements() as f64);
+        let i = (u.floor() as usize).min(self.elements() - 1);
+        (i, u - i as f64)
+    }
+}

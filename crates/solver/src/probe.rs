@@ -1,0 +1,241 @@
+//! Recorders: the zero-to-peak envelope per window, decimated probe histories, and the dominant
+//! frequency of the response. None of this runs on every step: the time loop calls it on its
+//! sampling stride, outside the vectorised step.
+
+use rustfft::{num_complex::Complex, FftPlanner};
+
+/// A second-order Butterworth high-pass (bilinear transform), used twice in cascade (4th order)
+/// so that the envelope measures the aeolian band and not the slow swinging of the low span
+/// modes left by the start-up disturbance.
+#[derive(Clone, Copy, Debug)]
+struct HighPass {
+    b0: f64,
+    b1: f64,
+    b2: f64,
+    a1: f64,
+    a2: f64,
+}
+
+impl HighPass {
+    fn new(fc_hz: f64, fs_hz: f64) -> HighPass {
+        let w0 = 2.0 * std::f64::consts::PI * fc_hz / fs_hz;
+        let alpha = w0.sin() / (2.0 * std::f64::consts::FRAC_1_SQRT_2);
+        let cw = w0.cos();
+        let a0 = 1.0 + alpha;
+        HighPass { b0: (1.0 + cw) / 2.0 / a0, b1: -(1.0 + cw) / a0, b2: (1.0 + cw) / 2.0 / a0, a1: -2.0 * cw / a0, a2: (1.0 - alpha) / a0 }
+    }
+}
+
+/// Zero-to-peak envelope of several channels over a window: (max − min)/2 of the raw signal and
+/// of its high-passed ("band") version.
+pub struct Envelope {
+    hp: HighPass,
+    /// Filter states per channel: input n−1, n−2; stage-1 output n−1, n−2; stage-2 output n−1, n−2.
+    st: [Vec<f64>; 6],
+    band_max: Vec<f64>,
+    band_min: Vec<f64>,
+    raw_max: Vec<f64>,
+    raw_min: Vec<f64>,
+    /// Amplitudes of the last closed window.
+    pub band_amp: Vec<f64>,
+    pub raw_amp: Vec<f64>,
+}
+
+impl Envelope {
+    /// `init` holds each channel's starting value (the filter starts at rest on it), `fc_hz` the
+    /// high-pass corner and `fs_hz` the sampling rate.
+    pub fn new(init: &[f64], fc_hz: f64, fs_hz: f64) -> Envelope {
+        let n = init.len();
+        let z = || vec![0.0; n];
+        let mut e = Envelope {
+            hp: HighPass::new(fc_hz, fs_hz),
+            st: [init.to_vec(), init.to_vec(), z(), z(), z(), z()],
+            band_max: z(),
+            band_min: z(),
+            raw_max: z(),
+            raw_min: z(),
+            band_amp: z(),
+            raw_amp: z(),
+        };
+        e.reset();
+        e
+    }
+
+    fn reset(&mut self) {
+        self.band_max.fill(f64::NEG_INFINITY);
+        self.band_min.fill(f64::INFINITY);
+        self.raw_max.fill(f64::NEG_INFINITY);
+        self.raw_min.fill(f64::INFINITY);
+    }
+
+    /// Feeds one sample per channel. Returns the largest |value| seen (NaN if any is not finite),
+    /// which the caller uses to detect divergence.
+    pub fn sample(&mut self, v: &[f64]) -> f64 {
+        let h = self.hp;
+        let n = v.len();
+        let [x1, x2, m1, m2, o1, o2] = &mut self.st;
+        let (x1, x2, m1, m2, o1, o2) = (&mut x1[..n], &mut x2[..n], &mut m1[..n], &mut m2[..n], &mut o1[..n], &mut o2[..n]);
+        let (bmax, bmin, rmax, rmin) = (&mut self.band_max[..n], &mut self.band_min[..n], &mut self.raw_max[..n], &mut self.raw_min[..n]);
+        let mut peak = 0.0f64;
+        let mut finite = true;
+        for i in 0..n {
+            let x = v[i];
+            let m = h.b0 * x + h.b1 * x1[i] + h.b2 * x2[i] - h.a1 * m1[i] - h.a2 * m2[i];
+            let o = h.b0 * m + h.b1 * m1[i] + h.b2 * m2[i] - h.a1 * o1[i] - h.a2 * o2[i];
+            x2[i] = x1[i];
+            x1[i] = x;
+            m2[i] = m1[i];
+            m1[i] = m;
+            o2[i] = o1[i];
+            o1[i] = o;
+            bmax[i] = bmax[i].max(o);
+            bmin[i] = bmin[i].min(o);
+            rmax[i] = rmax[i].max(x);
+            rmin[i] = rmin[i].min(x);
+            finite &= x.is_finite();
+            peak = peak.max(x.abs());
+        }
+        if finite {
+            peak
+        } else {
+            f64::NAN
+        }
+    }
+
+    /// Closes the window: stores each channel's amplitudes and starts a new window.
+    pub fn close_window(&mut self) {
+        for i in 0..self.band_amp.len() {
+            self.band_amp[i] = 0.5 * (self.band_max[i] - self.band_min[i]).max(0.0);
+            self.raw_amp[i] = 0.5 * (self.raw_max[i] - self.raw_min[i]).max(0.0);
+        }
+        self.reset();
+    }
+
+    /// (largest band amplitude, its channel) of the last closed window.
+    pub fn band_peak(&self) -> (f64, usize) {
+        peak_of(&self.band_amp)
+    }
+    /// Largest raw amplitude of the last closed window.
+    pub fn raw_peak(&self) -> f64 {
+        peak_of(&self.raw_amp).0
+    }
+}
+
+fn peak_of(v: &[f64]) -> (f64, usize) {
+    v.iter().enumerate().fold((0.0, 0), |(m, k), (i, &a)| if a > m { (a, i) } else { (m, k) })
+}
+
+/// A ring buffer of the last `capacity` samples of several channels, for the frequency estimate.
+pub struct Ring {
+    channels: usize,
+    capacity: usize,
+    data: Vec<f64>,
+    head: usize,
+    count: usize,
+    /// Sample rate, Hz.
+    pub rate_hz: f64,
+}
+
+impl Ring {
+    pub fn new(channels: usize, capacity: usize, rate_hz: f64) -> Ring {
+        Ring { channels, capacity, data: vec![0.0; channels * capacity], head: 0, count: 0, rate_hz }
+    }
+    pub fn push(&mut self, v: &[f64]) {
+        let row = self.head * self.channels;
+        self.data[row..row + self.channels].copy_from_slice(&v[..self.channels]);
+        self.head = (self.head + 1) % self.capacity;
+        self.count = (self.count + 1).min(self.capacity);
+    }
+    /// The last `n` samples of channel `c`, oldest first.
+    fn series(&self, c: usize, n: usize) -> Vec<f64> {
+        let n = n.min(self.count);
+        (0..n).map(|k| self.data[((self.head + self.capacity - n + k) % self.capacity) * self.channels + c]).collect()
+    }
+    pub fn len(&self) -> usize {
+        self.count
+    }
+    pub fn is_empty(&self) -> bool {
+        self.count == 0
+    }
+}
+
+/// Dominant frequency of the last `n` samples, summed over channels (so a node at one point does
+/// not hide the motion), ignoring frequencies below `f_low_hz`. A Hann-windowed FFT finds the
+/// peak bin; the peak of the windowed spectrum is then refined between the neighbouring bins by
+/// golden-section search, which resolves a single tone far below the bin width.
+/// Returns (frequency, bin width) or None when there is nothing to measure.
+pub fn dominant_frequency(ring: &Ring, n: usize, f_low_hz: f64) -> Option<(f64, f64)> {
+    let n = n.min(ring.len());
+    if n < 16 {
+        return None;
+    }
+    let fs = ring.rate_hz;
+    let window: Vec<f64> = (0..n).map(|k| 0.5 - 0.5 * (2.0 * std::f64::consts::PI * k as f64 / (n - 1) as f64).cos()).collect();
+    let series: Vec<Vec<f64>> = (0..ring.channels)
+        .map(|c| {
+            let s = ring.series(c, n);
+            let mean = s.iter().sum::<f64>() / n as f64;
+            s.iter().zip(&window).map(|(v, w)| (v - mean) * w).collect()
+        })
+        .collect();
+    let nfft = (4 * n).next_power_of_two();
+    let fft = FftPlanner::<f64>::new().plan_fft_forward(nfft);
+    let mut power = vec![0.0; nfft / 2];
+    let mut buf = vec![Complex::new(0.0, 0.0); nfft];
+    for s in &series {
+        buf.iter_mut().for_each(|c| *c = Complex::new(0.0, 0.0));
+        for (b, &v) in buf.iter_mut().zip(s) {
+            b.re = v;
+        }
+        fft.process(&mut buf);
+        for (p, c) in power.iter_mut().zip(&buf) {
+            *p += c.norm_sqr();
+        }
+    }
+    let df = fs / nfft as f64;
+    let k_low = ((f_low_hz / df).ceil() as usize).max(1);
+    let (kmax, pmax) = power.iter().enumerate().skip(k_low).fold((0, 0.0), |(k, m), (i, &p)| if p > m { (i, p) } else { (k, m) });
+    if pmax <= 0.0 || kmax == 0 {
+        return None;
+    }
+    let dtft = |f: f64| -> f64 {
+        let w = 2.0 * std::f64::consts::PI * f / fs;
+        let (c, s) = (w.cos(), w.sin());
+        series
+            .iter()
+            .map(|x| {
+                // Goertzel-free phasor recursion: Σ x_k e^{-iwk}.
+                let (mut re, mut im) = (0.0, 0.0);
+                let (mut pr, mut pi) = (1.0, 0.0);
+                for &v in x {
+                    re += v * pr;
+                    im -= v * pi;
+                    let npr = pr * c - pi * s;
+                    pi = pr * s + pi * c;
+                    pr = npr;
+                }
+                re * re + im * im
+            })
+            .sum()
+    };
+    let (mut a, mut b) = ((kmax as f64 - 1.0) * df, (kmax as f64 + 1.0) * df);
+    let g = 0.5 * (5f64.sqrt() - 1.0);
+    let (mut c, mut d) = (b - g * (b - a), a + g * (b - a));
+    let (mut fc, mut fd) = (dtft(c), dtft(d));
+    for _ in 0..40 {
+        if fc > fd {
+            b = d;
+            d = c;
+            fd = fc;
+            c = b - g * (b - a);
+            fc = dtft(c);
+        } else {
+            a = c;
+            c = d;
+            fc = fd;
+            d = a + g * (b - a);
+            fd = dtft(d);
+        }
+    }
+    Some((0.5 * (a + b), fs / n as f64))
+}

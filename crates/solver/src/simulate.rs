@@ -1,0 +1,394 @@
+//! Scene → Outcome: builds the model (only the parts the scene needs), runs the time loop,
+//! measures the steady amplitude and frequency, and detects divergence.
+
+use crate::damping;
+use crate::integrator::{advance, Coef, Isa, PowerSums};
+use crate::mesh::Chain;
+use crate::probe::{dominant_frequency, Envelope, Ring};
+use crate::scene::{Initial, Scene, SelfDamping, Wind};
+use crate::wind::{with_model, WindForce, WindVisitor};
+use serde::Serialize;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Instant;
+
+/// How a run ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Status {
+    Ok,
+    Diverged,
+    Cancelled,
+}
+
+/// A decimated displacement history at one probe.
+#[derive(Clone, Debug, Serialize)]
+pub struct ProbeHistory {
+    pub position_m: f64,
+    pub t_s: Vec<f64>,
+    pub y_m: Vec<f64>,
+}
+
+/// Everything a run reports. Amplitudes are zero-to-peak over the last envelope window; the
+/// `band` values ignore motion below `band_low_hz` (the slow swinging of low span modes), the
+/// `broadband` ones do not.
+#[derive(Clone, Debug, Serialize)]
+pub struct Outcome {
+    pub status: Status,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub error: Option<String>,
+    /// Simulated time reached, s.
+    pub time_s: f64,
+    /// Span-maximum (antinode) steady amplitude in the band, m.
+    pub amplitude_max_m: f64,
+    /// Where along the span that maximum is, m.
+    pub amplitude_max_position_m: f64,
+    /// Mid-span amplitude (the paper's figure; a node for even modes), m.
+    pub amplitude_midspan_m: f64,
+    /// Amplitude at each probe, m.
+    pub amplitude_probes_m: Vec<f64>,
+    /// Span-maximum amplitude without the high-pass, m.
+    pub amplitude_max_broadband_m: f64,
+    /// Dominant frequency of the last window, ignoring motion below `band_low_hz`, Hz.
+    pub frequency_hz: Option<f64>,
+    /// Dominant frequency over all frequencies, Hz.
+    pub frequency_broadband_hz: Option<f64>,
+    /// Bin width of the spectrum the frequencies were refined from (1/record length), Hz.
+    pub frequency_resolution_hz: Option<f64>,
+    /// Lower edge of the band the amplitude and frequency are measured in (f_ref/10), Hz.
+    pub band_low_hz: f64,
+    pub strouhal_frequency_hz: Option<f64>,
+    /// Mode spacing c/2L, Hz.
+    pub mode_spacing_hz: f64,
+    /// Amplitude within 1 % over three consecutive windows and wind input within 2 % of dissipation.
+    pub steady: bool,
+    /// Time at which the run became steady, s.
+    pub steady_time_s: Option<f64>,
+    /// Envelope window length, s.
+    pub window_s: f64,
+    pub dt_s: f64,
+    pub step_limit_s: f64,
+    pub element_length_m: f64,
+    pub particles: usize,
+    pub steps: u64,
+    pub wall_s: f64,
+    /// Particles × steps / wall time of the time loop.
+    pub particle_steps_per_s: f64,
+    /// Mean wind input over the last window, W (whole span).
+    pub wind_power_w: f64,
+    /// Mean self-damping dissipation over the last window, W.
+    pub self_damping_power_w: f64,
+    /// (input − dissipation)/max(input, dissipation) over the last window.
+    pub energy_balance_error: f64,
+    /// Final self-damping rate μ, 1/s.
+    pub self_damping_mu_per_s: f64,
+    /// Instruction set of the step.
+    pub isa: &'static str,
+    /// Inputs that rest on a stand-in or a guessed coefficient.
+    pub stand_ins: Vec<String>,
+    #[serde(skip)]
+    pub histories: Vec<ProbeHistory>,
+}
+
+/// Run-time options that are not part of the physics.
+#[derive(Default, Clone, Copy)]
+pub struct RunOptions<'a> {
+    /// Checked once per envelope window; set it to abandon the run.
+    pub cancel: Option<&'a AtomicBool>,
+    /// Force an instruction set (default: the best available).
+    pub isa: Option<Isa>,
+}
+
+/// Runs one scene.
+pub fn simulate(scene: &Scene) -> Outcome {
+    simulate_with(scene, RunOptions::default())
+}
+
+/// Runs one scene with options.
+pub fn simulate_with(scene: &Scene, opts: RunOptions) -> Outcome {
+    let chain = initial_chain(scene);
+    let dt = scene.time.step_s;
+    let y_init: Vec<f64> = chain.y[1..chain.elements()].to_vec();
+    with_model(&scene.wind, scene.conductor.diameter_m, chain.l0_m, dt, &y_init, Runner { scene, chain, opts })
+}
+
+/// The straight chain with the scene's initial disturbance applied (at rest, or for a pulse
+/// moving at the wave speed).
+pub fn initial_chain(scene: &Scene) -> Chain {
+    let c = &scene.conductor;
+    let mut ch = Chain::new(scene.span.length_m, scene.mesh.elements, scene.span.tension_n, c.axial_stiffness_n(), c.mass_kg_per_m);
+    let n = ch.elements();
+    let l = scene.span.length_m;
+    let dt = scene.time.step_s;
+    match scene.initial {
+        Initial::Impulse { .. } => {}
+        Initial::Mode { mode, amplitude_m } => {
+            for i in 1..n {
+                ch.y[i] = amplitude_m * (mode as f64 * std::f64::consts::PI * ch.station_m(i) / l).sin();
+            }
+        }
+        Initial::Random { amplitude_m, seed } => {
+            // splitmix64: a fixed, documented generator, so a seed means the same start forever.
+            let mut s = seed;
+            for i in 1..n {
+                s = s.wrapping_add(0x9E37_79B9_7F4A_7C15);
+                let mut z = s;
+                z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+                z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+                z ^= z >> 31;
+                let u = (z >> 11) as f64 / (1u64 << 53) as f64;
+                ch.y[i] = amplitude_m * (2.0 * u - 1.0);
+            }
+        }
+        Initial::Pulse { position_m, width_m, amplitude_m } => {
+            let cw = scene.wave_speed_mps();
+            let g = |s: f64| amplitude_m * (-((s - position_m) / width_m).powi(2)).exp();
+            for i in 1..n {
+                ch.y[i] = g(ch.station_m(i));
+                // One step earlier the bump was c·Δt further left: it travels toward +x.
+                ch.yp[i] = g(ch.station_m(i) + cw * dt);
+            }
+        }
+    }
+    if !matches!(scene.initial, Initial::Pulse { .. }) {
+        ch.yp.copy_from_slice(&ch.y);
+    }
+    ch
+}
+
+struct Runner<'a> {
+    scene: &'a Scene,
+    chain: Chain,
+    opts: RunOptions<'a>,
+}
+
+impl WindVisitor for Runner<'_> {
+    type Output = Outcome;
+    fn visit<W: WindForce>(self, wind: W) -> Outcome {
+        run_loop(self.scene, self.chain, wind, self.opts)
+    }
+}
+
+/// Stations (fractions of the span) sampled for the frequency estimate besides the probes:
+/// irrational-looking, so no standing wave has a node at all of them.
+const FREQ_STATIONS: [f64; 7] = [0.0731, 0.1597, 0.2711, 0.3833, 0.5279, 0.6561, 0.8123];
+
+fn run_loop<W: WindForce>(scene: &Scene, mut ch: Chain, mut wind: W, opts: RunOptions) -> Outcome {
+    let isa = opts.isa.filter(|i| i.available()).unwrap_or_else(Isa::detect);
+    let dt = scene.time.step_s;
+    let l = scene.span.length_m;
+    let d = scene.conductor.diameter_m;
+    let m = scene.conductor.mass_kg_per_m;
+    let t_n = scene.span.tension_n;
+    let c = scene.wave_speed_mps();
+    let f_ref = scene.reference_frequency_hz();
+    let n_total = (scene.time.duration_s / dt).round().max(1.0) as u64;
+    let ne = ch.elements();
+    let interior = ne - 1;
+
+    // Sampling plan: envelope ≥ 64 samples per period of f_ref; windows of ≥ 20 periods and at
+    // least one wave round trip 2L/c (a standing wave needs that long to form).
+    let stride_e = ((1.0 / (64.0 * f_ref * dt)).floor() as u64).max(1);
+    let fs_e = 1.0 / (stride_e as f64 * dt);
+    let band_low_hz = f_ref / 10.0;
+    let window_s_wanted = (20.0 / f_ref).max(2.0 * l / c);
+    let window_samples = ((window_s_wanted * fs_e).ceil() as u64).max(4);
+    let window_s = window_samples as f64 / fs_e;
+    let freq_every = 4u64;
+    let ring_rate = fs_e / freq_every as f64;
+    let freq_span_s = (4.0 * window_s).max(20.0 / f_ref).min(scene.time.duration_s / 2.0);
+    let ring_cap = ((freq_span_s * ring_rate).ceil() as usize).max(16);
+    let stride_h = ((1.0 / (scene.output.history_rate_hz * dt)).round() as u64).max(1);
+
+    let mut mu = initial_mu(scene, f_ref);
+    let mut coef = Coef::new(dt, mu, ch.mass_kg);
+    let mut fw = vec![0.0; interior];
+    let mut sums = PowerSums::default();
+
+    let probes = &scene.output.probes_m;
+    let point_stations: Vec<f64> = probes.iter().copied().chain(std::iter::once(l / 2.0)).collect();
+    let freq_stations: Vec<f64> = probes.iter().copied().chain(FREQ_STATIONS.iter().map(|f| f * l)).collect();
+    let mut point_buf = vec![0.0; point_stations.len()];
+    let mut freq_buf = vec![0.0; freq_stations.len()];
+    let sample_at = |ch: &Chain, st: &[f64], out: &mut [f64]| {
+        for (o, &s) in out.iter_mut().zip(st) {
+            *o = ch.y_at(s);
+        }
+    };
+    sample_at(&ch, &point_stations, &mut point_buf);
+    let mut env = Envelope::new(&ch.y[1..ne], band_low_hz, fs_e);
+    let mut env_pts = Envelope::new(&point_buf, band_low_hz, fs_e);
+    let mut ring = Ring::new(freq_stations.len(), ring_cap, ring_rate);
+    let hist_len = (n_total / stride_h + 2) as usize;
+    let mut histories: Vec<ProbeHistory> =
+        probes.iter().map(|&p| ProbeHistory { position_m: p, t_s: Vec::with_capacity(hist_len), y_m: Vec::with_capacity(hist_len) }).collect();
+    let record = |ch: &Chain, t: f64, h: &mut Vec<ProbeHistory>| {
+        for p in h.iter_mut() {
+            p.t_s.push(t);
+            p.y_m.push(ch.y_at(p.position_m));
+        }
+    };
+    record(&ch, 0.0, &mut histories);
+
+    let (n_imp, imp_force) = match scene.initial {
+        Initial::Impulse { force_n, duration_s } => (((duration_s / dt).round() as u64).max(1), force_n),
+        _ => (0, 0.0),
+    };
+
+    let bound = scene.time.divergence_bound_diameters * d;
+    let mut status = Status::Ok;
+    let mut error = None;
+    let mut step: u64 = 0;
+    let (mut next_e, mut next_h) = (stride_e, stride_h);
+    let mut env_count: u64 = 0;
+    let mut in_window: u64 = 0;
+    let mut windows: Vec<f64> = Vec::new();
+    let mut last_powers = (0.0, 0.0);
+    let mut steady_since: Option<f64> = None;
+    let mut closed_any = false;
+    let started = Instant::now();
+
+    while step < n_total {
+        let mut next = next_e.min(next_h).min(n_total);
+        if step < n_imp {
+            next = step + 1;
+        }
+        let k = (next - step) as usize;
+        let measure = next == next_e;
+        advance(isa, &mut ch, &mut wind, &mut fw, &coef, step as f64 * dt, k, measure, &mut sums);
+        step = next;
+        if step <= n_imp {
+            // The start-up impulse is a point load on every particle: added as a·F (eq. 20 is linear in F).
+            let dy = coef.a * imp_force;
+            ch.y[1..ne].iter_mut().for_each(|y| *y += dy);
+        }
+        let t = step as f64 * dt;
+        if step == next_h {
+            record(&ch, t, &mut histories);
+            next_h += stride_h;
+        }
+        if step != next_e {
+            continue;
+        }
+        next_e += stride_e;
+        env_count += 1;
+        let peak = env.sample(&ch.y[1..ne]);
+        sample_at(&ch, &point_stations, &mut point_buf);
+        env_pts.sample(&point_buf);
+        if env_count % freq_every == 0 {
+            sample_at(&ch, &freq_stations, &mut freq_buf);
+            ring.push(&freq_buf);
+        }
+        if !peak.is_finite() {
+            status = Status::Diverged;
+            error = Some(format!("non-finite displacement at t = {t:.4} s (step {step})"));
+            break;
+        }
+        if peak > bound {
+            status = Status::Diverged;
+            error = Some(format!("amplitude {peak:.4} m passed the bound {} D = {bound:.4} m at t = {t:.4} s", scene.time.divergence_bound_diameters));
+            break;
+        }
+        in_window += 1;
+        if in_window < window_samples {
+            continue;
+        }
+        // Close a window.
+        in_window = 0;
+        env.close_window();
+        env_pts.close_window();
+        closed_any = true;
+        let amp = env.band_peak().0;
+        windows.push(amp);
+        let s = sums.samples.max(1) as f64;
+        last_powers = (sums.wind_w / s, sums.self_damping_w / s);
+        sums = PowerSums::default();
+        let k = windows.len();
+        let within = |a: f64, b: f64| (a - b).abs() <= 0.01 * a.max(b);
+        let (pin, pout) = last_powers;
+        let balanced = (pin - pout).abs() <= 0.02 * pin.max(pout) || pin.max(pout) <= f64::MIN_POSITIVE;
+        let steady_now = k >= 3 && within(windows[k - 1], windows[k - 2]) && within(windows[k - 2], windows[k - 3]) && balanced;
+        if steady_now {
+            steady_since.get_or_insert(t);
+        } else {
+            steady_since = None;
+        }
+        if damping::amplitude_dependent(&scene.self_damping) {
+            // Slow update of the amplitude-dependent law from the running antinode amplitude (§4.2).
+            mu = damping::mass_proportional_rate(&scene.self_damping, amp.max(1e-3 * d), f_ref, t_n, m);
+            coef = Coef::new(dt, mu, ch.mass_kg);
+        }
+        if opts.cancel.is_some_and(|f| f.load(Ordering::Relaxed)) {
+            status = Status::Cancelled;
+            error = Some(format!("cancelled at t = {t:.4} s"));
+            break;
+        }
+        if scene.time.stop_when_steady && steady_since.is_some() {
+            break;
+        }
+    }
+    let wall_s = started.elapsed().as_secs_f64();
+    if !closed_any {
+        env.close_window();
+        env_pts.close_window();
+        let s = sums.samples.max(1) as f64;
+        last_powers = (sums.wind_w / s, sums.self_damping_w / s);
+    }
+    let (amp, imax) = env.band_peak();
+    let np = point_stations.len();
+    let freq = dominant_frequency(&ring, ring_cap, band_low_hz);
+    let freq_bb = dominant_frequency(&ring, ring_cap, 0.0);
+    let (pin, pout) = last_powers;
+    let particles = ch.particles();
+    let mut stand_ins = Vec::new();
+    if let SelfDamping::Paper { .. } = scene.self_damping {
+        stand_ins.push("self_damping.h_c: no published value for this conductor (physics.md §4.1)".to_string());
+    }
+    if let Wind::Scanlan(p) = &scene.wind {
+        if p.y1 == 2.26 && p.epsilon == 5.45 {
+            stand_ins.push("wind.y1, wind.epsilon: fitted to the CIGRE wind-power curve, not measured (physics.md §3.1)".to_string());
+        }
+    }
+    Outcome {
+        status,
+        error,
+        time_s: step as f64 * dt,
+        amplitude_max_m: amp,
+        amplitude_max_position_m: ch.station_m(imax + 1),
+        amplitude_midspan_m: env_pts.band_amp[np - 1],
+        amplitude_probes_m: env_pts.band_amp[..np - 1].to_vec(),
+        amplitude_max_broadband_m: env.raw_peak(),
+        frequency_hz: freq.map(|f| f.0),
+        frequency_broadband_hz: freq_bb.map(|f| f.0),
+        frequency_resolution_hz: freq.map(|f| f.1),
+        band_low_hz,
+        strouhal_frequency_hz: scene.strouhal_frequency_hz(),
+        mode_spacing_hz: c / (2.0 * l),
+        steady: steady_since.is_some(),
+        steady_time_s: steady_since,
+        window_s,
+        dt_s: dt,
+        step_limit_s: scene.time.step_limit_s,
+        element_length_m: scene.mesh.element_length_m,
+        particles,
+        steps: step,
+        wall_s,
+        particle_steps_per_s: particles as f64 * step as f64 / wall_s.max(1e-12),
+        wind_power_w: pin,
+        self_damping_power_w: pout,
+        energy_balance_error: if pin.max(pout) > 0.0 { (pin - pout) / pin.max(pout) } else { 0.0 },
+        self_damping_mu_per_s: mu,
+        isa: isa.name(),
+        stand_ins,
+        histories,
+    }
+}
+
+/// μ at the start of the run: the law at f_ref (for an amplitude-dependent law, at the initial
+/// amplitude or 0.1 D).
+fn initial_mu(scene: &Scene, f_ref: f64) -> f64 {
+    let y0 = match scene.initial {
+        Initial::Mode { amplitude_m, .. } | Initial::Random { amplitude_m, .. } | Initial::Pulse { amplitude_m, .. } => amplitude_m,
+        Initial::Impulse { .. } => 0.1 * scene.conductor.diameter_m,
+    };
+    damping::mass_proportional_rate(&scene.self_damping, y0, f_ref, scene.span.tension_n, scene.conductor.mass_kg_per_m)
+}

@@ -1,0 +1,291 @@
+//! Physics tests of the core solver, each against an independent reference (physics.md §8).
+//! Run in release mode (`make test`).
+
+use aeolian_solver::integrator::{advance, Coef, Isa, PowerSums};
+use aeolian_solver::mesh::Chain;
+use aeolian_solver::reference::ReferenceChain;
+use aeolian_solver::simulate::{initial_chain, simulate_with};
+use aeolian_solver::wind::NoWind;
+use aeolian_solver::{simulate, RunOptions, Scene, Status};
+use std::f64::consts::PI;
+
+const M: f64 = 1.688;
+const EA: f64 = 6.3e10 * 531.68e-6;
+const T18: f64 = 0.18 * 128_100.0;
+
+fn scene(extra: &str) -> Scene {
+    let text = format!(
+        "[conductor]\npreset = \"LGJ-500/45-paper\"\n[span]\nlength_m = 300.0\ntension_pct_rts = 18.0\n[self_damping]\nlaw = \"none\"\n{extra}"
+    );
+    Scene::from_toml_str(&text, "test.toml", &[]).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// Exact frequency of mode n of the discrete chain (physics.md §2).
+fn chain_freq(n: usize, dx: f64, l: f64, t: f64) -> f64 {
+    let c = (t / M).sqrt();
+    c / (PI * dx) * (n as f64 * PI * dx / (2.0 * l)).sin()
+}
+
+#[test]
+fn chain_frequencies_match_the_exact_discrete_formula() {
+    for (mode, dx, dur, amp) in [(1usize, 5.0, 120.0, 1e-3), (81, 1.0, 20.0, 1e-4)] {
+        let s = scene(&format!(
+            "[mesh]\nelement_length_m = {dx}\n[time]\nduration_s = {dur}\n[initial]\nkind = \"mode\"\nmode = {mode}\namplitude_m = {amp}\n"
+        ));
+        let o = simulate(&s);
+        let exact = chain_freq(mode, dx, 300.0, T18);
+        let f = o.frequency_hz.unwrap();
+        let rel = (f - exact).abs() / exact;
+        assert!(rel < 1e-4, "mode {mode}: {f} Hz against exact {exact} Hz (rel {rel:e})");
+    }
+}
+
+#[test]
+fn continuum_frequency_is_approached_at_second_order() {
+    let c = (T18 / M).sqrt();
+    let f_cont = 5.0 * c / 600.0;
+    let err: Vec<f64> = [20usize, 40, 80]
+        .iter()
+        .map(|&ne| {
+            let dx = 300.0 / ne as f64;
+            let s = scene(&format!("[mesh]\nelement_length_m = {dx}\n[time]\nduration_s = 60.0\n[initial]\nkind = \"mode\"\nmode = 5\namplitude_m = 1e-3\n"));
+            (simulate(&s).frequency_hz.unwrap() - f_cont).abs() / f_cont
+        })
+        .collect();
+    for w in err.windows(2) {
+        let order = (w[0] / w[1]).log2();
+        assert!((order - 2.0).abs() < 0.1, "observed order {order} from errors {err:?}");
+    }
+}
+
+#[test]
+fn a_pulse_crosses_the_span_at_the_wave_speed() {
+    let s = scene(
+        "[mesh]\nelement_length_m = 0.5\n[time]\nduration_s = 2.6\n[initial]\nkind = \"pulse\"\nposition_m = 40.0\nwidth_m = 10.0\namplitude_m = 1e-3\n[output]\nprobes_m = [280.0]\nhistory_rate_hz = 5000.0\n",
+    );
+    let o = simulate(&s);
+    let h = &o.histories[0];
+    let (k, _) = h.y_m.iter().enumerate().fold((0, f64::MIN), |(k, m), (i, &y)| if y > m { (i, y) } else { (k, m) });
+    let expected = 240.0 / (T18 / M).sqrt();
+    let rel = (h.t_s[k] - expected).abs() / expected;
+    assert!(rel < 2e-3, "peak at {} s, expected L/c = {expected} s", h.t_s[k]);
+}
+
+fn random_chain(ne: usize, amp: f64, seed: u64) -> Chain {
+    let mut ch = Chain::new(100.0, ne, T18, EA, M);
+    let mut s = seed;
+    for i in 1..ne {
+        s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        ch.y[i] = amp * (((s >> 11) as f64 / (1u64 << 53) as f64) - 0.5);
+    }
+    ch.yp.copy_from_slice(&ch.y);
+    ch
+}
+
+#[test]
+fn undamped_energy_is_bounded_without_drift() {
+    let mut ch = random_chain(100, 2e-3, 3);
+    let dt = 0.9 * ch.l0_m / (EA / M).sqrt();
+    let co = Coef::new(dt, 0.0, ch.mass_kg);
+    let e0 = ch.energy_j(dt);
+    let mut fw = vec![0.0; 99];
+    let mut sums = PowerSums::default();
+    let mut es = Vec::new();
+    for k in 0..1000 {
+        advance(Isa::detect(), &mut ch, &mut NoWind, &mut fw, &co, k as f64, 100, false, &mut sums);
+        es.push(ch.energy_j(dt));
+    }
+    let dev = es.iter().map(|e| (e - e0).abs() / e0).fold(0.0, f64::max);
+    assert!(dev < 5e-3, "energy deviates by {dev:e} over 1e5 steps");
+    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+    let drift = (mean(&es[900..]) - mean(&es[..100])).abs() / e0;
+    assert!(drift < 1e-4, "energy drifts by {drift:e}");
+}
+
+/// Modal coordinate of mode n.
+fn modal(ch: &Chain, n: usize) -> f64 {
+    let ne = ch.elements();
+    (1..ne).map(|i| ch.y[i] * (n as f64 * PI * i as f64 / ne as f64).sin()).sum::<f64>() * 2.0 / ne as f64
+}
+
+#[test]
+fn mass_proportional_damping_decays_every_mode_as_exp_minus_mu_t_over_2() {
+    let mu = 0.3;
+    for n in [1usize, 10, 50] {
+        let mut ch = Chain::new(100.0, 100, T18, EA, M);
+        for i in 1..100 {
+            ch.y[i] = 1e-3 * (n as f64 * PI * i as f64 / 100.0).sin();
+        }
+        ch.yp.copy_from_slice(&ch.y);
+        let dt = 0.8 * ch.l0_m / (EA / M).sqrt();
+        let co = Coef::new(dt, mu, ch.mass_kg);
+        let mut fw = vec![0.0; 99];
+        let mut sums = PowerSums::default();
+        let steps = (8.0 / dt) as usize;
+        let mut q = Vec::with_capacity(steps);
+        for k in 0..steps {
+            advance(Isa::detect(), &mut ch, &mut NoWind, &mut fw, &co, k as f64 * dt, 1, false, &mut sums);
+            q.push(modal(&ch, n));
+        }
+        // Local maxima of the modal coordinate, refined by a parabola through three samples.
+        let peaks: Vec<(f64, f64)> = (1..q.len() - 1)
+            .filter(|&k| q[k] > q[k - 1] && q[k] >= q[k + 1] && q[k] > 0.0)
+            .map(|k| {
+                let (a, b, c) = (q[k - 1], q[k], q[k + 1]);
+                let off = 0.5 * (a - c) / (a - 2.0 * b + c);
+                ((k as f64 + 1.0 + off) * dt, b - 0.25 * (a - c) * off)
+            })
+            .collect();
+        let (t0, a0) = peaks[0];
+        let (t1, a1) = *peaks.last().unwrap();
+        let expected = (-mu * (t1 - t0) / 2.0).exp();
+        let rel = (a1 / a0 - expected).abs() / expected;
+        assert!(rel < 0.01, "mode {n}: decay {} against e^(-μt/2) = {expected}", a1 / a0);
+    }
+}
+
+#[test]
+fn halving_the_step_shows_second_order_convergence() {
+    // Mode 10 of a 20-element chain with a soft conductor, so that ω·Δt is large enough for the
+    // time error to stand above round-off. Reference: the exact semi-discrete solution.
+    let ne = 20;
+    let (l, ea) = (100.0, 50.0 * T18);
+    let c_ax = (ea / M).sqrt();
+    let dx = l / ne as f64;
+    let n = 10usize;
+    let omega = 2.0 * PI * chain_freq(n, dx, l, T18);
+    let t_end = 2.0;
+    let errs: Vec<f64> = [1.0, 0.5, 0.25]
+        .iter()
+        .map(|&frac| {
+            let dt0 = 0.5 * dx / c_ax * frac;
+            let steps = (t_end / dt0).round() as usize;
+            let dt = t_end / steps as f64;
+            let mut ch = Chain::new(l, ne, T18, ea, M);
+            let amp = 1e-6;
+            for i in 1..ne {
+                let sh = (n as f64 * PI * i as f64 / ne as f64).sin();
+                ch.y[i] = amp * sh;
+                // Start on the exact solution at t = −Δt so the start-up adds no first-order error.
+                ch.yp[i] = amp * sh * (omega * dt).cos();
+            }
+            let co = Coef::new(dt, 0.0, ch.mass_kg);
+            let mut fw = vec![0.0; ne - 1];
+            let mut sums = PowerSums::default();
+            advance(Isa::detect(), &mut ch, &mut NoWind, &mut fw, &co, 0.0, steps, false, &mut sums);
+            (1..ne)
+                .map(|i| (ch.y[i] - amp * (n as f64 * PI * i as f64 / ne as f64).sin() * (omega * t_end).cos()).abs())
+                .fold(0.0, f64::max)
+        })
+        .collect();
+    for w in errs.windows(2) {
+        let order = (w[0] / w[1]).log2();
+        assert!((order - 2.0).abs() < 0.15, "order {order} from errors {errs:?}");
+    }
+}
+
+#[test]
+fn the_stability_limit_is_real_and_enforced() {
+    let run = |factor: f64| {
+        let mut ch = random_chain(50, 1e-3, 11);
+        // Axial noise too, so the highest (axial) chain mode is present.
+        for i in 1..50 {
+            ch.x[i] += 1e-6 * ((i * 7919 % 13) as f64 - 6.0);
+        }
+        ch.xp.copy_from_slice(&ch.x);
+        let x0: Vec<f64> = (0..=50).map(|i| ch.station_m(i)).collect();
+        let dt = factor * ch.l0_m / (EA / M).sqrt();
+        let co = Coef::new(dt, 0.0, ch.mass_kg);
+        let mut fw = vec![0.0; 49];
+        let mut sums = PowerSums::default();
+        advance(Isa::detect(), &mut ch, &mut NoWind, &mut fw, &co, 0.0, 20_000, false, &mut sums);
+        let axial = (0..=50).map(|i| (ch.x[i] - x0[i]).abs()).fold(0.0, f64::max);
+        let transverse = ch.y.iter().map(|y| y.abs()).fold(0.0, f64::max);
+        let finite = ch.x.iter().chain(&ch.y).all(|v| v.is_finite());
+        finite && axial < 1e-3 && transverse < 1e-2
+    };
+    assert!(run(0.9), "0.9 × the limit must stay bounded");
+    assert!(!run(1.05), "1.05 × the limit must blow up (else the limit is not where we think)");
+    let s = Scene::from_toml_str(
+        "[span]\nlength_m = 300.0\ntension_pct_rts = 18.0\n[mesh]\nelement_length_m = 1.0\n[time]\nduration_s = 1.0\nstep_s = 2.36e-4\n",
+        "s.toml",
+        &[],
+    );
+    let e = s.unwrap_err();
+    assert_eq!(e.key, "time.step_s");
+    assert!(e.message.contains("2.36e-4") && e.message.contains("2.244"), "{}", e.message);
+}
+
+#[test]
+fn band_limited_wind_locks_in_near_strouhal_while_the_literal_form_does_not() {
+    let base = "[mesh]\nelement_length_m = 1.0\n[time]\nduration_s = 250.0\nstep_s = 1e-4\n[self_damping]\nlaw = \"paper\"\nh_c = 1000.0\n[initial]\nkind = \"random\"\namplitude_m = 1e-3\nseed = 7\n";
+    let mk = |q: f64| {
+        let text = format!("[span]\nlength_m = 300.0\ntension_pct_rts = 18.0\n{base}[wind]\nmodel = \"scanlan\"\nspeed_mps = 2.0\nband_q = {q}\n");
+        simulate(&Scene::from_toml_str(&text, "lock.toml", &[]).unwrap())
+    };
+    let spacing = (T18 / M).sqrt() / 600.0;
+    let band = mk(7.0);
+    let f = band.frequency_broadband_hz.unwrap();
+    assert!((f - 16.0).abs() < 3.0 * spacing, "band-limited response at {f} Hz, f_st = 16 Hz");
+    let literal = mk(0.0);
+    let f = literal.frequency_broadband_hz.unwrap();
+    assert!((f - 16.0).abs() > 10.0 * spacing, "literal form at {f} Hz should be far from f_st");
+    assert!(f < 16.0, "literal form at {f} Hz should drift to lower modes");
+}
+
+#[test]
+fn wind_input_equals_self_damping_at_steady_state() {
+    // Start on the Strouhal mode and run well past the time it becomes steady.
+    let s = Scene::from_toml_str(
+        "[span]\nlength_m = 300.0\ntension_pct_rts = 18.0\n[mesh]\nelement_length_m = 1.0\n[time]\nduration_s = 300.0\nstep_s = 1e-4\n[wind]\nspeed_mps = 2.0\n[self_damping]\nlaw = \"paper\"\nh_c = 1000.0\n[initial]\nkind = \"mode\"\nmode = 82\namplitude_m = 0.01\n",
+        "e.toml",
+        &[],
+    )
+    .unwrap();
+    let o = simulate(&s);
+    assert_eq!(o.status, Status::Ok);
+    assert!(o.steady, "not steady by {} s", o.time_s);
+    assert!(o.energy_balance_error.abs() < 0.02, "wind {} W against damping {} W", o.wind_power_w, o.self_damping_power_w);
+}
+
+#[test]
+fn every_instruction_set_gives_bit_identical_results() {
+    let s = Scene::from_toml_str(
+        "[span]\nlength_m = 50.0\ntension_pct_rts = 18.0\n[mesh]\nelement_length_m = 0.5\n[time]\nduration_s = 2.0\n[wind]\nspeed_mps = 3.0\n[initial]\nkind = \"random\"\n",
+        "isa.toml",
+        &[],
+    )
+    .unwrap();
+    let runs: Vec<_> = [Isa::Baseline, Isa::Avx2, Isa::Avx512]
+        .into_iter()
+        .filter(|i| i.available())
+        .map(|isa| simulate_with(&s, RunOptions { isa: Some(isa), ..Default::default() }))
+        .collect();
+    for r in &runs[1..] {
+        assert_eq!(r.histories[0].y_m, runs[0].histories[0].y_m, "{} differs from {}", r.isa, runs[0].isa);
+        assert_eq!(r.amplitude_max_m.to_bits(), runs[0].amplitude_max_m.to_bits());
+    }
+}
+
+#[test]
+fn fast_kernel_matches_the_plain_reference_step() {
+    let s = scene("[mesh]\nelement_length_m = 2.0\n[time]\nduration_s = 1.0\n[initial]\nkind = \"random\"\namplitude_m = 0.05\n");
+    let mut ch = initial_chain(&s);
+    let mut r = ReferenceChain::from_chain(&ch);
+    let dt = s.time.step_s;
+    let mu = 0.7;
+    let co = Coef::new(dt, mu, ch.mass_kg);
+    let ne = ch.elements();
+    let mut fw = vec![0.0; ne - 1];
+    let mut sums = PowerSums::default();
+    for k in 0..5000 {
+        advance(Isa::detect(), &mut ch, &mut NoWind, &mut fw, &co, k as f64 * dt, 1, false, &mut sums);
+        r.step(dt, mu, |_, _, _| 0.0);
+    }
+    for i in 0..=ne {
+        let (a, b) = (ch.y[i], r.particles[i].pos[1]);
+        // Same physics, different rounding order (N·e against s·d): agree to round-off.
+        assert!((a - b).abs() <= 1e-9 * 0.05, "particle {i}: {a} vs {b}");
+        assert!((ch.x[i] - r.particles[i].pos[0]).abs() < 1e-9);
+    }
+}
