@@ -3,6 +3,7 @@
 //! straightforward implementation of the same step, measured in the same run. Best of several
 //! repetitions, since these machines are shared and noisy: quote the ratios.
 
+use aeolian_solver::coupling::NoLoads;
 use aeolian_solver::integrator::{advance, Coef, Isa, PowerSums};
 use aeolian_solver::reference::ReferenceChain;
 use aeolian_solver::simulate::initial_chain;
@@ -17,12 +18,25 @@ fn best_of<F: FnMut() -> f64>(reps: usize, mut f: F) -> f64 {
 }
 
 fn main() {
-    let scene = Scene::from_toml_str(SCENE, "examples/paper.toml", &[("initial.kind".into(), "\"random\"".into())]).expect("paper scene");
+    let scene = Scene::from_toml_str(
+        SCENE,
+        "examples/paper.toml",
+        &[("initial.kind".into(), "\"random\"".into())],
+    )
+    .expect("paper scene");
     let steps = 200_000usize;
     let dt = scene.time.step_s;
     let f_st = scene.strouhal_frequency_hz().unwrap();
-    let mu = damping::mass_proportional_rate(&scene.self_damping, 0.0, f_st, scene.span.tension_n, scene.conductor.mass_kg_per_m);
-    let aeolian_solver::scene::Wind::Scanlan(wp) = scene.wind.clone() else { unreachable!() };
+    let mu = damping::mass_proportional_rate(
+        &scene.self_damping,
+        0.0,
+        f_st,
+        scene.span.tension_n,
+        scene.conductor.mass_kg_per_m,
+    );
+    let aeolian_solver::scene::Wind::Scanlan(wp) = scene.wind.clone() else {
+        unreachable!()
+    };
     let d = scene.conductor.diameter_m;
     let np = scene.mesh.elements + 1;
 
@@ -38,7 +52,18 @@ fn main() {
         let mut done = 0;
         while done < steps {
             let k = 9.min(steps - done);
-            advance(isa, &mut ch, &mut wind, &mut fw, &co, done as f64 * dt, k, true, &mut sums);
+            advance(
+                isa,
+                &mut ch,
+                &mut wind,
+                &mut NoLoads,
+                &mut fw,
+                &co,
+                done as f64 * dt,
+                k,
+                true,
+                &mut sums,
+            );
             done += k;
         }
         let s = t.elapsed().as_secs_f64();
@@ -52,7 +77,11 @@ fn main() {
         // The same band-pass resonator, written the obvious way.
         let w0 = 2.0 * std::f64::consts::PI * f_st * dt;
         let alpha = w0.sin() / (2.0 * wp.band_q);
-        let (b0, a1, a2) = (alpha / (1.0 + alpha), -2.0 * w0.cos() / (1.0 + alpha), (1.0 - alpha) / (1.0 + alpha));
+        let (b0, a1, a2) = (
+            alpha / (1.0 + alpha),
+            -2.0 * w0.cos() / (1.0 + alpha),
+            (1.0 - alpha) / (1.0 + alpha),
+        );
         let q = 0.5 * wp.air_density_kg_m3 * wp.speed_mps * wp.speed_mps * d * ch.l0_m;
         let c1 = q * wp.y1 / wp.speed_mps;
         let mut yf1 = vec![0.0; np];
@@ -77,15 +106,62 @@ fn main() {
     let work = (np * steps) as f64;
     let t_plain = best_of(3, plain);
     println!("paper case: {} particles, {steps} steps, dt = {dt:e} s, band-limited scanlan wind, paper damping", np);
-    println!("{:<22} {:>14} {:>10}", "implementation", "particle-steps/s", "vs plain");
-    println!("{:<22} {:>14.3e} {:>10.2}", "plain reference", work / t_plain, 1.0);
+    println!(
+        "{:<22} {:>14} {:>10}",
+        "implementation", "particle-steps/s", "vs plain"
+    );
+    println!(
+        "{:<22} {:>14.3e} {:>10.2}",
+        "plain reference",
+        work / t_plain,
+        1.0
+    );
     for isa in [Isa::Baseline, Isa::Avx2, Isa::Avx512] {
         if !isa.available() {
-            println!("{:<22} {:>14} {:>10}", format!("kernel {}", isa.name()), "n/a", "-");
+            println!(
+                "{:<22} {:>14} {:>10}",
+                format!("kernel {}", isa.name()),
+                "n/a",
+                "-"
+            );
             continue;
         }
         let t = best_of(5, || kernel(isa));
-        println!("{:<22} {:>14.3e} {:>10.2}", format!("kernel {}", isa.name()), work / t, t_plain / t);
+        println!(
+            "{:<22} {:>14.3e} {:>10.2}",
+            format!("kernel {}", isa.name()),
+            work / t,
+            t_plain / t
+        );
     }
     println!("(detected: {})", Isa::detect().name());
+    dampers_ratio();
+}
+
+/// Whole-run speed with and without two dampers (FR-3 mirrored at 1 m), from `simulate`.
+#[allow(dead_code)]
+pub fn dampers_ratio() {
+    let sets = |d: bool| {
+        let mut v: Vec<(String, String)> = vec![
+            ("time.duration_s".into(), "20.0".into()),
+            ("initial.kind".into(), "\"random\"".into()),
+        ];
+        if d {
+            v.push(("dampers.type".into(), "\"FR-3\"".into()));
+            v.push(("dampers.position_m".into(), "1.0".into()));
+            v.push(("dampers.mirror".into(), "true".into()));
+        }
+        Scene::from_toml_str(SCENE, "examples/paper.toml", &v).unwrap()
+    };
+    let (bare, damped) = (sets(false), sets(true));
+    let speed = |s: &Scene| {
+        (0..3)
+            .map(|_| aeolian_solver::simulate(s).particle_steps_per_s)
+            .fold(0.0, f64::max)
+    };
+    let (b, d) = (speed(&bare), speed(&damped));
+    println!(
+        "whole run, 20 s: bare {b:.3e}, two dampers {d:.3e} particle-steps/s: ratio {:.3}",
+        d / b
+    );
 }

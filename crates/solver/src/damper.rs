@@ -214,6 +214,16 @@ fn mat_inv(a: &Mat2) -> Mat2 {
     ]
 }
 
+fn mat_mul(a: &Mat2, b: &Mat2) -> Mat2 {
+    let mut c = [[0.0; 2]; 2];
+    for i in 0..2 {
+        for j in 0..2 {
+            c[i][j] = a[i][0] * b[0][j] + a[i][1] * b[1][j];
+        }
+    }
+    c
+}
+
 fn dot(a: &[f64; 2], b: &[f64; 2]) -> f64 {
     a[0] * b[0] + a[1] * b[1]
 }
@@ -407,6 +417,10 @@ pub struct DamperState {
     x: [[f64; 2]; MAX_SIDES],
     x_prev: [[f64; 2]; MAX_SIDES],
     v: [[f64; 2]; MAX_SIDES],
+    /// Predictor x_{n+1}(ü = 0) and force offset f0 for the coming step, prepared at the end of
+    /// the previous one (see [`DamperStepper::advance_coupled_with`]).
+    next_q: [[f64; 2]; MAX_SIDES],
+    next_f0: f64,
 }
 
 impl DamperState {
@@ -421,6 +435,8 @@ impl DamperState {
             x: [[0.0; 2]; MAX_SIDES],
             x_prev: [[0.0; 2]; MAX_SIDES],
             v: [[0.0; 2]; MAX_SIDES],
+            next_q: [[0.0; 2]; MAX_SIDES],
+            next_f0: 0.0,
         }
     }
     /// Number of sides.
@@ -465,6 +481,9 @@ struct SideStep {
     c: Mat2,
     /// ∂S/∂ü_n = −C₁·p/(2Δt).
     ds_du: f64,
+    /// A⁻¹·R_cur and A⁻¹·R_prev: the predictor in two products.
+    q_cur: Mat2,
+    q_prev: Mat2,
 }
 
 /// Per-run constants for stepping a damper with a fixed Δt and stiffness-proportional damping
@@ -481,6 +500,8 @@ struct SideStep {
 #[derive(Clone, Debug, PartialEq)]
 pub struct DamperStepper {
     n_sides: usize,
+    /// f1 of `force_affine`, a constant.
+    f1_kg: f64,
     clamp_mass_kg: f64,
     dt_s: f64,
     sides: [SideStep; MAX_SIDES],
@@ -535,14 +556,18 @@ impl DamperStepper {
                 }
             }
             st.a_inv = mat_inv(&a);
+            st.q_cur = mat_mul(&st.a_inv, &st.r_cur);
+            st.q_prev = mat_mul(&st.a_inv, &st.r_prev);
             st.p = mat_vec(&st.a_inv, &side.base_load_vector());
             st.k_row = k[0];
             st.c_row = c[0];
             st.c = c;
             st.ds_du = -dot(&st.c_row, &st.p) * h;
         }
+        let f1_kg = sides.iter().take(params.sides.len()).map(|st| st.ds_du).sum::<f64>() - params.clamp_mass_kg;
         DamperStepper {
             n_sides: params.sides.len(),
+            f1_kg,
             clamp_mass_kg: params.clamp_mass_kg,
             dt_s,
             sides,
@@ -599,6 +624,59 @@ impl DamperStepper {
             state.x[i] = next;
             state.v[i] = v;
         }
+        force
+    }
+
+    /// One coupled step: the clamp acceleration is `ü = base + g·F` (the conductor's response to
+    /// the damper's own force F), and F is affine in ü ([`Self::force_affine`]); solves both, advances
+    /// the state to n + 1 and returns F_n on the conductor. The same as `force_affine` followed by
+    /// `advance`, with the predictor computed once per side.
+    pub fn advance_coupled(&self, state: &mut DamperState, base_accel_mps2: f64, g_per_kg: f64) -> f64 {
+        self.prepare(state);
+        let inv = 1.0 / (1.0 - self.affine_slope_kg() * g_per_kg);
+        self.advance_coupled_with(state, base_accel_mps2, g_per_kg, inv)
+    }
+
+    /// f1 of [`Self::force_affine`]: a constant of the stepper, kg.
+    pub fn affine_slope_kg(&self) -> f64 {
+        self.f1_kg
+    }
+
+    /// Prepares the predictor and force offset of the coming step from the state at n, n − 1
+    /// (a state at rest needs none; call it after [`DamperState::set_side`]).
+    #[inline(always)]
+    pub fn prepare(&self, state: &mut DamperState) {
+        let h = 1.0 / (2.0 * self.dt_s);
+        let mut f0 = 0.0;
+        for (i, st) in self.sides.iter().enumerate().take(self.n_sides) {
+            let (x, xp) = (&state.x[i], &state.x_prev[i]);
+            let a = mat_vec(&st.q_cur, x);
+            let b = mat_vec(&st.q_prev, xp);
+            let q = [a[0] - b[0], a[1] - b[1]];
+            let v0 = [(q[0] - xp[0]) * h, (q[1] - xp[1]) * h];
+            f0 += dot(&st.k_row, x) + dot(&st.c_row, &v0);
+            state.next_q[i] = q;
+        }
+        state.next_f0 = f0;
+    }
+
+    /// [`Self::advance_coupled`] with `inv = 1/(1 − f1·g)` precomputed by the caller (it is fixed
+    /// for a damper at a fixed place). The part of the next step that does not depend on the
+    /// conductor is prepared at the end, so that the CPU overlaps it with the conductor's step:
+    /// what stays between two conductor steps is a short chain of a few products.
+    #[inline(always)]
+    pub fn advance_coupled_with(&self, state: &mut DamperState, base_accel_mps2: f64, g_per_kg: f64, inv: f64) -> f64 {
+        let h = 1.0 / (2.0 * self.dt_s);
+        let force = (state.next_f0 + self.affine_slope_kg() * base_accel_mps2) * inv;
+        let acc = base_accel_mps2 + g_per_kg * force;
+        for (i, st) in self.sides.iter().enumerate().take(self.n_sides) {
+            let (q, xp) = (state.next_q[i], state.x_prev[i]);
+            let next = [q[0] - st.p[0] * acc, q[1] - st.p[1] * acc];
+            state.v[i] = [(next[0] - xp[0]) * h, (next[1] - xp[1]) * h];
+            state.x_prev[i] = state.x[i];
+            state.x[i] = next;
+        }
+        self.prepare(state);
         force
     }
 

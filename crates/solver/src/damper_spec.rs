@@ -43,36 +43,103 @@ pub struct DamperSpec {
 }
 
 /// Resolves the i-th `[[dampers]]` table: none, one, or two dampers (with `mirror`).
-pub fn resolve(d: RawDamper, i: usize, length_m: f64, file: &str) -> Result<Vec<DamperSpec>, SceneError> {
-    let err = |key: &str, message: String| SceneError { file: file.into(), key: format!("dampers[{i}].{key}"), message };
-    let kind = d.kind.ok_or_else(|| err("type", format!("is required: a catalogue name ({}), \"custom\" or \"none\"", CATALOGUE_NAMES.join(", "))))?;
+pub fn resolve(
+    d: RawDamper,
+    i: usize,
+    length_m: f64,
+    file: &str,
+) -> Result<Vec<DamperSpec>, SceneError> {
+    let err = |key: &str, message: String| SceneError {
+        file: file.into(),
+        key: format!("dampers[{i}].{key}"),
+        message,
+    };
+    let kind = d.kind.ok_or_else(|| {
+        err(
+            "type",
+            format!(
+                "is required: a catalogue name ({}), \"custom\" or \"none\"",
+                CATALOGUE_NAMES.join(", ")
+            ),
+        )
+    })?;
     if kind == "none" {
         return Ok(vec![]);
     }
     let params = if kind == "custom" {
-        let sides = d.sides.ok_or_else(|| err("sides", "is required for type = \"custom\": one or two [[dampers.sides]] tables".into()))?;
-        let clamp_mass_kg = d.clamp_mass_kg.ok_or_else(|| err("clamp_mass_kg", "is required for type = \"custom\" (kg, ≥ 0)".into()))?;
-        DamperParams { name: "custom".into(), surrogate: false, clamp_mass_kg, sides }
+        let sides = d.sides.ok_or_else(|| {
+            err(
+                "sides",
+                "is required for type = \"custom\": one or two [[dampers.sides]] tables".into(),
+            )
+        })?;
+        let clamp_mass_kg = d.clamp_mass_kg.ok_or_else(|| {
+            err(
+                "clamp_mass_kg",
+                "is required for type = \"custom\" (kg, ≥ 0)".into(),
+            )
+        })?;
+        DamperParams {
+            name: "custom".into(),
+            surrogate: false,
+            clamp_mass_kg,
+            sides,
+        }
     } else {
         if d.sides.is_some() || d.clamp_mass_kg.is_some() {
             return Err(err("sides", format!("only type = \"custom\" takes sides and clamp_mass_kg; \"{kind}\" is a catalogue damper")));
         }
-        catalogue(&kind).ok_or_else(|| err("type", format!("unknown damper \"{kind}\"; known: {}, custom, none", CATALOGUE_NAMES.join(", "))))?
+        catalogue(&kind).ok_or_else(|| {
+            err(
+                "type",
+                format!(
+                    "unknown damper \"{kind}\"; known: {}, custom, none",
+                    CATALOGUE_NAMES.join(", ")
+                ),
+            )
+        })?
     };
-    params.validate().map_err(|(key, message)| err(&key, message))?;
-    let position_m = d.position_m.ok_or_else(|| err("position_m", format!("is required: m from the left clamp, 0 < position_m < {length_m}")))?;
+    params
+        .validate()
+        .map_err(|(key, message)| err(&key, message))?;
+    let position_m = d.position_m.ok_or_else(|| {
+        err(
+            "position_m",
+            format!("is required: m from the left clamp, 0 < position_m < {length_m}"),
+        )
+    })?;
     if !(position_m.is_finite() && position_m > 0.0 && position_m < length_m) {
-        return Err(err("position_m", format!("{position_m} m is off the span or on a clamp: allowed 0 < position_m < {length_m}")));
+        return Err(err(
+            "position_m",
+            format!(
+                "{position_m} m is off the span or on a clamp: allowed 0 < position_m < {length_m}"
+            ),
+        ));
     }
     let coupling = match d.coupling.as_deref().unwrap_or("dynamic") {
         "dynamic" => Coupling::Dynamic,
         "impedance" => Coupling::Impedance,
-        other => return Err(err("coupling", format!("unknown coupling \"{other}\"; known: dynamic, impedance"))),
+        other => {
+            return Err(err(
+                "coupling",
+                format!("unknown coupling \"{other}\"; known: dynamic, impedance"),
+            ))
+        }
     };
-    let one = DamperSpec { kind, position_m, coupling, mirrored: false, params };
+    let one = DamperSpec {
+        kind,
+        position_m,
+        coupling,
+        mirrored: false,
+        params,
+    };
     let mut out = vec![one.clone()];
     if d.mirror {
-        out.push(DamperSpec { position_m: length_m - position_m, mirrored: true, ..one });
+        out.push(DamperSpec {
+            position_m: length_m - position_m,
+            mirrored: true,
+            ..one
+        });
     }
     Ok(out)
 }

@@ -14,7 +14,15 @@ pub fn bar_force(dx: f64, dy: f64, t0_n: f64, k_n_per_m: f64, l0_m: f64) -> (f64
 
 /// Forces `N·e` of all bars of a chain (pass 1 of the step). `fx.len() == x.len() − 1`.
 #[inline(always)]
-pub fn chain_forces(x: &[f64], y: &[f64], fx: &mut [f64], fy: &mut [f64], t0_n: f64, k_n_per_m: f64, l0_m: f64) {
+pub fn chain_forces(
+    x: &[f64],
+    y: &[f64],
+    fx: &mut [f64],
+    fy: &mut [f64],
+    t0_n: f64,
+    k_n_per_m: f64,
+    l0_m: f64,
+) {
     let n = fx.len();
     let (xa, xb, ya, yb) = (&x[..n], &x[1..n + 1], &y[..n], &y[1..n + 1]);
     let fy = &mut fy[..n];

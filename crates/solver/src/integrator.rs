@@ -1,6 +1,7 @@
 //! The damped central-difference step (paper eq. 20), its stability limit, and the run-time
 //! choice of vector instructions.
 
+use crate::coupling::PointLoads;
 use crate::element::chain_forces;
 use crate::mesh::Chain;
 use crate::wind::WindForce;
@@ -27,7 +28,14 @@ pub struct Coef {
 impl Coef {
     pub fn new(dt_s: f64, mu_per_s: f64, mass_kg: f64) -> Coef {
         let d = 2.0 + mu_per_s * dt_s;
-        Coef { a: 2.0 * dt_s * dt_s / (d * mass_kg), b: 4.0 / d, c: (2.0 - mu_per_s * dt_s) / d, dt_s, mu_per_s, mass_kg }
+        Coef {
+            a: 2.0 * dt_s * dt_s / (d * mass_kg),
+            b: 4.0 / d,
+            c: (2.0 - mu_per_s * dt_s) / d,
+            dt_s,
+            mu_per_s,
+            mass_kg,
+        }
     }
 }
 
@@ -39,6 +47,8 @@ pub struct PowerSums {
     pub wind_w: f64,
     /// Σ_steps Σ_i μ M |v_i|², W.
     pub self_damping_w: f64,
+    /// Σ_steps power taken out of the conductor by point loads (dampers), W.
+    pub damper_w: f64,
     /// Number of measuring steps summed.
     pub samples: u64,
 }
@@ -47,8 +57,23 @@ pub struct PowerSums {
 /// particle (pass 2). Point loads (dampers, the impulse) are added afterwards by the caller as
 /// `a·P`, since the update is linear in the force. Nothing allocates.
 #[inline(always)]
-pub fn step<W: WindForce, const MEASURE: bool>(ch: &mut Chain, wind: &mut W, fw: &mut [f64], co: &Coef, t_s: f64, sums: &mut PowerSums) {
-    chain_forces(&ch.x, &ch.y, &mut ch.fx, &mut ch.fy, ch.tension_n, ch.k_n_per_m, ch.l0_m);
+pub fn step<W: WindForce, const MEASURE: bool>(
+    ch: &mut Chain,
+    wind: &mut W,
+    fw: &mut [f64],
+    co: &Coef,
+    t_s: f64,
+    sums: &mut PowerSums,
+) {
+    chain_forces(
+        &ch.x,
+        &ch.y,
+        &mut ch.fx,
+        &mut ch.fy,
+        ch.tension_n,
+        ch.k_n_per_m,
+        ch.l0_m,
+    );
     let ne = ch.elements();
     let n = ne - 1;
     if W::ACTIVE {
@@ -89,15 +114,29 @@ pub fn step<W: WindForce, const MEASURE: bool>(ch: &mut Chain, wind: &mut W, fw:
     std::mem::swap(&mut ch.y, &mut ch.yp);
 }
 
-/// `steps` plain steps, then one measuring step if `measure` (the inner loop of a run).
+/// `steps` plain steps, then one measuring step if `measure` (the inner loop of a run); point
+/// loads are applied after every step.
 #[inline(always)]
-fn advance_body<W: WindForce>(ch: &mut Chain, wind: &mut W, fw: &mut [f64], co: &Coef, t0_s: f64, steps: usize, measure: bool, sums: &mut PowerSums) {
+#[allow(clippy::too_many_arguments)]
+fn advance_body<W: WindForce, P: PointLoads>(
+    ch: &mut Chain,
+    wind: &mut W,
+    loads: &mut P,
+    fw: &mut [f64],
+    co: &Coef,
+    t0_s: f64,
+    steps: usize,
+    measure: bool,
+    sums: &mut PowerSums,
+) {
     let plain = if measure { steps - 1 } else { steps };
     for k in 0..plain {
         step::<W, false>(ch, wind, fw, co, t0_s + k as f64 * co.dt_s, sums);
+        loads.apply::<false>(ch, co, sums);
     }
     if measure {
         step::<W, true>(ch, wind, fw, co, t0_s + plain as f64 * co.dt_s, sums);
+        loads.apply::<true>(ch, co, sums);
     }
 }
 
@@ -116,7 +155,8 @@ impl Isa {
     pub fn detect() -> Isa {
         #[cfg(target_arch = "x86_64")]
         {
-            if std::is_x86_feature_detected!("avx512f") && std::is_x86_feature_detected!("avx512dq") {
+            if std::is_x86_feature_detected!("avx512f") && std::is_x86_feature_detected!("avx512dq")
+            {
                 return Isa::Avx512;
             }
             if std::is_x86_feature_detected!("avx2") {
@@ -132,7 +172,10 @@ impl Isa {
             #[cfg(target_arch = "x86_64")]
             Isa::Avx2 => std::is_x86_feature_detected!("avx2"),
             #[cfg(target_arch = "x86_64")]
-            Isa::Avx512 => std::is_x86_feature_detected!("avx512f") && std::is_x86_feature_detected!("avx512dq"),
+            Isa::Avx512 => {
+                std::is_x86_feature_detected!("avx512f")
+                    && std::is_x86_feature_detected!("avx512dq")
+            }
             #[cfg(not(target_arch = "x86_64"))]
             _ => false,
         }
@@ -148,29 +191,64 @@ impl Isa {
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f,avx512dq,avx2,avx")]
-unsafe fn advance_avx512<W: WindForce>(ch: &mut Chain, wind: &mut W, fw: &mut [f64], co: &Coef, t0_s: f64, steps: usize, measure: bool, sums: &mut PowerSums) {
-    advance_body(ch, wind, fw, co, t0_s, steps, measure, sums)
+#[allow(clippy::too_many_arguments)]
+unsafe fn advance_avx512<W: WindForce, P: PointLoads>(
+    ch: &mut Chain,
+    wind: &mut W,
+    loads: &mut P,
+    fw: &mut [f64],
+    co: &Coef,
+    t0_s: f64,
+    steps: usize,
+    measure: bool,
+    sums: &mut PowerSums,
+) {
+    advance_body(ch, wind, loads, fw, co, t0_s, steps, measure, sums)
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,avx")]
-unsafe fn advance_avx2<W: WindForce>(ch: &mut Chain, wind: &mut W, fw: &mut [f64], co: &Coef, t0_s: f64, steps: usize, measure: bool, sums: &mut PowerSums) {
-    advance_body(ch, wind, fw, co, t0_s, steps, measure, sums)
+#[allow(clippy::too_many_arguments)]
+unsafe fn advance_avx2<W: WindForce, P: PointLoads>(
+    ch: &mut Chain,
+    wind: &mut W,
+    loads: &mut P,
+    fw: &mut [f64],
+    co: &Coef,
+    t0_s: f64,
+    steps: usize,
+    measure: bool,
+    sums: &mut PowerSums,
+) {
+    advance_body(ch, wind, loads, fw, co, t0_s, steps, measure, sums)
 }
 
 /// Advances `steps ≥ 1` steps from time `t0_s` with the chosen instruction set; the last one
 /// accumulates power sums if `measure`.
 #[allow(clippy::too_many_arguments)]
-pub fn advance<W: WindForce>(isa: Isa, ch: &mut Chain, wind: &mut W, fw: &mut [f64], co: &Coef, t0_s: f64, steps: usize, measure: bool, sums: &mut PowerSums) {
+pub fn advance<W: WindForce, P: PointLoads>(
+    isa: Isa,
+    ch: &mut Chain,
+    wind: &mut W,
+    loads: &mut P,
+    fw: &mut [f64],
+    co: &Coef,
+    t0_s: f64,
+    steps: usize,
+    measure: bool,
+    sums: &mut PowerSums,
+) {
     if steps == 0 {
         return;
     }
     match isa {
         // SAFETY: `Isa::detect`/`available` checked the CPU has these features.
         #[cfg(target_arch = "x86_64")]
-        Isa::Avx512 => unsafe { advance_avx512(ch, wind, fw, co, t0_s, steps, measure, sums) },
+        Isa::Avx512 => unsafe {
+            advance_avx512(ch, wind, loads, fw, co, t0_s, steps, measure, sums)
+        },
         #[cfg(target_arch = "x86_64")]
-        Isa::Avx2 => unsafe { advance_avx2(ch, wind, fw, co, t0_s, steps, measure, sums) },
-        _ => advance_body(ch, wind, fw, co, t0_s, steps, measure, sums),
+        Isa::Avx2 => unsafe { advance_avx2(ch, wind, loads, fw, co, t0_s, steps, measure, sums) },
+        _ => advance_body(ch, wind, loads, fw, co, t0_s, steps, measure, sums),
     }
 }

@@ -3,6 +3,7 @@
 //! threads or progress bars.
 
 pub mod conductor;
+pub mod coupling;
 pub mod damper;
 pub mod damper_spec;
 pub mod damping;

@@ -25,7 +25,13 @@ pub struct Chain {
 
 impl Chain {
     /// A straight chain of `elements` bars over `length_m` under `tension_n`.
-    pub fn new(length_m: f64, elements: usize, tension_n: f64, ea_n: f64, mass_kg_per_m: f64) -> Chain {
+    pub fn new(
+        length_m: f64,
+        elements: usize,
+        tension_n: f64,
+        ea_n: f64,
+        mass_kg_per_m: f64,
+    ) -> Chain {
         let dx = length_m / elements as f64;
         let x: Vec<f64> = (0..=elements).map(|i| i as f64 * dx).collect();
         let y = vec![0.0; elements + 1];
@@ -68,7 +74,15 @@ impl Chain {
         }
         for j in 0..self.elements() {
             // Mean of the two levels: the half-step energy of the leapfrog scheme.
-            let s = |x: &[f64], y: &[f64]| crate::element::bar_energy(x[j + 1] - x[j], y[j + 1] - y[j], self.tension_n, self.k_n_per_m, self.l0_m);
+            let s = |x: &[f64], y: &[f64]| {
+                crate::element::bar_energy(
+                    x[j + 1] - x[j],
+                    y[j + 1] - y[j],
+                    self.tension_n,
+                    self.k_n_per_m,
+                    self.l0_m,
+                )
+            };
             e += 0.5 * (s(&self.x, &self.y) + s(&self.xp, &self.yp));
         }
         e

@@ -22,7 +22,13 @@ impl HighPass {
         let alpha = w0.sin() / (2.0 * std::f64::consts::FRAC_1_SQRT_2);
         let cw = w0.cos();
         let a0 = 1.0 + alpha;
-        HighPass { b0: (1.0 + cw) / 2.0 / a0, b1: -(1.0 + cw) / a0, b2: (1.0 + cw) / 2.0 / a0, a1: -2.0 * cw / a0, a2: (1.0 - alpha) / a0 }
+        HighPass {
+            b0: (1.0 + cw) / 2.0 / a0,
+            b1: -(1.0 + cw) / a0,
+            b2: (1.0 + cw) / 2.0 / a0,
+            a1: -2.0 * cw / a0,
+            a2: (1.0 - alpha) / a0,
+        }
     }
 }
 
@@ -74,8 +80,20 @@ impl Envelope {
         let h = self.hp;
         let n = v.len();
         let [x1, x2, m1, m2, o1, o2] = &mut self.st;
-        let (x1, x2, m1, m2, o1, o2) = (&mut x1[..n], &mut x2[..n], &mut m1[..n], &mut m2[..n], &mut o1[..n], &mut o2[..n]);
-        let (bmax, bmin, rmax, rmin) = (&mut self.band_max[..n], &mut self.band_min[..n], &mut self.raw_max[..n], &mut self.raw_min[..n]);
+        let (x1, x2, m1, m2, o1, o2) = (
+            &mut x1[..n],
+            &mut x2[..n],
+            &mut m1[..n],
+            &mut m2[..n],
+            &mut o1[..n],
+            &mut o2[..n],
+        );
+        let (bmax, bmin, rmax, rmin) = (
+            &mut self.band_max[..n],
+            &mut self.band_min[..n],
+            &mut self.raw_max[..n],
+            &mut self.raw_min[..n],
+        );
         let mut peak = 0.0f64;
         let mut finite = true;
         for i in 0..n {
@@ -122,7 +140,10 @@ impl Envelope {
 }
 
 fn peak_of(v: &[f64]) -> (f64, usize) {
-    v.iter().enumerate().fold((0.0, 0), |(m, k), (i, &a)| if a > m { (a, i) } else { (m, k) })
+    v.iter().enumerate().fold(
+        (0.0, 0),
+        |(m, k), (i, &a)| if a > m { (a, i) } else { (m, k) },
+    )
 }
 
 /// A ring buffer of the last `capacity` samples of several channels, for the frequency estimate.
@@ -138,7 +159,14 @@ pub struct Ring {
 
 impl Ring {
     pub fn new(channels: usize, capacity: usize, rate_hz: f64) -> Ring {
-        Ring { channels, capacity, data: vec![0.0; channels * capacity], head: 0, count: 0, rate_hz }
+        Ring {
+            channels,
+            capacity,
+            data: vec![0.0; channels * capacity],
+            head: 0,
+            count: 0,
+            rate_hz,
+        }
     }
     pub fn push(&mut self, v: &[f64]) {
         let row = self.head * self.channels;
@@ -149,7 +177,11 @@ impl Ring {
     /// The last `n` samples of channel `c`, oldest first.
     fn series(&self, c: usize, n: usize) -> Vec<f64> {
         let n = n.min(self.count);
-        (0..n).map(|k| self.data[((self.head + self.capacity - n + k) % self.capacity) * self.channels + c]).collect()
+        (0..n)
+            .map(|k| {
+                self.data[((self.head + self.capacity - n + k) % self.capacity) * self.channels + c]
+            })
+            .collect()
     }
     pub fn len(&self) -> usize {
         self.count
@@ -170,7 +202,9 @@ pub fn dominant_frequency(ring: &Ring, n: usize, f_low_hz: f64) -> Option<(f64, 
         return None;
     }
     let fs = ring.rate_hz;
-    let window: Vec<f64> = (0..n).map(|k| 0.5 - 0.5 * (2.0 * std::f64::consts::PI * k as f64 / (n - 1) as f64).cos()).collect();
+    let window: Vec<f64> = (0..n)
+        .map(|k| 0.5 - 0.5 * (2.0 * std::f64::consts::PI * k as f64 / (n - 1) as f64).cos())
+        .collect();
     let series: Vec<Vec<f64>> = (0..ring.channels)
         .map(|c| {
             let s = ring.series(c, n);
@@ -194,7 +228,11 @@ pub fn dominant_frequency(ring: &Ring, n: usize, f_low_hz: f64) -> Option<(f64, 
     }
     let df = fs / nfft as f64;
     let k_low = ((f_low_hz / df).ceil() as usize).max(1);
-    let (kmax, pmax) = power.iter().enumerate().skip(k_low).fold((0, 0.0), |(k, m), (i, &p)| if p > m { (i, p) } else { (k, m) });
+    let (kmax, pmax) =
+        power.iter().enumerate().skip(k_low).fold(
+            (0, 0.0),
+            |(k, m), (i, &p)| if p > m { (i, p) } else { (k, m) },
+        );
     if pmax <= 0.0 || kmax == 0 {
         return None;
     }

@@ -23,13 +23,31 @@ pub struct ReferenceChain {
 impl ReferenceChain {
     pub fn from_chain(ch: &crate::mesh::Chain) -> Self {
         let n = ch.particles();
-        let particles = (0..n).map(|i| Particle { pos: [ch.x[i], ch.y[i]], prev: [ch.xp[i], ch.yp[i]], force: [0.0; 2], fixed: i == 0 || i == n - 1 }).collect();
-        ReferenceChain { particles, l0_m: ch.l0_m, tension_n: ch.tension_n, ea_n: ch.k_n_per_m * ch.l0_m, mass_kg: ch.mass_kg }
+        let particles = (0..n)
+            .map(|i| Particle {
+                pos: [ch.x[i], ch.y[i]],
+                prev: [ch.xp[i], ch.yp[i]],
+                force: [0.0; 2],
+                fixed: i == 0 || i == n - 1,
+            })
+            .collect();
+        ReferenceChain {
+            particles,
+            l0_m: ch.l0_m,
+            tension_n: ch.tension_n,
+            ea_n: ch.k_n_per_m * ch.l0_m,
+            mass_kg: ch.mass_kg,
+        }
     }
 
     /// One step of paper eq. 20 with mass-proportional damping μ and per-particle extra
     /// transverse forces from `extra(i, y_n, y_{n−1})`.
-    pub fn step(&mut self, dt_s: f64, mu_per_s: f64, mut extra: impl FnMut(usize, f64, f64) -> f64) {
+    pub fn step(
+        &mut self,
+        dt_s: f64,
+        mu_per_s: f64,
+        mut extra: impl FnMut(usize, f64, f64) -> f64,
+    ) {
         for p in self.particles.iter_mut() {
             p.force = [0.0, 0.0];
         }
@@ -51,7 +69,9 @@ impl ReferenceChain {
             }
             p.force[1] += extra(i, p.pos[1], p.prev[1]);
             for k in 0..2 {
-                let next = 2.0 / den * dt_s * dt_s * p.force[k] / self.mass_kg + 4.0 / den * p.pos[k] - (2.0 - mu_per_s * dt_s) / den * p.prev[k];
+                let next = 2.0 / den * dt_s * dt_s * p.force[k] / self.mass_kg
+                    + 4.0 / den * p.pos[k]
+                    - (2.0 - mu_per_s * dt_s) / den * p.prev[k];
                 p.prev[k] = p.pos[k];
                 p.pos[k] = next;
             }

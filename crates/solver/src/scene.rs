@@ -225,9 +225,16 @@ impl ScanlanParams {
 pub enum SelfDamping {
     None,
     /// The paper's law P = (π/2) H_c y0² f⁴ T^−1.5 m^1.5 (eq. 2), in its span-consistent form §4.1.
-    Paper { h_c: f64 },
+    Paper {
+        h_c: f64,
+    },
     /// Power law P = k·y^l·f^m/(T/1 kN)^n, W/m (§4.2).
-    Power { k: f64, l: f64, m: f64, n: f64 },
+    Power {
+        k: f64,
+        l: f64,
+        m: f64,
+        n: f64,
+    },
 }
 
 /// How the chain is set in motion.
@@ -241,7 +248,11 @@ pub enum Initial {
     /// Uniform random displacements in ±`amplitude_m`, at rest; deterministic in `seed`.
     Random { amplitude_m: f64, seed: u64 },
     /// A Gaussian bump of 1/e half-width `width_m` centred at `position_m`, travelling toward +x.
-    Pulse { position_m: f64, width_m: f64, amplitude_m: f64 },
+    Pulse {
+        position_m: f64,
+        width_m: f64,
+        amplitude_m: f64,
+    },
 }
 
 /// What is recorded.
@@ -256,7 +267,11 @@ pub struct Output {
 impl Scene {
     /// Parses a scene from TOML text, applies `--set` overrides, resolves and validates it.
     /// `file` names the source in errors.
-    pub fn from_toml_str(text: &str, file: &str, sets: &[(String, String)]) -> Result<Scene, SceneError> {
+    pub fn from_toml_str(
+        text: &str,
+        file: &str,
+        sets: &[(String, String)],
+    ) -> Result<Scene, SceneError> {
         let mut doc: toml::Table = text.parse().map_err(|e: toml::de::Error| SceneError {
             file: file.into(),
             key: "(file)".into(),
@@ -269,23 +284,42 @@ impl Scene {
                 message,
             })?;
         }
-        let from = if sets.is_empty() { file.to_string() } else { format!("{file} (with --set)") };
+        let from = if sets.is_empty() {
+            file.to_string()
+        } else {
+            format!("{file} (with --set)")
+        };
         Scene::from_table(doc, &from)
     }
 
     /// Resolves and validates a scene from a TOML table (after any overrides).
     pub fn from_table(doc: toml::Table, file: &str) -> Result<Scene, SceneError> {
-        let raw: RawScene = serde_path_to_error::deserialize(toml::Value::Table(doc)).map_err(|e| {
-            let path = e.path().to_string();
-            SceneError { file: file.into(), key: if path == "." { "(top level)".into() } else { path }, message: e.into_inner().to_string() }
-        })?;
+        let raw: RawScene =
+            serde_path_to_error::deserialize(toml::Value::Table(doc)).map_err(|e| {
+                let path = e.path().to_string();
+                SceneError {
+                    file: file.into(),
+                    key: if path == "." {
+                        "(top level)".into()
+                    } else {
+                        path
+                    },
+                    message: e.into_inner().to_string(),
+                }
+            })?;
         resolve(raw, file)
     }
 
     /// The frequency the run is about, Hz: f_st with wind, else the initial mode's, else the
     /// fundamental. It sets the default mesh, the damping law's frequency and the envelope windows.
     pub fn reference_frequency_hz(&self) -> f64 {
-        reference_frequency(&self.wind, &self.initial, &self.conductor, self.span.tension_n, self.span.length_m)
+        reference_frequency(
+            &self.wind,
+            &self.initial,
+            &self.conductor,
+            self.span.tension_n,
+            self.span.length_m,
+        )
     }
 
     /// f_st if the scene has wind.
@@ -320,7 +354,9 @@ fn reference_frequency(wind: &Wind, initial: &Initial, c: &Conductor, t: f64, l:
 /// that is not TOML is taken as a string.
 pub fn parse_value(text: &str) -> toml::Value {
     match format!("v = {text}").parse::<toml::Table>() {
-        Ok(mut t) => t.remove("v").unwrap_or_else(|| toml::Value::String(text.into())),
+        Ok(mut t) => t
+            .remove("v")
+            .unwrap_or_else(|| toml::Value::String(text.into())),
         Err(_) => toml::Value::String(text.into()),
     }
 }
@@ -376,7 +412,11 @@ struct Check<'a> {
 
 impl Check<'_> {
     fn err(&self, key: &str, message: impl Into<String>) -> SceneError {
-        SceneError { file: self.file.into(), key: key.into(), message: message.into() }
+        SceneError {
+            file: self.file.into(),
+            key: key.into(),
+            message: message.into(),
+        }
     }
     fn finite(&self, key: &str, v: f64) -> Result<f64, SceneError> {
         if v.is_finite() {
@@ -418,7 +458,13 @@ fn resolve(raw: RawScene, file: &str) -> Result<Scene, SceneError> {
     let rc = raw.conductor;
     let preset_name = rc.preset.unwrap_or_else(|| "LGJ-500/45-paper".to_string());
     let mut cond = conductor::preset(&preset_name).ok_or_else(|| {
-        ck.err("conductor.preset", format!("unknown preset \"{preset_name}\"; known: {}", conductor::PRESET_NAMES.join(", ")))
+        ck.err(
+            "conductor.preset",
+            format!(
+                "unknown preset \"{preset_name}\"; known: {}",
+                conductor::PRESET_NAMES.join(", ")
+            ),
+        )
     })?;
     if let Some(v) = rc.diameter_m {
         cond.diameter_m = ck.positive("conductor.diameter_m", v)?;
@@ -437,23 +483,48 @@ fn resolve(raw: RawScene, file: &str) -> Result<Scene, SceneError> {
     }
 
     // Span.
-    let rs = ck.required("span", raw.span, "a [span] table with length_m and a tension")?;
-    let length_m = ck.positive("span.length_m", ck.required("span.length_m", rs.length_m, "m, > 0")?)?;
+    let rs = ck.required(
+        "span",
+        raw.span,
+        "a [span] table with length_m and a tension",
+    )?;
+    let length_m = ck.positive(
+        "span.length_m",
+        ck.required("span.length_m", rs.length_m, "m, > 0")?,
+    )?;
     let rts = cond.rated_strength_n;
     let (tension_n, tension_pct_rts) = match (rs.tension_n, rs.tension_pct_rts) {
-        (Some(_), Some(_)) => return Err(ck.err("span.tension_n", "give exactly one of `span.tension_n` and `span.tension_pct_rts`, not both")),
-        (None, None) => return Err(ck.err("span.tension_pct_rts", "is required: give `span.tension_pct_rts` (0 < % ≤ 100) or `span.tension_n`")),
+        (Some(_), Some(_)) => {
+            return Err(ck.err(
+                "span.tension_n",
+                "give exactly one of `span.tension_n` and `span.tension_pct_rts`, not both",
+            ))
+        }
+        (None, None) => {
+            return Err(ck.err(
+                "span.tension_pct_rts",
+                "is required: give `span.tension_pct_rts` (0 < % ≤ 100) or `span.tension_n`",
+            ))
+        }
         (Some(t), None) => {
             let t = ck.positive("span.tension_n", t)?;
             if t > rts {
-                return Err(ck.err("span.tension_n", format!("{t} N is above the rated strength {rts} N: allowed 0 < tension_n ≤ {rts}")));
+                return Err(ck.err(
+                    "span.tension_n",
+                    format!(
+                        "{t} N is above the rated strength {rts} N: allowed 0 < tension_n ≤ {rts}"
+                    ),
+                ));
             }
             (t, 100.0 * t / rts)
         }
         (None, Some(p)) => {
             let p = ck.positive("span.tension_pct_rts", p)?;
             if p > 100.0 {
-                return Err(ck.err("span.tension_pct_rts", format!("{p} % is above the rated strength: allowed 0 < tension_pct_rts ≤ 100")));
+                return Err(ck.err(
+                    "span.tension_pct_rts",
+                    format!("{p} % is above the rated strength: allowed 0 < tension_pct_rts ≤ 100"),
+                ));
             }
             (p / 100.0 * rts, p)
         }
@@ -461,7 +532,10 @@ fn resolve(raw: RawScene, file: &str) -> Result<Scene, SceneError> {
 
     // Time (the step needs the mesh, the mesh needs the wind; parse in that order).
     let rt = ck.required("time", raw.time, "a [time] table with duration_s")?;
-    let duration_s = ck.positive("time.duration_s", ck.required("time.duration_s", rt.duration_s, "s, > 0")?)?;
+    let duration_s = ck.positive(
+        "time.duration_s",
+        ck.required("time.duration_s", rt.duration_s, "s, > 0")?,
+    )?;
 
     let wind = resolve_wind(&ck, raw.wind, &cond)?;
     let initial = resolve_initial(&ck, raw.initial, length_m)?;
@@ -484,7 +558,13 @@ fn resolve(raw: RawScene, file: &str) -> Result<Scene, SceneError> {
     let dx = length_m / elements as f64;
     if let Initial::Mode { mode, .. } = initial {
         if mode >= elements {
-            return Err(ck.err("initial.mode", format!("mode {mode} does not exist on {elements} elements: allowed 1 ≤ mode ≤ {}", elements - 1)));
+            return Err(ck.err(
+                "initial.mode",
+                format!(
+                    "mode {mode} does not exist on {elements} elements: allowed 1 ≤ mode ≤ {}",
+                    elements - 1
+                ),
+            ));
         }
     }
 
@@ -499,10 +579,16 @@ fn resolve(raw: RawScene, file: &str) -> Result<Scene, SceneError> {
         }
         None => 0.8 * step_limit_s,
     };
-    let divergence_bound_diameters = ck.positive("time.divergence_bound_diameters", rt.divergence_bound_diameters.unwrap_or(10.0))?;
+    let divergence_bound_diameters = ck.positive(
+        "time.divergence_bound_diameters",
+        rt.divergence_bound_diameters.unwrap_or(10.0),
+    )?;
     if let Initial::Impulse { duration_s: d, .. } = initial {
         if d > duration_s {
-            return Err(ck.err("initial.duration_s", format!("{d} s is longer than the run ({duration_s} s)")));
+            return Err(ck.err(
+                "initial.duration_s",
+                format!("{d} s is longer than the run ({duration_s} s)"),
+            ));
         }
     }
 
@@ -512,16 +598,22 @@ fn resolve(raw: RawScene, file: &str) -> Result<Scene, SceneError> {
     let probes_m = raw.output.probes_m.unwrap_or_else(|| vec![length_m / 2.0]);
     for (i, &p) in probes_m.iter().enumerate() {
         if !(p.is_finite() && (0.0..=length_m).contains(&p)) {
-            return Err(ck.err(&format!("output.probes_m[{i}]"), format!("{p} m is off the span: allowed 0 ≤ probe ≤ {length_m}")));
+            return Err(ck.err(
+                &format!("output.probes_m[{i}]"),
+                format!("{p} m is off the span: allowed 0 ≤ probe ≤ {length_m}"),
+            ));
         }
     }
     let nyquist_rate = 1.0 / step_s;
-    let history_rate_hz = raw.output.history_rate_hz.unwrap_or(500.0f64.min(nyquist_rate));
+    let history_rate_hz = raw
+        .output
+        .history_rate_hz
+        .unwrap_or(500.0f64.min(nyquist_rate));
     if !(history_rate_hz.is_finite() && history_rate_hz > 0.0 && history_rate_hz <= nyquist_rate) {
         return Err(ck.err("output.history_rate_hz", format!("{history_rate_hz} Hz is not allowed: 0 < history_rate_hz ≤ 1/step_s = {nyquist_rate:.1}")));
     }
 
-    let dampers = raw
+    let dampers: Vec<DamperSpec> = raw
         .dampers
         .into_iter()
         .enumerate()
@@ -529,64 +621,165 @@ fn resolve(raw: RawScene, file: &str) -> Result<Scene, SceneError> {
         .collect::<Result<Vec<_>, _>>()?
         .concat();
 
+    // A damper whose own modes the step cannot follow is refused before the run.
+    let f_ref_d = reference_frequency(&wind, &initial, &cond, tension_n, length_m);
+    for (i, d) in dampers.iter().enumerate() {
+        let beta = d
+            .params
+            .sides
+            .iter()
+            .map(|s| s.loss_factor)
+            .fold(0.0, f64::max)
+            / (2.0 * std::f64::consts::PI * f_ref_d);
+        let limit = d.params.stable_step_limit_s(beta);
+        if step_s >= limit {
+            return Err(ck.err(
+                "time.step_s",
+                format!("{step_s:e} s is above the stability limit {limit:e} s of damper {i} ({} at {} m; highest clamp-held frequency {:.1} Hz)", d.kind, d.position_m, d.params.max_resonance_hz()),
+            ));
+        }
+    }
+
     Ok(Scene {
         conductor: cond,
-        span: Span { length_m, tension_n, tension_pct_rts },
-        mesh: Mesh { element_length_m: dx, elements },
-        time: Time { duration_s, step_s, step_limit_s, stop_when_steady: rt.stop_when_steady, divergence_bound_diameters },
+        span: Span {
+            length_m,
+            tension_n,
+            tension_pct_rts,
+        },
+        mesh: Mesh {
+            element_length_m: dx,
+            elements,
+        },
+        time: Time {
+            duration_s,
+            step_s,
+            step_limit_s,
+            stop_when_steady: rt.stop_when_steady,
+            divergence_bound_diameters,
+        },
         wind,
         self_damping,
         initial,
-        output: Output { probes_m, history_rate_hz },
+        output: Output {
+            probes_m,
+            history_rate_hz,
+        },
         dampers,
     })
 }
 
 fn resolve_wind(ck: &Check, w: RawWind, cond: &Conductor) -> Result<Wind, SceneError> {
-    let model = w.model.as_deref().unwrap_or(if w.speed_mps.is_some() { "scanlan" } else { "none" });
+    let model = w.model.as_deref().unwrap_or(if w.speed_mps.is_some() {
+        "scanlan"
+    } else {
+        "none"
+    });
     match model {
         "none" => Ok(Wind::None),
         "scanlan" => {
-            let speed_mps = ck.range("wind.speed_mps", ck.required("wind.speed_mps", w.speed_mps, "m/s, 0 < U < 40")?, 0.0, 40.0, "0 < speed_mps < 40 m/s")?;
+            let speed_mps = ck.range(
+                "wind.speed_mps",
+                ck.required("wind.speed_mps", w.speed_mps, "m/s, 0 < U < 40")?,
+                0.0,
+                40.0,
+                "0 < speed_mps < 40 m/s",
+            )?;
             let p = ScanlanParams {
                 speed_mps,
-                strouhal: ck.range("wind.strouhal", w.strouhal.unwrap_or(0.2), 0.0, 1.0, "0 < strouhal < 1")?,
-                air_density_kg_m3: ck.positive("wind.air_density_kg_m3", w.air_density_kg_m3.unwrap_or(1.225))?,
+                strouhal: ck.range(
+                    "wind.strouhal",
+                    w.strouhal.unwrap_or(0.2),
+                    0.0,
+                    1.0,
+                    "0 < strouhal < 1",
+                )?,
+                air_density_kg_m3: ck.positive(
+                    "wind.air_density_kg_m3",
+                    w.air_density_kg_m3.unwrap_or(1.225),
+                )?,
                 y1: ck.finite("wind.y1", w.y1.unwrap_or(2.26))?,
                 epsilon: ck.non_negative("wind.epsilon", w.epsilon.unwrap_or(5.45))?,
                 y2: ck.finite("wind.y2", w.y2.unwrap_or(0.0))?,
-                lift_coefficient: ck.finite("wind.lift_coefficient", w.lift_coefficient.unwrap_or(0.0))?,
-                lift_phase_rad: ck.finite("wind.lift_phase_rad", w.lift_phase_rad.unwrap_or(0.0))?,
+                lift_coefficient: ck
+                    .finite("wind.lift_coefficient", w.lift_coefficient.unwrap_or(0.0))?,
+                lift_phase_rad: ck
+                    .finite("wind.lift_phase_rad", w.lift_phase_rad.unwrap_or(0.0))?,
                 band_q: ck.non_negative("wind.band_q", w.band_q.unwrap_or(7.0))?,
             };
             if p.band_q > 0.0 && p.band_q < 0.5 {
-                return Err(ck.err("wind.band_q", format!("{} is not allowed: 0 (the paper's literal form) or 0.5 ≤ band_q ≤ 1000", p.band_q)));
+                return Err(ck.err(
+                    "wind.band_q",
+                    format!(
+                        "{} is not allowed: 0 (the paper's literal form) or 0.5 ≤ band_q ≤ 1000",
+                        p.band_q
+                    ),
+                ));
             }
             if p.band_q > 1000.0 {
-                return Err(ck.err("wind.band_q", format!("{} is not allowed: 0 (the paper's literal form) or 0.5 ≤ band_q ≤ 1000", p.band_q)));
+                return Err(ck.err(
+                    "wind.band_q",
+                    format!(
+                        "{} is not allowed: 0 (the paper's literal form) or 0.5 ≤ band_q ≤ 1000",
+                        p.band_q
+                    ),
+                ));
             }
             let _ = cond;
             Ok(Wind::Scanlan(p))
         }
-        other => Err(ck.err("wind.model", format!("unknown model \"{other}\"; known: scanlan, none"))),
+        other => Err(ck.err(
+            "wind.model",
+            format!("unknown model \"{other}\"; known: scanlan, none"),
+        )),
     }
 }
 
 fn resolve_damping(ck: &Check, d: RawSelfDamping) -> Result<SelfDamping, SceneError> {
     match d.law.as_deref().unwrap_or("paper") {
         "none" => Ok(SelfDamping::None),
-        "paper" => Ok(SelfDamping::Paper { h_c: ck.non_negative("self_damping.h_c", d.h_c.unwrap_or(1000.0))? }),
+        "paper" => Ok(SelfDamping::Paper {
+            h_c: ck.non_negative("self_damping.h_c", d.h_c.unwrap_or(1000.0))?,
+        }),
         "power" => {
             // Exponents default to Noiseux 1991 (physics.md §4.2); k is conductor-specific.
-            let k = ck.non_negative("self_damping.k", ck.required("self_damping.k", d.k, "W/m, ≥ 0, the conductor's measured coefficient")?)?;
+            let k = ck.non_negative(
+                "self_damping.k",
+                ck.required(
+                    "self_damping.k",
+                    d.k,
+                    "W/m, ≥ 0, the conductor's measured coefficient",
+                )?,
+            )?;
             Ok(SelfDamping::Power {
                 k,
-                l: ck.range("self_damping.l", d.l.unwrap_or(2.44), 0.0, 10.0, "0 < l < 10")?,
-                m: ck.range("self_damping.m", d.m.unwrap_or(5.63), 0.0, 10.0, "0 < m < 10")?,
-                n: ck.range("self_damping.n", d.n.unwrap_or(2.76), -10.0, 10.0, "−10 < n < 10")?,
+                l: ck.range(
+                    "self_damping.l",
+                    d.l.unwrap_or(2.44),
+                    0.0,
+                    10.0,
+                    "0 < l < 10",
+                )?,
+                m: ck.range(
+                    "self_damping.m",
+                    d.m.unwrap_or(5.63),
+                    0.0,
+                    10.0,
+                    "0 < m < 10",
+                )?,
+                n: ck.range(
+                    "self_damping.n",
+                    d.n.unwrap_or(2.76),
+                    -10.0,
+                    10.0,
+                    "−10 < n < 10",
+                )?,
             })
         }
-        other => Err(ck.err("self_damping.law", format!("unknown law \"{other}\"; known: paper, power, none"))),
+        other => Err(ck.err(
+            "self_damping.law",
+            format!("unknown law \"{other}\"; known: paper, power, none"),
+        )),
     }
 }
 
@@ -601,19 +794,28 @@ fn resolve_initial(ck: &Check, r: RawInitial, length_m: f64) -> Result<Initial, 
             if mode < 1 {
                 return Err(ck.err("initial.mode", format!("{mode} is not allowed: mode ≥ 1")));
             }
-            Ok(Initial::Mode { mode: mode as usize, amplitude_m: ck.positive("initial.amplitude_m", r.amplitude_m.unwrap_or(1.0e-3))? })
+            Ok(Initial::Mode {
+                mode: mode as usize,
+                amplitude_m: ck.positive("initial.amplitude_m", r.amplitude_m.unwrap_or(1.0e-3))?,
+            })
         }
         "random" => {
             let seed = r.seed.unwrap_or(7);
             if seed < 0 {
                 return Err(ck.err("initial.seed", format!("{seed} is not allowed: seed ≥ 0")));
             }
-            Ok(Initial::Random { amplitude_m: ck.positive("initial.amplitude_m", r.amplitude_m.unwrap_or(1.0e-3))?, seed: seed as u64 })
+            Ok(Initial::Random {
+                amplitude_m: ck.positive("initial.amplitude_m", r.amplitude_m.unwrap_or(1.0e-3))?,
+                seed: seed as u64,
+            })
         }
         "pulse" => {
             let position_m = ck.required("initial.position_m", r.position_m, "m along the span")?;
             if !(position_m > 0.0 && position_m < length_m) {
-                return Err(ck.err("initial.position_m", format!("{position_m} m is off the span: allowed 0 < position_m < {length_m}")));
+                return Err(ck.err(
+                    "initial.position_m",
+                    format!("{position_m} m is off the span: allowed 0 < position_m < {length_m}"),
+                ));
             }
             Ok(Initial::Pulse {
                 position_m,
@@ -621,6 +823,9 @@ fn resolve_initial(ck: &Check, r: RawInitial, length_m: f64) -> Result<Initial, 
                 amplitude_m: ck.positive("initial.amplitude_m", r.amplitude_m.unwrap_or(1.0e-3))?,
             })
         }
-        other => Err(ck.err("initial.kind", format!("unknown kind \"{other}\"; known: impulse, mode, random, pulse"))),
+        other => Err(ck.err(
+            "initial.kind",
+            format!("unknown kind \"{other}\"; known: impulse, mode, random, pulse"),
+        )),
     }
 }

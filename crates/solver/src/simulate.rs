@@ -1,6 +1,7 @@
 //! Scene → Outcome: builds the model (only the parts the scene needs), runs the time loop,
 //! measures the steady amplitude and frequency, and detects divergence.
 
+use crate::coupling::{Dampers, NoLoads, PointLoads};
 use crate::damping;
 use crate::integrator::{advance, Coef, Isa, PowerSums};
 use crate::mesh::Chain;
@@ -46,6 +47,8 @@ pub struct Outcome {
     pub amplitude_midspan_m: f64,
     /// Amplitude at each probe, m.
     pub amplitude_probes_m: Vec<f64>,
+    /// Amplitude at each damper's clamp, m.
+    pub amplitude_at_dampers_m: Vec<f64>,
     /// Span-maximum amplitude without the high-pass, m.
     pub amplitude_max_broadband_m: f64,
     /// Dominant frequency of the last window, ignoring motion below `band_low_hz`, Hz.
@@ -77,7 +80,12 @@ pub struct Outcome {
     pub wind_power_w: f64,
     /// Mean self-damping dissipation over the last window, W.
     pub self_damping_power_w: f64,
-    /// (input − dissipation)/max(input, dissipation) over the last window.
+    /// Mean power the dampers take out of the conductor over the last window, W (all dampers).
+    pub damper_power_w: f64,
+    /// The dampers on the span; `surrogate` marks stand-in parameter sets.
+    pub dampers: Vec<DamperReport>,
+    /// (input − dissipation)/max(input, dissipation) over the last window, dissipation being
+    /// self-damping plus dampers.
     pub energy_balance_error: f64,
     /// Final self-damping rate μ, 1/s.
     pub self_damping_mu_per_s: f64,
@@ -87,6 +95,15 @@ pub struct Outcome {
     pub stand_ins: Vec<String>,
     #[serde(skip)]
     pub histories: Vec<ProbeHistory>,
+}
+
+/// A damper as the summary shows it.
+#[derive(Clone, Debug, Serialize)]
+pub struct DamperReport {
+    #[serde(rename = "type")]
+    pub kind: String,
+    pub position_m: f64,
+    pub surrogate: bool,
 }
 
 /// Run-time options that are not part of the physics.
@@ -108,14 +125,27 @@ pub fn simulate_with(scene: &Scene, opts: RunOptions) -> Outcome {
     let chain = initial_chain(scene);
     let dt = scene.time.step_s;
     let y_init: Vec<f64> = chain.y[1..chain.elements()].to_vec();
-    with_model(&scene.wind, scene.conductor.diameter_m, chain.l0_m, dt, &y_init, Runner { scene, chain, opts })
+    with_model(
+        &scene.wind,
+        scene.conductor.diameter_m,
+        chain.l0_m,
+        dt,
+        &y_init,
+        Runner { scene, chain, opts },
+    )
 }
 
 /// The straight chain with the scene's initial disturbance applied (at rest, or for a pulse
 /// moving at the wave speed).
 pub fn initial_chain(scene: &Scene) -> Chain {
     let c = &scene.conductor;
-    let mut ch = Chain::new(scene.span.length_m, scene.mesh.elements, scene.span.tension_n, c.axial_stiffness_n(), c.mass_kg_per_m);
+    let mut ch = Chain::new(
+        scene.span.length_m,
+        scene.mesh.elements,
+        scene.span.tension_n,
+        c.axial_stiffness_n(),
+        c.mass_kg_per_m,
+    );
     let n = ch.elements();
     let l = scene.span.length_m;
     let dt = scene.time.step_s;
@@ -123,7 +153,8 @@ pub fn initial_chain(scene: &Scene) -> Chain {
         Initial::Impulse { .. } => {}
         Initial::Mode { mode, amplitude_m } => {
             for i in 1..n {
-                ch.y[i] = amplitude_m * (mode as f64 * std::f64::consts::PI * ch.station_m(i) / l).sin();
+                ch.y[i] =
+                    amplitude_m * (mode as f64 * std::f64::consts::PI * ch.station_m(i) / l).sin();
             }
         }
         Initial::Random { amplitude_m, seed } => {
@@ -139,7 +170,11 @@ pub fn initial_chain(scene: &Scene) -> Chain {
                 ch.y[i] = amplitude_m * (2.0 * u - 1.0);
             }
         }
-        Initial::Pulse { position_m, width_m, amplitude_m } => {
+        Initial::Pulse {
+            position_m,
+            width_m,
+            amplitude_m,
+        } => {
             let cw = scene.wave_speed_mps();
             let g = |s: f64| amplitude_m * (-((s - position_m) / width_m).powi(2)).exp();
             for i in 1..n {
@@ -164,7 +199,14 @@ struct Runner<'a> {
 impl WindVisitor for Runner<'_> {
     type Output = Outcome;
     fn visit<W: WindForce>(self, wind: W) -> Outcome {
-        run_loop(self.scene, self.chain, wind, self.opts)
+        let s = self.scene;
+        if s.dampers.is_empty() {
+            run_loop(s, self.chain, wind, NoLoads, self.opts)
+        } else {
+            let co = Coef::new(s.time.step_s, initial_mu(s, s.reference_frequency_hz()), self.chain.mass_kg);
+            let dampers = Dampers::new(&s.dampers, &self.chain, &co, s.reference_frequency_hz());
+            run_loop(s, self.chain, wind, dampers, self.opts)
+        }
     }
 }
 
@@ -172,8 +214,17 @@ impl WindVisitor for Runner<'_> {
 /// irrational-looking, so no standing wave has a node at all of them.
 const FREQ_STATIONS: [f64; 7] = [0.0731, 0.1597, 0.2711, 0.3833, 0.5279, 0.6561, 0.8123];
 
-fn run_loop<W: WindForce>(scene: &Scene, mut ch: Chain, mut wind: W, opts: RunOptions) -> Outcome {
-    let isa = opts.isa.filter(|i| i.available()).unwrap_or_else(Isa::detect);
+fn run_loop<W: WindForce, P: PointLoads>(
+    scene: &Scene,
+    mut ch: Chain,
+    mut wind: W,
+    mut loads: P,
+    opts: RunOptions,
+) -> Outcome {
+    let isa = opts
+        .isa
+        .filter(|i| i.available())
+        .unwrap_or_else(Isa::detect);
     let dt = scene.time.step_s;
     let l = scene.span.length_m;
     let d = scene.conductor.diameter_m;
@@ -195,7 +246,9 @@ fn run_loop<W: WindForce>(scene: &Scene, mut ch: Chain, mut wind: W, opts: RunOp
     let window_s = window_samples as f64 / fs_e;
     let freq_every = 4u64;
     let ring_rate = fs_e / freq_every as f64;
-    let freq_span_s = (4.0 * window_s).max(20.0 / f_ref).min(scene.time.duration_s / 2.0);
+    let freq_span_s = (4.0 * window_s)
+        .max(20.0 / f_ref)
+        .min(scene.time.duration_s / 2.0);
     let ring_cap = ((freq_span_s * ring_rate).ceil() as usize).max(16);
     let stride_h = ((1.0 / (scene.output.history_rate_hz * dt)).round() as u64).max(1);
 
@@ -205,8 +258,19 @@ fn run_loop<W: WindForce>(scene: &Scene, mut ch: Chain, mut wind: W, opts: RunOp
     let mut sums = PowerSums::default();
 
     let probes = &scene.output.probes_m;
-    let point_stations: Vec<f64> = probes.iter().copied().chain(std::iter::once(l / 2.0)).collect();
-    let freq_stations: Vec<f64> = probes.iter().copied().chain(FREQ_STATIONS.iter().map(|f| f * l)).collect();
+    // Envelope points: the probes, mid-span, then each damper's clamp.
+    let n_probes = probes.len();
+    let point_stations: Vec<f64> = probes
+        .iter()
+        .copied()
+        .chain(std::iter::once(l / 2.0))
+        .chain(scene.dampers.iter().map(|d| d.position_m))
+        .collect();
+    let freq_stations: Vec<f64> = probes
+        .iter()
+        .copied()
+        .chain(FREQ_STATIONS.iter().map(|f| f * l))
+        .collect();
     let mut point_buf = vec![0.0; point_stations.len()];
     let mut freq_buf = vec![0.0; freq_stations.len()];
     let sample_at = |ch: &Chain, st: &[f64], out: &mut [f64]| {
@@ -219,8 +283,14 @@ fn run_loop<W: WindForce>(scene: &Scene, mut ch: Chain, mut wind: W, opts: RunOp
     let mut env_pts = Envelope::new(&point_buf, band_low_hz, fs_e);
     let mut ring = Ring::new(freq_stations.len(), ring_cap, ring_rate);
     let hist_len = (n_total / stride_h + 2) as usize;
-    let mut histories: Vec<ProbeHistory> =
-        probes.iter().map(|&p| ProbeHistory { position_m: p, t_s: Vec::with_capacity(hist_len), y_m: Vec::with_capacity(hist_len) }).collect();
+    let mut histories: Vec<ProbeHistory> = probes
+        .iter()
+        .map(|&p| ProbeHistory {
+            position_m: p,
+            t_s: Vec::with_capacity(hist_len),
+            y_m: Vec::with_capacity(hist_len),
+        })
+        .collect();
     let record = |ch: &Chain, t: f64, h: &mut Vec<ProbeHistory>| {
         for p in h.iter_mut() {
             p.t_s.push(t);
@@ -230,7 +300,10 @@ fn run_loop<W: WindForce>(scene: &Scene, mut ch: Chain, mut wind: W, opts: RunOp
     record(&ch, 0.0, &mut histories);
 
     let (n_imp, imp_force) = match scene.initial {
-        Initial::Impulse { force_n, duration_s } => (((duration_s / dt).round() as u64).max(1), force_n),
+        Initial::Impulse {
+            force_n,
+            duration_s,
+        } => (((duration_s / dt).round() as u64).max(1), force_n),
         _ => (0, 0.0),
     };
 
@@ -243,6 +316,7 @@ fn run_loop<W: WindForce>(scene: &Scene, mut ch: Chain, mut wind: W, opts: RunOp
     let mut in_window: u64 = 0;
     let mut windows: Vec<f64> = Vec::new();
     let mut last_powers = (0.0, 0.0);
+    let mut last_damper_w = 0.0;
     let mut steady_since: Option<f64> = None;
     let mut closed_any = false;
     let started = Instant::now();
@@ -254,7 +328,18 @@ fn run_loop<W: WindForce>(scene: &Scene, mut ch: Chain, mut wind: W, opts: RunOp
         }
         let k = (next - step) as usize;
         let measure = next == next_e;
-        advance(isa, &mut ch, &mut wind, &mut fw, &coef, step as f64 * dt, k, measure, &mut sums);
+        advance(
+            isa,
+            &mut ch,
+            &mut wind,
+            &mut loads,
+            &mut fw,
+            &coef,
+            step as f64 * dt,
+            k,
+            measure,
+            &mut sums,
+        );
         step = next;
         if step <= n_imp {
             // The start-up impulse is a point load on every particle: added as a·F (eq. 20 is linear in F).
@@ -280,12 +365,17 @@ fn run_loop<W: WindForce>(scene: &Scene, mut ch: Chain, mut wind: W, opts: RunOp
         }
         if !peak.is_finite() {
             status = Status::Diverged;
-            error = Some(format!("non-finite displacement at t = {t:.4} s (step {step})"));
+            error = Some(format!(
+                "non-finite displacement at t = {t:.4} s (step {step})"
+            ));
             break;
         }
         if peak > bound {
             status = Status::Diverged;
-            error = Some(format!("amplitude {peak:.4} m passed the bound {} D = {bound:.4} m at t = {t:.4} s", scene.time.divergence_bound_diameters));
+            error = Some(format!(
+                "amplitude {peak:.4} m passed the bound {} D = {bound:.4} m at t = {t:.4} s",
+                scene.time.divergence_bound_diameters
+            ));
             break;
         }
         in_window += 1;
@@ -300,13 +390,18 @@ fn run_loop<W: WindForce>(scene: &Scene, mut ch: Chain, mut wind: W, opts: RunOp
         let amp = env.band_peak().0;
         windows.push(amp);
         let s = sums.samples.max(1) as f64;
-        last_powers = (sums.wind_w / s, sums.self_damping_w / s);
+        last_powers = (sums.wind_w / s, (sums.self_damping_w + sums.damper_w) / s);
+        last_damper_w = sums.damper_w / s;
         sums = PowerSums::default();
         let k = windows.len();
         let within = |a: f64, b: f64| (a - b).abs() <= 0.01 * a.max(b);
         let (pin, pout) = last_powers;
-        let balanced = (pin - pout).abs() <= 0.02 * pin.max(pout) || pin.max(pout) <= f64::MIN_POSITIVE;
-        let steady_now = k >= 3 && within(windows[k - 1], windows[k - 2]) && within(windows[k - 2], windows[k - 3]) && balanced;
+        let balanced =
+            (pin - pout).abs() <= 0.02 * pin.max(pout) || pin.max(pout) <= f64::MIN_POSITIVE;
+        let steady_now = k >= 3
+            && within(windows[k - 1], windows[k - 2])
+            && within(windows[k - 2], windows[k - 3])
+            && balanced;
         if steady_now {
             steady_since.get_or_insert(t);
         } else {
@@ -314,7 +409,13 @@ fn run_loop<W: WindForce>(scene: &Scene, mut ch: Chain, mut wind: W, opts: RunOp
         }
         if damping::amplitude_dependent(&scene.self_damping) {
             // Slow update of the amplitude-dependent law from the running antinode amplitude (§4.2).
-            mu = damping::mass_proportional_rate(&scene.self_damping, amp.max(1e-3 * d), f_ref, t_n, m);
+            mu = damping::mass_proportional_rate(
+                &scene.self_damping,
+                amp.max(1e-3 * d),
+                f_ref,
+                t_n,
+                m,
+            );
             coef = Coef::new(dt, mu, ch.mass_kg);
         }
         if opts.cancel.is_some_and(|f| f.load(Ordering::Relaxed)) {
@@ -331,17 +432,30 @@ fn run_loop<W: WindForce>(scene: &Scene, mut ch: Chain, mut wind: W, opts: RunOp
         env.close_window();
         env_pts.close_window();
         let s = sums.samples.max(1) as f64;
-        last_powers = (sums.wind_w / s, sums.self_damping_w / s);
+        last_powers = (sums.wind_w / s, (sums.self_damping_w + sums.damper_w) / s);
+        last_damper_w = sums.damper_w / s;
     }
     let (amp, imax) = env.band_peak();
-    let np = point_stations.len();
+    let np = n_probes + 1;
     let freq = dominant_frequency(&ring, ring_cap, band_low_hz);
     let freq_bb = dominant_frequency(&ring, ring_cap, 0.0);
     let (pin, pout) = last_powers;
     let particles = ch.particles();
     let mut stand_ins = Vec::new();
     if let SelfDamping::Paper { .. } = scene.self_damping {
-        stand_ins.push("self_damping.h_c: no published value for this conductor (physics.md §4.1)".to_string());
+        stand_ins.push(
+            "self_damping.h_c: no published value for this conductor (physics.md §4.1)".to_string(),
+        );
+    }
+    for d in scene
+        .dampers
+        .iter()
+        .filter(|d| d.params.surrogate && !d.mirrored)
+    {
+        stand_ins.push(format!(
+            "dampers {}: surrogate parameter set, not the manufacturer's data (physics.md §6)",
+            d.kind
+        ));
     }
     if let Wind::Scanlan(p) = &scene.wind {
         if p.y1 == 2.26 && p.epsilon == 5.45 {
@@ -355,7 +469,8 @@ fn run_loop<W: WindForce>(scene: &Scene, mut ch: Chain, mut wind: W, opts: RunOp
         amplitude_max_m: amp,
         amplitude_max_position_m: ch.station_m(imax + 1),
         amplitude_midspan_m: env_pts.band_amp[np - 1],
-        amplitude_probes_m: env_pts.band_amp[..np - 1].to_vec(),
+        amplitude_probes_m: env_pts.band_amp[..n_probes].to_vec(),
+        amplitude_at_dampers_m: env_pts.band_amp[np..].to_vec(),
         amplitude_max_broadband_m: env.raw_peak(),
         frequency_hz: freq.map(|f| f.0),
         frequency_broadband_hz: freq_bb.map(|f| f.0),
@@ -374,8 +489,22 @@ fn run_loop<W: WindForce>(scene: &Scene, mut ch: Chain, mut wind: W, opts: RunOp
         wall_s,
         particle_steps_per_s: particles as f64 * step as f64 / wall_s.max(1e-12),
         wind_power_w: pin,
-        self_damping_power_w: pout,
-        energy_balance_error: if pin.max(pout) > 0.0 { (pin - pout) / pin.max(pout) } else { 0.0 },
+        self_damping_power_w: pout - last_damper_w,
+        damper_power_w: last_damper_w,
+        dampers: scene
+            .dampers
+            .iter()
+            .map(|d| DamperReport {
+                kind: d.kind.clone(),
+                position_m: d.position_m,
+                surrogate: d.params.surrogate,
+            })
+            .collect(),
+        energy_balance_error: if pin.max(pout) > 0.0 {
+            (pin - pout) / pin.max(pout)
+        } else {
+            0.0
+        },
         self_damping_mu_per_s: mu,
         isa: isa.name(),
         stand_ins,
@@ -387,8 +516,16 @@ fn run_loop<W: WindForce>(scene: &Scene, mut ch: Chain, mut wind: W, opts: RunOp
 /// amplitude or 0.1 D).
 fn initial_mu(scene: &Scene, f_ref: f64) -> f64 {
     let y0 = match scene.initial {
-        Initial::Mode { amplitude_m, .. } | Initial::Random { amplitude_m, .. } | Initial::Pulse { amplitude_m, .. } => amplitude_m,
+        Initial::Mode { amplitude_m, .. }
+        | Initial::Random { amplitude_m, .. }
+        | Initial::Pulse { amplitude_m, .. } => amplitude_m,
         Initial::Impulse { .. } => 0.1 * scene.conductor.diameter_m,
     };
-    damping::mass_proportional_rate(&scene.self_damping, y0, f_ref, scene.span.tension_n, scene.conductor.mass_kg_per_m)
+    damping::mass_proportional_rate(
+        &scene.self_damping,
+        y0,
+        f_ref,
+        scene.span.tension_n,
+        scene.conductor.mass_kg_per_m,
+    )
 }

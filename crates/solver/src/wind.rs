@@ -68,7 +68,9 @@ pub struct ScanlanLiteral {
 
 impl ScanlanLiteral {
     pub fn new(p: &ScanlanParams, diameter_m: f64, tributary_m: f64, dt_s: f64) -> Self {
-        ScanlanLiteral { k: ScanlanCoef::new(p, diameter_m, tributary_m, dt_s) }
+        ScanlanLiteral {
+            k: ScanlanCoef::new(p, diameter_m, tributary_m, dt_s),
+        }
     }
 }
 
@@ -104,7 +106,13 @@ pub struct ScanlanBand {
 
 impl ScanlanBand {
     /// `y0` is the initial interior displacement (the filter starts at rest on it).
-    pub fn new(p: &ScanlanParams, diameter_m: f64, tributary_m: f64, dt_s: f64, y_init: &[f64]) -> Self {
+    pub fn new(
+        p: &ScanlanParams,
+        diameter_m: f64,
+        tributary_m: f64,
+        dt_s: f64,
+        y_init: &[f64],
+    ) -> Self {
         let k = ScanlanCoef::new(p, diameter_m, tributary_m, dt_s);
         let w0 = k.omega * dt_s;
         let alpha = w0.sin() / (2.0 * p.band_q);
@@ -150,11 +158,20 @@ pub trait WindVisitor {
 
 /// Builds the scene's wind model and hands it to `v`: the one place a model is chosen, before
 /// the loop. `y_init` is the initial displacement of the interior particles.
-pub fn with_model<V: WindVisitor>(wind: &crate::scene::Wind, diameter_m: f64, tributary_m: f64, dt_s: f64, y_init: &[f64], v: V) -> V::Output {
+pub fn with_model<V: WindVisitor>(
+    wind: &crate::scene::Wind,
+    diameter_m: f64,
+    tributary_m: f64,
+    dt_s: f64,
+    y_init: &[f64],
+    v: V,
+) -> V::Output {
     use crate::scene::Wind;
     match wind {
         Wind::None => v.visit(NoWind),
-        Wind::Scanlan(p) if p.band_q == 0.0 => v.visit(ScanlanLiteral::new(p, diameter_m, tributary_m, dt_s)),
+        Wind::Scanlan(p) if p.band_q == 0.0 => {
+            v.visit(ScanlanLiteral::new(p, diameter_m, tributary_m, dt_s))
+        }
         Wind::Scanlan(p) => v.visit(ScanlanBand::new(p, diameter_m, tributary_m, dt_s, y_init)),
     }
 }

@@ -1,6 +1,7 @@
 //! Physics tests of the core solver, each against an independent reference (physics.md §8).
 //! Run in release mode (`make test`).
 
+use aeolian_solver::coupling::NoLoads;
 use aeolian_solver::integrator::{advance, Coef, Isa, PowerSums};
 use aeolian_solver::mesh::Chain;
 use aeolian_solver::reference::ReferenceChain;
@@ -36,7 +37,10 @@ fn chain_frequencies_match_the_exact_discrete_formula() {
         let exact = chain_freq(mode, dx, 300.0, T18);
         let f = o.frequency_hz.unwrap();
         let rel = (f - exact).abs() / exact;
-        assert!(rel < 1e-4, "mode {mode}: {f} Hz against exact {exact} Hz (rel {rel:e})");
+        assert!(
+            rel < 1e-4,
+            "mode {mode}: {f} Hz against exact {exact} Hz (rel {rel:e})"
+        );
     }
 }
 
@@ -54,7 +58,10 @@ fn continuum_frequency_is_approached_at_second_order() {
         .collect();
     for w in err.windows(2) {
         let order = (w[0] / w[1]).log2();
-        assert!((order - 2.0).abs() < 0.1, "observed order {order} from errors {err:?}");
+        assert!(
+            (order - 2.0).abs() < 0.1,
+            "observed order {order} from errors {err:?}"
+        );
     }
 }
 
@@ -65,17 +72,26 @@ fn a_pulse_crosses_the_span_at_the_wave_speed() {
     );
     let o = simulate(&s);
     let h = &o.histories[0];
-    let (k, _) = h.y_m.iter().enumerate().fold((0, f64::MIN), |(k, m), (i, &y)| if y > m { (i, y) } else { (k, m) });
+    let (k, _) = h.y_m.iter().enumerate().fold(
+        (0, f64::MIN),
+        |(k, m), (i, &y)| if y > m { (i, y) } else { (k, m) },
+    );
     let expected = 240.0 / (T18 / M).sqrt();
     let rel = (h.t_s[k] - expected).abs() / expected;
-    assert!(rel < 2e-3, "peak at {} s, expected L/c = {expected} s", h.t_s[k]);
+    assert!(
+        rel < 2e-3,
+        "peak at {} s, expected L/c = {expected} s",
+        h.t_s[k]
+    );
 }
 
 fn random_chain(ne: usize, amp: f64, seed: u64) -> Chain {
     let mut ch = Chain::new(100.0, ne, T18, EA, M);
     let mut s = seed;
     for i in 1..ne {
-        s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        s = s
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
         ch.y[i] = amp * (((s >> 11) as f64 / (1u64 << 53) as f64) - 0.5);
     }
     ch.yp.copy_from_slice(&ch.y);
@@ -92,7 +108,18 @@ fn undamped_energy_is_bounded_without_drift() {
     let mut sums = PowerSums::default();
     let mut es = Vec::new();
     for k in 0..1000 {
-        advance(Isa::detect(), &mut ch, &mut NoWind, &mut fw, &co, k as f64, 100, false, &mut sums);
+        advance(
+            Isa::detect(),
+            &mut ch,
+            &mut NoWind,
+            &mut NoLoads,
+            &mut fw,
+            &co,
+            k as f64,
+            100,
+            false,
+            &mut sums,
+        );
         es.push(ch.energy_j(dt));
     }
     let dev = es.iter().map(|e| (e - e0).abs() / e0).fold(0.0, f64::max);
@@ -105,7 +132,11 @@ fn undamped_energy_is_bounded_without_drift() {
 /// Modal coordinate of mode n.
 fn modal(ch: &Chain, n: usize) -> f64 {
     let ne = ch.elements();
-    (1..ne).map(|i| ch.y[i] * (n as f64 * PI * i as f64 / ne as f64).sin()).sum::<f64>() * 2.0 / ne as f64
+    (1..ne)
+        .map(|i| ch.y[i] * (n as f64 * PI * i as f64 / ne as f64).sin())
+        .sum::<f64>()
+        * 2.0
+        / ne as f64
 }
 
 #[test]
@@ -124,7 +155,18 @@ fn mass_proportional_damping_decays_every_mode_as_exp_minus_mu_t_over_2() {
         let steps = (8.0 / dt) as usize;
         let mut q = Vec::with_capacity(steps);
         for k in 0..steps {
-            advance(Isa::detect(), &mut ch, &mut NoWind, &mut fw, &co, k as f64 * dt, 1, false, &mut sums);
+            advance(
+                Isa::detect(),
+                &mut ch,
+                &mut NoWind,
+                &mut NoLoads,
+                &mut fw,
+                &co,
+                k as f64 * dt,
+                1,
+                false,
+                &mut sums,
+            );
             q.push(modal(&ch, n));
         }
         // Local maxima of the modal coordinate, refined by a parabola through three samples.
@@ -140,7 +182,11 @@ fn mass_proportional_damping_decays_every_mode_as_exp_minus_mu_t_over_2() {
         let (t1, a1) = *peaks.last().unwrap();
         let expected = (-mu * (t1 - t0) / 2.0).exp();
         let rel = (a1 / a0 - expected).abs() / expected;
-        assert!(rel < 0.01, "mode {n}: decay {} against e^(-μt/2) = {expected}", a1 / a0);
+        assert!(
+            rel < 0.01,
+            "mode {n}: decay {} against e^(-μt/2) = {expected}",
+            a1 / a0
+        );
     }
 }
 
@@ -172,15 +218,35 @@ fn halving_the_step_shows_second_order_convergence() {
             let co = Coef::new(dt, 0.0, ch.mass_kg);
             let mut fw = vec![0.0; ne - 1];
             let mut sums = PowerSums::default();
-            advance(Isa::detect(), &mut ch, &mut NoWind, &mut fw, &co, 0.0, steps, false, &mut sums);
+            advance(
+                Isa::detect(),
+                &mut ch,
+                &mut NoWind,
+                &mut NoLoads,
+                &mut fw,
+                &co,
+                0.0,
+                steps,
+                false,
+                &mut sums,
+            );
             (1..ne)
-                .map(|i| (ch.y[i] - amp * (n as f64 * PI * i as f64 / ne as f64).sin() * (omega * t_end).cos()).abs())
+                .map(|i| {
+                    (ch.y[i]
+                        - amp
+                            * (n as f64 * PI * i as f64 / ne as f64).sin()
+                            * (omega * t_end).cos())
+                    .abs()
+                })
                 .fold(0.0, f64::max)
         })
         .collect();
     for w in errs.windows(2) {
         let order = (w[0] / w[1]).log2();
-        assert!((order - 2.0).abs() < 0.15, "order {order} from errors {errs:?}");
+        assert!(
+            (order - 2.0).abs() < 0.15,
+            "order {order} from errors {errs:?}"
+        );
     }
 }
 
@@ -198,14 +264,30 @@ fn the_stability_limit_is_real_and_enforced() {
         let co = Coef::new(dt, 0.0, ch.mass_kg);
         let mut fw = vec![0.0; 49];
         let mut sums = PowerSums::default();
-        advance(Isa::detect(), &mut ch, &mut NoWind, &mut fw, &co, 0.0, 20_000, false, &mut sums);
-        let axial = (0..=50).map(|i| (ch.x[i] - x0[i]).abs()).fold(0.0, f64::max);
+        advance(
+            Isa::detect(),
+            &mut ch,
+            &mut NoWind,
+            &mut NoLoads,
+            &mut fw,
+            &co,
+            0.0,
+            20_000,
+            false,
+            &mut sums,
+        );
+        let axial = (0..=50)
+            .map(|i| (ch.x[i] - x0[i]).abs())
+            .fold(0.0, f64::max);
         let transverse = ch.y.iter().map(|y| y.abs()).fold(0.0, f64::max);
         let finite = ch.x.iter().chain(&ch.y).all(|v| v.is_finite());
         finite && axial < 1e-3 && transverse < 1e-2
     };
     assert!(run(0.9), "0.9 × the limit must stay bounded");
-    assert!(!run(1.05), "1.05 × the limit must blow up (else the limit is not where we think)");
+    assert!(
+        !run(1.05),
+        "1.05 × the limit must blow up (else the limit is not where we think)"
+    );
     let s = Scene::from_toml_str(
         "[span]\nlength_m = 300.0\ntension_pct_rts = 18.0\n[mesh]\nelement_length_m = 1.0\n[time]\nduration_s = 1.0\nstep_s = 2.36e-4\n",
         "s.toml",
@@ -213,7 +295,11 @@ fn the_stability_limit_is_real_and_enforced() {
     );
     let e = s.unwrap_err();
     assert_eq!(e.key, "time.step_s");
-    assert!(e.message.contains("2.36e-4") && e.message.contains("2.244"), "{}", e.message);
+    assert!(
+        e.message.contains("2.36e-4") && e.message.contains("2.244"),
+        "{}",
+        e.message
+    );
 }
 
 #[test]
@@ -226,11 +312,20 @@ fn band_limited_wind_locks_in_near_strouhal_while_the_literal_form_does_not() {
     let spacing = (T18 / M).sqrt() / 600.0;
     let band = mk(7.0);
     let f = band.frequency_broadband_hz.unwrap();
-    assert!((f - 16.0).abs() < 3.0 * spacing, "band-limited response at {f} Hz, f_st = 16 Hz");
+    assert!(
+        (f - 16.0).abs() < 3.0 * spacing,
+        "band-limited response at {f} Hz, f_st = 16 Hz"
+    );
     let literal = mk(0.0);
     let f = literal.frequency_broadband_hz.unwrap();
-    assert!((f - 16.0).abs() > 10.0 * spacing, "literal form at {f} Hz should be far from f_st");
-    assert!(f < 16.0, "literal form at {f} Hz should drift to lower modes");
+    assert!(
+        (f - 16.0).abs() > 10.0 * spacing,
+        "literal form at {f} Hz should be far from f_st"
+    );
+    assert!(
+        f < 16.0,
+        "literal form at {f} Hz should drift to lower modes"
+    );
 }
 
 #[test]
@@ -245,7 +340,12 @@ fn wind_input_equals_self_damping_at_steady_state() {
     let o = simulate(&s);
     assert_eq!(o.status, Status::Ok);
     assert!(o.steady, "not steady by {} s", o.time_s);
-    assert!(o.energy_balance_error.abs() < 0.02, "wind {} W against damping {} W", o.wind_power_w, o.self_damping_power_w);
+    assert!(
+        o.energy_balance_error.abs() < 0.02,
+        "wind {} W against damping {} W",
+        o.wind_power_w,
+        o.self_damping_power_w
+    );
 }
 
 #[test]
@@ -259,11 +359,26 @@ fn every_instruction_set_gives_bit_identical_results() {
     let runs: Vec<_> = [Isa::Baseline, Isa::Avx2, Isa::Avx512]
         .into_iter()
         .filter(|i| i.available())
-        .map(|isa| simulate_with(&s, RunOptions { isa: Some(isa), ..Default::default() }))
+        .map(|isa| {
+            simulate_with(
+                &s,
+                RunOptions {
+                    isa: Some(isa),
+                    ..Default::default()
+                },
+            )
+        })
         .collect();
     for r in &runs[1..] {
-        assert_eq!(r.histories[0].y_m, runs[0].histories[0].y_m, "{} differs from {}", r.isa, runs[0].isa);
-        assert_eq!(r.amplitude_max_m.to_bits(), runs[0].amplitude_max_m.to_bits());
+        assert_eq!(
+            r.histories[0].y_m, runs[0].histories[0].y_m,
+            "{} differs from {}",
+            r.isa, runs[0].isa
+        );
+        assert_eq!(
+            r.amplitude_max_m.to_bits(),
+            runs[0].amplitude_max_m.to_bits()
+        );
     }
 }
 
@@ -279,7 +394,18 @@ fn fast_kernel_matches_the_plain_reference_step() {
     let mut fw = vec![0.0; ne - 1];
     let mut sums = PowerSums::default();
     for k in 0..5000 {
-        advance(Isa::detect(), &mut ch, &mut NoWind, &mut fw, &co, k as f64 * dt, 1, false, &mut sums);
+        advance(
+            Isa::detect(),
+            &mut ch,
+            &mut NoWind,
+            &mut NoLoads,
+            &mut fw,
+            &co,
+            k as f64 * dt,
+            1,
+            false,
+            &mut sums,
+        );
         r.step(dt, mu, |_, _, _| 0.0);
     }
     for i in 0..=ne {
