@@ -304,7 +304,8 @@ impl Scene {
                     } else {
                         path
                     },
-                    message: e.into_inner().to_string(),
+                    // toml appends "in `path`" and a blank line: the key is already named.
+                message: e.into_inner().to_string().lines().next().unwrap_or_default().to_string(),
                 }
             })?;
         resolve(raw, file)
@@ -552,6 +553,9 @@ fn resolve(raw: RawScene, file: &str) -> Result<Scene, SceneError> {
     } else {
         ((length_m / dx_wanted).ceil() as usize).max(4)
     };
+    if (length_m / dx_wanted) > 1.0e6 {
+        return Err(ck.err("mesh.element_length_m", format!("{dx_wanted:e} m gives more than 1e6 elements on {length_m} m: allowed element_length_m ≥ {:e}", length_m / 1.0e6)));
+    }
     if elements < 4 {
         return Err(ck.err("mesh.element_length_m", format!("{dx_wanted} m gives {elements} elements on {length_m} m: at least 4 are needed (allowed 0 < element_length_m ≤ {})", length_m / 4.0)));
     }
@@ -579,6 +583,10 @@ fn resolve(raw: RawScene, file: &str) -> Result<Scene, SceneError> {
         }
         None => 0.8 * step_limit_s,
     };
+    if duration_s / step_s > 1.0e11 {
+        let key = if rt.step_s.is_some() { "time.step_s" } else { "time.duration_s" };
+        return Err(ck.err(key, format!("`time.duration_s` = {duration_s} s at `time.step_s` = {step_s:e} s is more than 1e11 steps: allowed duration_s/step_s ≤ 1e11")));
+    }
     let divergence_bound_diameters = ck.positive(
         "time.divergence_bound_diameters",
         rt.divergence_bound_diameters.unwrap_or(10.0),
@@ -613,6 +621,10 @@ fn resolve(raw: RawScene, file: &str) -> Result<Scene, SceneError> {
         return Err(ck.err("output.history_rate_hz", format!("{history_rate_hz} Hz is not allowed: 0 < history_rate_hz ≤ 1/step_s = {nyquist_rate:.1}")));
     }
 
+    let samples = duration_s * history_rate_hz.min(1.0 / step_s);
+    if samples > 5.0e7 {
+        return Err(ck.err("output.history_rate_hz", format!("{history_rate_hz} Hz over {duration_s} s is {samples:.2e} samples per probe: allowed at most 5e7 (lower the rate)")));
+    }
     let dampers: Vec<DamperSpec> = raw
         .dampers
         .into_iter()

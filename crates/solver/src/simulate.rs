@@ -373,7 +373,7 @@ fn run_loop<W: WindForce, P: PointLoads>(
         if peak > bound {
             status = Status::Diverged;
             error = Some(format!(
-                "amplitude {peak:.4} m passed the bound {} D = {bound:.4} m at t = {t:.4} s",
+                "amplitude {peak:.4e} m passed the bound {} D = {bound:.4e} m at t = {t:.4} s",
                 scene.time.divergence_bound_diameters
             ));
             break;
