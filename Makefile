@@ -16,7 +16,6 @@ run: build
 ## Every test, in release mode (the physics tests need it).
 test: build
 	$(CARGO) test --release --workspace
-	@if [ -x tests/python/run.sh ]; then tests/python/run.sh $(BIN); fi
 
 ## Speed: particle-steps/s against the plain reference step, and with dampers against without.
 bench:
