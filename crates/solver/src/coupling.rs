@@ -25,7 +25,11 @@ impl PointLoads for NoLoads {
 
 enum Model {
     /// Each side's two DOFs integrated in time, base-excited by the clamp (physics.md §6 [D]).
-    Dynamic { stepper: DamperStepper, state: DamperState, inv: f64 },
+    Dynamic {
+        stepper: DamperStepper,
+        state: DamperState,
+        inv: f64,
+    },
     /// The paper's: force −(k u + c u̇) with k, c from Z(ω_st).
     Impedance { k_n_per_m: f64, c_n_s_per_m: f64 },
 }
@@ -62,9 +66,14 @@ impl Dampers {
                 let g_per_kg = co.a * (share[0] * (1.0 - w) + share[1] * w) / (dt_s * dt_s);
                 let model = match s.coupling {
                     Coupling::Dynamic => {
-                        let stepper = DamperStepper::with_reference_frequency(&s.params, dt_s, f_ref_hz);
+                        let stepper =
+                            DamperStepper::with_reference_frequency(&s.params, dt_s, f_ref_hz);
                         let inv = 1.0 / (1.0 - stepper.affine_slope_kg() * g_per_kg);
-                        Model::Dynamic { stepper, state: DamperState::new(&s.params), inv }
+                        Model::Dynamic {
+                            stepper,
+                            state: DamperState::new(&s.params),
+                            inv,
+                        }
                     }
                     Coupling::Impedance => {
                         let (k, c) = s.params.equivalent_spring_dashpot(f_ref_hz);
@@ -100,7 +109,11 @@ impl PointLoads for Dampers {
             // d u_{n+1} / d F: the clamp's response to its own force through the chain update.
             let g = co.a * (d.share[0] * (1.0 - w) + d.share[1] * w);
             let force = match &mut d.model {
-                Model::Dynamic { stepper, state, inv } => {
+                Model::Dynamic {
+                    stepper,
+                    state,
+                    inv,
+                } => {
                     // F = f0 + f1·ü and ü = (u* + g F − 2u_n + u_{n−1})/Δt²: solve both at once.
                     let base = (u_star - 2.0 * u_n + d.u_prev) * inv_dt2;
                     stepper.advance_coupled_with(state, base, g * inv_dt2, *inv)

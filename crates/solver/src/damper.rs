@@ -564,7 +564,12 @@ impl DamperStepper {
             st.c = c;
             st.ds_du = -dot(&st.c_row, &st.p) * h;
         }
-        let f1_kg = sides.iter().take(params.sides.len()).map(|st| st.ds_du).sum::<f64>() - params.clamp_mass_kg;
+        let f1_kg = sides
+            .iter()
+            .take(params.sides.len())
+            .map(|st| st.ds_du)
+            .sum::<f64>()
+            - params.clamp_mass_kg;
         DamperStepper {
             n_sides: params.sides.len(),
             f1_kg,
@@ -631,7 +636,12 @@ impl DamperStepper {
     /// the damper's own force F), and F is affine in ü ([`Self::force_affine`]); solves both, advances
     /// the state to n + 1 and returns F_n on the conductor. The same as `force_affine` followed by
     /// `advance`, with the predictor computed once per side.
-    pub fn advance_coupled(&self, state: &mut DamperState, base_accel_mps2: f64, g_per_kg: f64) -> f64 {
+    pub fn advance_coupled(
+        &self,
+        state: &mut DamperState,
+        base_accel_mps2: f64,
+        g_per_kg: f64,
+    ) -> f64 {
         self.prepare(state);
         let inv = 1.0 / (1.0 - self.affine_slope_kg() * g_per_kg);
         self.advance_coupled_with(state, base_accel_mps2, g_per_kg, inv)
@@ -665,7 +675,13 @@ impl DamperStepper {
     /// conductor is prepared at the end, so that the CPU overlaps it with the conductor's step:
     /// what stays between two conductor steps is a short chain of a few products.
     #[inline(always)]
-    pub fn advance_coupled_with(&self, state: &mut DamperState, base_accel_mps2: f64, g_per_kg: f64, inv: f64) -> f64 {
+    pub fn advance_coupled_with(
+        &self,
+        state: &mut DamperState,
+        base_accel_mps2: f64,
+        g_per_kg: f64,
+        inv: f64,
+    ) -> f64 {
         let h = 1.0 / (2.0 * self.dt_s);
         let force = (state.next_f0 + self.affine_slope_kg() * base_accel_mps2) * inv;
         let acc = base_accel_mps2 + g_per_kg * force;

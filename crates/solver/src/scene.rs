@@ -305,7 +305,13 @@ impl Scene {
                         path
                     },
                     // toml appends "in `path`" and a blank line: the key is already named.
-                message: e.into_inner().to_string().lines().next().unwrap_or_default().to_string(),
+                    message: e
+                        .into_inner()
+                        .to_string()
+                        .lines()
+                        .next()
+                        .unwrap_or_default()
+                        .to_string(),
                 }
             })?;
         resolve(raw, file)
@@ -584,7 +590,11 @@ fn resolve(raw: RawScene, file: &str) -> Result<Scene, SceneError> {
         None => 0.8 * step_limit_s,
     };
     if duration_s / step_s > 1.0e11 {
-        let key = if rt.step_s.is_some() { "time.step_s" } else { "time.duration_s" };
+        let key = if rt.step_s.is_some() {
+            "time.step_s"
+        } else {
+            "time.duration_s"
+        };
         return Err(ck.err(key, format!("`time.duration_s` = {duration_s} s at `time.step_s` = {step_s:e} s is more than 1e11 steps: allowed duration_s/step_s ≤ 1e11")));
     }
     let divergence_bound_diameters = ck.positive(
