@@ -28,11 +28,18 @@ fn main() {
             println!("cargo:rerun-if-changed={}", packed.display());
         }
     }
-    let commit = std::env::var("AEOLIAN_GIT_COMMIT").ok().filter(|s| !s.is_empty()).or_else(|| {
-        let out = Command::new("git").args(["rev-parse", "HEAD"]).current_dir(&manifest).output().ok()?;
-        let s = String::from_utf8(out.stdout).ok()?.trim().to_string();
-        (out.status.success() && s.len() >= 7).then_some(s)
-    });
+    let commit = std::env::var("AEOLIAN_GIT_COMMIT")
+        .ok()
+        .filter(|s| !s.is_empty())
+        .or_else(|| {
+            let out = Command::new("git")
+                .args(["rev-parse", "HEAD"])
+                .current_dir(&manifest)
+                .output()
+                .ok()?;
+            let s = String::from_utf8(out.stdout).ok()?.trim().to_string();
+            (out.status.success() && s.len() >= 7).then_some(s)
+        });
     if let Some(c) = commit {
         println!("cargo:rustc-env=AEOLIAN_GIT_COMMIT={c}");
     }

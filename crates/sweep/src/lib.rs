@@ -1,1 +1,24 @@
+//! `aeolian-sweep`: grids of runs over scene keys, run in parallel into a Parquet dataset that
+//! pyarrow, polars and DuckDB read as one table; resumable after any kill, and shardable over a
+//! batch scheduler's job array. The solver stays free of files, threads and progress bars.
+//!
+//! - [`spec`]: the sweep file (format in its docs), [`grid`]: expansion, [`plan`]: run ids,
+//!   checks before anything runs, shards.
+//! - [`run`]: [`run_sweep`] (rayon, progress, Ctrl-C, `--fail-fast`).
+//! - [`store`]: the dataset directory; [`row`]: the runs table's columns; [`read`]: reading it
+//!   back; [`plot`](mod@plot): the PNG.
 
+pub mod grid;
+pub mod plan;
+pub mod plot;
+pub mod progress;
+pub mod read;
+pub mod row;
+pub mod run;
+pub mod spec;
+pub mod store;
+
+pub use plot::plot;
+pub use read::{read_histories, read_runs, History};
+pub use run::{parse_shard, run_sweep, SweepOptions, SweepReport};
+pub use spec::{Sweep, SweepError};

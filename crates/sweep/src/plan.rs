@@ -1,0 +1,180 @@
+//! From grid points to runs: each point's scene resolved, its run id, duplicates merged, and the
+//! checks that must fail before anything runs (a path that is no scene key, a value of the wrong
+//! type).
+
+use crate::grid::{describe, expand, Point};
+use crate::spec::{column_name, hex, Sweep, SweepError};
+use aeolian_solver::scene::set_path;
+use aeolian_solver::{Scene, SceneError};
+use rayon::prelude::*;
+use sha2::{Digest, Sha256};
+use std::collections::HashMap;
+
+/// One distinct run.
+#[derive(Clone, Debug)]
+pub struct Planned {
+    /// 16 hex digits of sha256 of the canonical resolved scene (of the input document for an
+    /// invalid point).
+    pub run_id: String,
+    /// The first grid point that gives this run.
+    pub point: Point,
+    /// The resolved scene, or why the point is not a valid scene (it becomes an "invalid" row).
+    pub scene: Result<Scene, SceneError>,
+}
+
+/// How an axis's values are stored in its runs column.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum AxisKind {
+    Int,
+    Float,
+    Bool,
+    Str,
+    /// Mixed or compound values: their TOML text.
+    Text,
+}
+
+/// An axis column of the runs table.
+#[derive(Clone, Debug, PartialEq)]
+pub struct AxisColumn {
+    pub path: String,
+    pub name: String,
+    pub kind: AxisKind,
+}
+
+/// Every distinct run of a sweep, in grid order.
+#[derive(Clone, Debug)]
+pub struct Plan {
+    pub runs: Vec<Planned>,
+    /// Grid points after the "none" rule (≥ runs: points with equal scenes are one run).
+    pub points: usize,
+    /// The axis columns, sorted by name; an axis whose column would repeat a standard column
+    /// (`wind.speed_mps` → `wind_speed_mps`) has none, the standard column holds its value.
+    pub axes: Vec<AxisColumn>,
+}
+
+impl Plan {
+    /// Expands, resolves and checks a sweep. Uses the current rayon pool for resolving.
+    pub fn new(sweep: &Sweep, standard_columns: &[&str]) -> Result<Plan, SweepError> {
+        precheck(sweep)?;
+        let points = expand(sweep);
+        let resolved: Vec<(String, Result<Scene, SceneError>)> = points.par_iter().map(|p| resolve_point(sweep, p)).collect();
+        let mut runs = Vec::new();
+        let mut by_id: HashMap<String, ()> = HashMap::new();
+        for (p, (id, scene)) in points.iter().zip(resolved) {
+            if by_id.insert(id.clone(), ()).is_none() {
+                runs.push(Planned { run_id: id, point: p.clone(), scene });
+            }
+        }
+        let axes = axis_columns(sweep, standard_columns);
+        Ok(Plan { runs, points: points.len(), axes })
+    }
+}
+
+/// The shard (of `n`) a run id falls in: its 64-bit value mod n.
+pub fn shard_of(run_id: &str, n: usize) -> usize {
+    (u64::from_str_radix(&run_id[..16.min(run_id.len())], 16).unwrap_or(0) % n as u64) as usize
+}
+
+/// The scene document of a point: the base with the point's keys set.
+fn point_doc(sweep: &Sweep, p: &Point) -> Result<toml::Table, String> {
+    let mut doc = sweep.base.clone();
+    for (k, v) in &p.values {
+        set_path(&mut doc, k, v.clone()).map_err(|e| format!("`{k}`: {e}"))?;
+    }
+    Ok(doc)
+}
+
+fn resolve_point(sweep: &Sweep, p: &Point) -> (String, Result<Scene, SceneError>) {
+    let from = format!("{} ({})", sweep.file, describe(p));
+    let doc = match point_doc(sweep, p) {
+        Ok(d) => d,
+        // The precheck sets every key once, so this is not expected; still a row, not a panic.
+        Err(m) => {
+            let id = short_hash(&format!("invalid\n{}", describe(p)));
+            return (id, Err(SceneError { file: from, key: "(set)".into(), message: m }));
+        }
+    };
+    let doc_json = serde_json::to_string(&doc).unwrap_or_default();
+    match Scene::from_table(doc, &from) {
+        Ok(s) => (short_hash(&s.canonical_json()), Ok(s)),
+        Err(e) => (short_hash(&format!("invalid\n{doc_json}")), Err(e)),
+    }
+}
+
+fn short_hash(text: &str) -> String {
+    hex(&Sha256::digest(text.as_bytes())[..8])
+}
+
+/// A deserialisation error (the key does not exist, or the value has the wrong type), as opposed
+/// to a value out of range: a mistake in the sweep file, not a grid point to record.
+fn is_schema_error(e: &SceneError) -> bool {
+    ["unknown field", "invalid type", "unknown variant", "invalid length"].iter().any(|p| e.message.starts_with(p))
+}
+
+/// Before anything runs: the base scene with each grid's fixed keys, then with each axis value
+/// alone, must not fail to deserialise, and every key must be settable.
+fn precheck(sweep: &Sweep) -> Result<(), SweepError> {
+    for g in &sweep.grids {
+        let mut doc = sweep.base.clone();
+        for f in &g.set {
+            set_path(&mut doc, &f.path, f.value.clone()).map_err(|m| SweepError { file: sweep.file.clone(), key: f.key.clone(), message: m })?;
+        }
+        if let Err(e) = Scene::from_table(doc.clone(), &sweep.scene_file) {
+            if is_schema_error(&e) {
+                let key = g.set.iter().find(|f| e.key.replace("[0]", "") == f.path).map(|f| f.key.clone());
+                return Err(match key {
+                    Some(key) => SweepError { file: sweep.file.clone(), key, message: format!("not a scene key, or not a value it takes: {e}") },
+                    None => SweepError { file: e.file.clone(), key: e.key.clone(), message: e.message.clone() },
+                });
+            }
+        }
+        for a in g.dims.iter().flat_map(|d| &d.axes) {
+            let mut tried: Vec<&toml::Value> = Vec::new();
+            for v in &a.values {
+                if tried.contains(&v) {
+                    continue;
+                }
+                tried.push(v);
+                let mut d = doc.clone();
+                set_path(&mut d, &a.path, v.clone()).map_err(|m| SweepError { file: sweep.file.clone(), key: a.key.clone(), message: m })?;
+                if let Err(e) = Scene::from_table(d, &sweep.scene_file) {
+                    if is_schema_error(&e) {
+                        let what = if e.message.starts_with("unknown field") { format!("\"{}\" is not a scene key", a.path) } else { format!("value {v} is not one the scene key takes") };
+                        return Err(SweepError { file: sweep.file.clone(), key: a.key.clone(), message: format!("{what}: `{}`: {}", e.key, e.message.lines().next().unwrap_or("")) });
+                    }
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+fn axis_columns(sweep: &Sweep, standard: &[&str]) -> Vec<AxisColumn> {
+    let mut out = Vec::new();
+    for path in sweep.axis_paths() {
+        let name = column_name(&path);
+        if standard.contains(&name.as_str()) {
+            continue;
+        }
+        let values: Vec<&toml::Value> = sweep
+            .grids
+            .iter()
+            .flat_map(|g| g.set.iter().filter(|f| f.path == path).map(|f| &f.value).chain(g.dims.iter().flat_map(|d| d.axes.iter().filter(|a| a.path == path).flat_map(|a| a.values.iter()))))
+            .collect();
+        let all = |f: fn(&toml::Value) -> bool| values.iter().all(|v| f(v));
+        let kind = if all(|v| v.is_integer()) {
+            AxisKind::Int
+        } else if all(|v| v.is_integer() || v.is_float()) {
+            AxisKind::Float
+        } else if all(|v| v.is_bool()) {
+            AxisKind::Bool
+        } else if all(|v| v.is_str()) {
+            AxisKind::Str
+        } else {
+            AxisKind::Text
+        };
+        out.push(AxisColumn { path, name, kind });
+    }
+    out.sort_by(|a, b| a.name.cmp(&b.name));
+    out
+}

@@ -1,0 +1,94 @@
+//! Reading a dataset back (for `make run`'s table, plots and tests).
+
+use crate::store::{parts, read_part};
+use anyhow::{Context, Result};
+use arrow::array::{Array, AsArray};
+use arrow::datatypes::{DataType, Float64Type, Int32Type, Int64Type};
+use serde_json::{Map, Value};
+use std::path::{Path, PathBuf};
+
+/// One cell as JSON (the types the store writes; NaN and ±inf become null, as JSON has none).
+fn cell(a: &dyn Array, i: usize) -> Value {
+    if a.is_null(i) {
+        return Value::Null;
+    }
+    match a.data_type() {
+        DataType::Utf8 => Value::from(a.as_string::<i32>().value(i)),
+        DataType::Float64 => Value::from(a.as_primitive::<Float64Type>().value(i)),
+        DataType::Int64 => Value::from(a.as_primitive::<Int64Type>().value(i)),
+        DataType::Int32 => Value::from(a.as_primitive::<Int32Type>().value(i)),
+        DataType::Boolean => Value::from(a.as_boolean().value(i)),
+        DataType::List(_) => {
+            let inner = a.as_list::<i32>().value(i);
+            Value::Array((0..inner.len()).map(|j| cell(inner.as_ref(), j)).collect())
+        }
+        other => Value::String(format!("<{other}>")),
+    }
+}
+
+/// Every runs row of a dataset with the part file it is in, in part order.
+pub(crate) fn read_runs_parts(dir: &Path) -> Result<Vec<(PathBuf, Map<String, Value>)>> {
+    let runs = dir.join("runs");
+    if !runs.is_dir() {
+        anyhow::bail!("{} is not a sweep dataset: it has no runs/ directory", dir.display());
+    }
+    let mut out = Vec::new();
+    for p in parts(&runs)? {
+        let (schema, batches) = read_part(&p, None)?;
+        for b in batches {
+            for i in 0..b.num_rows() {
+                let row: Map<String, Value> = schema.fields().iter().zip(b.columns()).map(|(f, c)| (f.name().clone(), cell(c.as_ref(), i))).collect();
+                out.push((p.clone(), row));
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// Reads every row of a dataset's runs table (all parts), sorted by `run_id`. Each row maps
+/// column name → value; nulls (and non-finite floats) are `null`, list columns are arrays.
+pub fn read_runs(dir: &Path) -> Result<Vec<Map<String, Value>>> {
+    let mut rows: Vec<Map<String, Value>> = read_runs_parts(dir)?.into_iter().map(|(_, r)| r).collect();
+    rows.sort_by(|a, b| a.get("run_id").and_then(|v| v.as_str()).cmp(&b.get("run_id").and_then(|v| v.as_str())));
+    Ok(rows)
+}
+
+/// One probe's history of one run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct History {
+    pub probe: i32,
+    pub position_m: f64,
+    pub t_s: Vec<f64>,
+    pub y_m: Vec<f64>,
+}
+
+/// Reads a run's histories from its histories part (the part of the same name as the runs part
+/// that holds the run, so only one file is read).
+pub fn read_histories(dir: &Path, run_id: &str) -> Result<Vec<History>> {
+    let rows = read_runs_parts(dir)?;
+    let (part, _) = rows.iter().find(|(_, r)| r.get("run_id").and_then(|v| v.as_str()) == Some(run_id)).with_context(|| format!("no run `{run_id}` in {}", dir.display()))?;
+    let hpart = dir.join("histories").join(part.file_name().unwrap());
+    let (_, batches) = read_part(&hpart, None)?;
+    let mut out: Vec<History> = Vec::new();
+    for b in batches {
+        let col = |n: &str| b.column_by_name(n).with_context(|| format!("{}: no column `{n}`", hpart.display()));
+        let (ids, probe, pos, t, y) = (col("run_id")?.as_string::<i32>(), col("probe")?.as_primitive::<Int32Type>(), col("position_m")?.as_primitive::<Float64Type>(), col("t_s")?.as_primitive::<Float64Type>(), col("y_m")?.as_primitive::<Float64Type>());
+        for i in 0..b.num_rows() {
+            if ids.value(i) != run_id {
+                continue;
+            }
+            let k = probe.value(i);
+            let h = match out.iter_mut().find(|h| h.probe == k) {
+                Some(h) => h,
+                None => {
+                    out.push(History { probe: k, position_m: pos.value(i), t_s: vec![], y_m: vec![] });
+                    out.last_mut().unwrap()
+                }
+            };
+            h.t_s.push(t.value(i));
+            h.y_m.push(y.value(i));
+        }
+    }
+    out.sort_by_key(|h| h.probe);
+    Ok(out)
+}

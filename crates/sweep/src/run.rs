@@ -1,0 +1,342 @@
+//! Running a sweep: plan, skip what is stored, rayon over the rest, a writer thread batching
+//! finished runs into parts, progress, Ctrl-C, `--fail-fast`.
+
+use crate::plan::{shard_of, Plan, Planned};
+use crate::progress::Progress;
+use crate::row::{invalid_row, outcome_row, panicked_row, RunResult, STANDARD_COLUMNS};
+use crate::spec::Sweep;
+use crate::store::Store;
+use aeolian_solver::{simulate_with, RunOptions, Status};
+use anyhow::{bail, Context, Result};
+use rayon::prelude::*;
+use std::fmt;
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc::{sync_channel, Receiver, RecvTimeoutError};
+use std::sync::{Arc, Mutex, Once, Weak};
+use std::time::{Duration, Instant};
+
+/// Options of `aeolian sweep`.
+#[derive(Clone, Debug, Default)]
+pub struct SweepOptions {
+    /// The dataset directory (default `results/<name>`).
+    pub out: Option<PathBuf>,
+    /// Worker threads (default: all cores). Each run is single-threaded.
+    pub jobs: Option<usize>,
+    /// Shard K of N (default from `SLURM_ARRAY_TASK_ID` − `SLURM_ARRAY_TASK_MIN` and
+    /// `SLURM_ARRAY_TASK_COUNT` when set, else 0 of 1).
+    pub shard: Option<(usize, usize)>,
+    /// Stop at the first failed run (it is stored; runs in flight are abandoned).
+    pub fail_fast: bool,
+    /// Add to a directory made by a different sweep file.
+    pub force: bool,
+}
+
+/// What a sweep did.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SweepReport {
+    /// The sweep's name.
+    pub name: String,
+    /// Shard `(k, n)` that ran.
+    pub shard: (usize, usize),
+    /// Grid points of the whole sweep after the "none" damper rule (all shards).
+    pub points: usize,
+    /// Distinct runs in this shard (grid points with equal resolved scenes are one run).
+    pub total: usize,
+    /// Runs already in the dataset, not run again.
+    pub skipped: usize,
+    /// Runs computed (or recorded as invalid) and stored now.
+    pub ran: usize,
+    /// Runs of this shard in the dataset whose status is not "ok", stored now or before.
+    pub failed: usize,
+    /// True if runs were left undone (Ctrl-C, `--fail-fast`): a rerun finishes them.
+    pub cancelled: bool,
+    /// True if Ctrl-C stopped it.
+    pub interrupted: bool,
+    pub out_dir: PathBuf,
+    /// Wall time of the whole sweep, s.
+    pub wall_s: f64,
+    /// Time the writer spent building and writing parts, s (on its own thread, overlapping
+    /// the runs).
+    pub store_s: f64,
+}
+
+impl SweepReport {
+    /// Suggested exit status: 0 all runs ok and done, 1 failures (or left undone by
+    /// `--fail-fast`), 130 stopped by Ctrl-C.
+    pub fn exit_code(&self) -> u8 {
+        if self.interrupted {
+            130
+        } else if self.failed > 0 || self.cancelled {
+            1
+        } else {
+            0
+        }
+    }
+}
+
+impl fmt::Display for SweepReport {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let left = self.total - self.skipped.min(self.total) - self.ran.min(self.total - self.skipped.min(self.total));
+        write!(
+            f,
+            "sweep {} (shard {}/{}): {} runs, {} already stored, {} ran, {} failed{} in {:.1} s → {}",
+            self.name,
+            self.shard.0,
+            self.shard.1,
+            self.total,
+            self.skipped,
+            self.ran,
+            self.failed,
+            if self.cancelled { format!(", {left} left undone (rerun to finish)") } else { String::new() },
+            self.wall_s,
+            self.out_dir.display()
+        )
+    }
+}
+
+/// When finished runs are written: a part costs a roughly fixed time (two fsyncs, two files), so
+/// a batch is written once the compute it holds is worth 1/STORE_BUDGET times the expected cost
+/// of writing it. Runs of a second or more are written as each finishes; millisecond runs are
+/// batched. A kill loses the runs in flight and at most about (cost / STORE_BUDGET) ≈ 4 s of
+/// finished compute.
+const STORE_BUDGET: f64 = 0.005;
+/// Nothing waits longer than this to be written (invalid rows cost no compute).
+const MAX_PENDING_AGE: Duration = Duration::from_secs(10);
+/// Most runs in one part.
+const MAX_BATCH_RUNS: usize = 256;
+/// Most history rows held before a part is written (bounds the writer's memory, ~80 MB).
+const MAX_BATCH_HISTORY_ROWS: usize = 2_000_000;
+/// The first guess of a part's cost, s, before one has been measured.
+const FIRST_COST_GUESS_S: f64 = 0.02;
+
+/// The stop flags of one sweep; Ctrl-C sets those of every sweep in the process.
+struct Flags {
+    stop: AtomicBool,
+    interrupted: AtomicBool,
+}
+
+static ACTIVE: Mutex<Vec<Weak<Flags>>> = Mutex::new(Vec::new());
+static HANDLER: Once = Once::new();
+
+fn register(flags: &Arc<Flags>) {
+    HANDLER.call_once(|| {
+        // Best effort: a host program may have its own handler already.
+        let _ = ctrlc::set_handler(|| {
+            let list = ACTIVE.lock().unwrap_or_else(|e| e.into_inner());
+            let mut again = false;
+            for f in list.iter().filter_map(Weak::upgrade) {
+                again |= f.interrupted.swap(true, Ordering::SeqCst);
+                f.stop.store(true, Ordering::SeqCst);
+            }
+            if again {
+                eprintln!("\nCtrl-C again: exiting now (stored parts are whole; finished runs not yet written are lost)");
+                std::process::exit(130);
+            }
+            eprintln!("\nCtrl-C: stopping; runs in flight are abandoned, finished runs are kept (Ctrl-C again to quit at once)");
+        });
+    });
+    let mut list = ACTIVE.lock().unwrap_or_else(|e| e.into_inner());
+    list.retain(|w| w.strong_count() > 0);
+    list.push(Arc::downgrade(flags));
+}
+
+/// The shard from the options or from a Slurm job array's environment.
+fn resolve_shard(opt: Option<(usize, usize)>) -> Result<(usize, usize)> {
+    let (k, n) = match opt {
+        Some(s) => s,
+        None => match (std::env::var("SLURM_ARRAY_TASK_ID"), std::env::var("SLURM_ARRAY_TASK_COUNT")) {
+            (Ok(id), Ok(count)) => {
+                let num = |name: &str, v: &str| -> Result<usize> { v.trim().parse().with_context(|| format!("environment {name}=\"{v}\" is not a whole number")) };
+                let id = num("SLURM_ARRAY_TASK_ID", &id)?;
+                let min = match std::env::var("SLURM_ARRAY_TASK_MIN") {
+                    Ok(m) => num("SLURM_ARRAY_TASK_MIN", &m)?,
+                    Err(_) => 0,
+                };
+                if id < min {
+                    bail!("SLURM_ARRAY_TASK_ID={id} is below SLURM_ARRAY_TASK_MIN={min}");
+                }
+                (id - min, num("SLURM_ARRAY_TASK_COUNT", &count)?)
+            }
+            _ => (0, 1),
+        },
+    };
+    if n == 0 || k >= n {
+        bail!("shard {k}/{n} is not allowed: 0 ≤ K < N (the array must be contiguous, e.g. --array=0-{})", n.max(1) - 1);
+    }
+    Ok((k, n))
+}
+
+/// Parses `--shard K/N`.
+pub fn parse_shard(text: &str) -> Result<(usize, usize)> {
+    let bad = || anyhow::anyhow!("--shard `{text}`: expected K/N with 0 ≤ K < N, e.g. --shard 0/4");
+    let (k, n) = text.split_once('/').ok_or_else(bad)?;
+    let (k, n): (usize, usize) = (k.trim().parse().map_err(|_| bad())?, n.trim().parse().map_err(|_| bad())?);
+    if n == 0 || k >= n {
+        return Err(bad());
+    }
+    Ok((k, n))
+}
+
+/// Runs a sweep file into its dataset directory; see the crate docs.
+pub fn run_sweep(sweep_path: &Path, opts: &SweepOptions) -> Result<SweepReport> {
+    let t0 = Instant::now();
+    let sweep = Sweep::load(sweep_path)?;
+    let shard = resolve_shard(opts.shard)?;
+    let jobs = match opts.jobs {
+        Some(0) => bail!("--jobs 0 is not allowed: at least 1"),
+        Some(j) => j,
+        None => std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1),
+    };
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(jobs).thread_name(|i| format!("aeolian-run-{i}")).build()?;
+    let plan = pool.install(|| Plan::new(&sweep, STANDARD_COLUMNS))?;
+    let mine: Vec<&Planned> = plan.runs.iter().filter(|p| shard_of(&p.run_id, shard.1) == shard.0).collect();
+    let out_dir = opts.out.clone().unwrap_or_else(|| PathBuf::from("results").join(&sweep.name));
+    let (store, stored) = Store::open(&out_dir, &sweep, shard, opts.force, &plan.axes)?;
+
+    let skipped = mine.iter().filter(|p| stored.contains_key(&p.run_id)).count();
+    let failed_before = mine.iter().filter(|p| stored.get(&p.run_id).is_some_and(|s| s != "ok")).count();
+    let todo: Vec<&Planned> = mine.iter().copied().filter(|p| !stored.contains_key(&p.run_id)).collect();
+    let invalid: Vec<&&Planned> = todo.iter().filter(|p| p.scene.is_err()).collect();
+    let label = if shard.1 > 1 { format!("{} [{}/{}]", sweep.name, shard.0, shard.1) } else { sweep.name.clone() };
+    eprintln!(
+        "{label}: {} grid points, {} runs in this shard, {} stored, {} to run on {jobs} threads → {}",
+        plan.points,
+        mine.len(),
+        skipped,
+        todo.len(),
+        out_dir.display()
+    );
+    if let Some(first) = invalid.first() {
+        eprintln!("{label}: {} of the runs to do are not valid scenes and are recorded as \"invalid\"; the first: {}", invalid.len(), first.scene.as_ref().err().unwrap());
+    }
+
+    let flags = Arc::new(Flags { stop: AtomicBool::new(false), interrupted: AtomicBool::new(false) });
+    register(&flags);
+    let (tx, rx) = sync_channel::<RunResult>(4 * jobs + 16);
+    let progress = Progress::new(todo.len(), &label);
+    let wflags = flags.clone();
+    let writer = std::thread::Builder::new().name("aeolian-store".into()).spawn(move || writer_loop(rx, store, progress, &wflags))?;
+
+    let axes = &plan.axes;
+    let fail_fast = opts.fail_fast;
+    let stop = &flags.stop;
+    pool.install(|| {
+        todo.par_iter().with_max_len(1).for_each(|p| {
+            if stop.load(Ordering::Relaxed) {
+                return;
+            }
+            let grid_label = sweep.grids[p.point.grid].label.as_deref();
+            let result = match &p.scene {
+                Err(_) => RunResult { row: invalid_row(p, axes, grid_label), histories: vec![] },
+                Ok(scene) => {
+                    let t = Instant::now();
+                    let run = catch_unwind(AssertUnwindSafe(|| simulate_with(scene, RunOptions { cancel: Some(stop), ..Default::default() })));
+                    match run {
+                        Ok(o) if o.status == Status::Cancelled => return,
+                        Ok(mut o) => {
+                            let histories = std::mem::take(&mut o.histories);
+                            RunResult { row: outcome_row(p, scene, &o, axes, grid_label), histories }
+                        }
+                        Err(e) => {
+                            let msg = e.downcast_ref::<&str>().map(|s| s.to_string()).or_else(|| e.downcast_ref::<String>().cloned()).unwrap_or_else(|| "the solver panicked".into());
+                            RunResult { row: panicked_row(p, scene, axes, grid_label, format!("solver panicked: {msg}"), t.elapsed().as_secs_f64()), histories: vec![] }
+                        }
+                    }
+                }
+            };
+            if fail_fast && result.failed() {
+                stop.store(true, Ordering::SeqCst);
+            }
+            // A send fails only when the writer has stopped on an error, reported below.
+            let _ = tx.send(result);
+        });
+    });
+    drop(tx);
+    let w = writer.join().map_err(|_| anyhow::anyhow!("the store's writer thread panicked"))??;
+    Ok(SweepReport {
+        name: sweep.name.clone(),
+        shard,
+        points: plan.points,
+        total: mine.len(),
+        skipped,
+        ran: w.ran,
+        failed: failed_before + w.failed,
+        cancelled: w.ran < todo.len(),
+        interrupted: flags.interrupted.load(Ordering::SeqCst),
+        out_dir,
+        wall_s: t0.elapsed().as_secs_f64(),
+        store_s: w.store_s,
+    })
+}
+
+struct WriterStats {
+    ran: usize,
+    failed: usize,
+    store_s: f64,
+}
+
+/// Collects finished runs and writes them in batches (see [`STORE_BUDGET`]).
+fn writer_loop(rx: Receiver<RunResult>, mut store: Store, mut progress: Progress, flags: &Flags) -> Result<WriterStats> {
+    let mut stats = WriterStats { ran: 0, failed: 0, store_s: 0.0 };
+    let mut batch = Batch::default();
+    let mut cost_s = FIRST_COST_GUESS_S;
+    let mut flush = |batch: &mut Batch, stats: &mut WriterStats, cost_s: &mut f64| -> Result<()> {
+        let t = Instant::now();
+        let r = store.write_batch(&batch.runs);
+        let took = t.elapsed().as_secs_f64();
+        stats.store_s += took;
+        *cost_s = 0.5 * *cost_s + 0.5 * took;
+        if let Err(e) = r {
+            flags.stop.store(true, Ordering::SeqCst);
+            return Err(e);
+        }
+        stats.ran += batch.runs.len();
+        stats.failed += batch.runs.iter().filter(|r| r.failed()).count();
+        *batch = Batch::default();
+        Ok(())
+    };
+    loop {
+        let now = Instant::now();
+        let age_due = batch.since.map(|t| t + MAX_PENDING_AGE).unwrap_or(now + Duration::from_secs(3600));
+        let wait = age_due.min(progress.next_due()).saturating_duration_since(now);
+        match rx.recv_timeout(wait) {
+            Ok(r) => {
+                progress.inc(r.failed());
+                batch.push(r);
+            }
+            Err(RecvTimeoutError::Timeout) => {}
+            Err(RecvTimeoutError::Disconnected) => break,
+        }
+        if batch.due(cost_s) {
+            flush(&mut batch, &mut stats, &mut cost_s)?;
+        }
+        progress.maybe_print();
+    }
+    flush(&mut batch, &mut stats, &mut cost_s)?;
+    progress.finish();
+    Ok(stats)
+}
+
+/// Finished runs not yet written.
+#[derive(Default)]
+struct Batch {
+    runs: Vec<RunResult>,
+    history_rows: usize,
+    compute_s: f64,
+    since: Option<Instant>,
+}
+
+impl Batch {
+    fn push(&mut self, r: RunResult) {
+        self.history_rows += r.history_rows();
+        self.compute_s += r.row.wall_s;
+        self.since.get_or_insert_with(Instant::now);
+        self.runs.push(r);
+    }
+    fn due(&self, cost_s: f64) -> bool {
+        !self.runs.is_empty()
+            && (self.compute_s * STORE_BUDGET >= cost_s || self.runs.len() >= MAX_BATCH_RUNS || self.history_rows >= MAX_BATCH_HISTORY_ROWS || self.since.is_some_and(|t| t.elapsed() >= MAX_PENDING_AGE))
+    }
+}

@@ -1,0 +1,459 @@
+//! The dataset directory: `runs/` and `histories/` Parquet parts (zstd), `sweep.toml`.
+//!
+//! Every part is written under a hidden temporary name, fsynced, and published by a hard link
+//! (which, unlike a rename, never replaces an existing part) or, where the filesystem has no
+//! hard links, a rename. A batch's histories part is published before its runs part, so a run
+//! id in `runs/` always has its histories. Part names carry the shard (`part-0of1-000003`), so
+//! shards writing into one directory never collide; each shard has one writer at a time.
+
+use crate::plan::{AxisColumn, AxisKind};
+use crate::row::{RunResult, RunRow, STANDARD_COLUMNS};
+use crate::spec::Sweep;
+use anyhow::{anyhow, bail, Context, Result};
+use arrow::array::{ArrayRef, BooleanBuilder, Float64Array, Float64Builder, Int32Array, Int64Builder, ListBuilder, RecordBatch, StringArray, StringBuilder};
+use arrow::datatypes::{DataType, Field, Schema, SchemaRef};
+use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
+use parquet::arrow::{ArrowWriter, ProjectionMask};
+use parquet::basic::{Compression, Encoding, ZstdLevel};
+use parquet::file::properties::EnabledStatistics;
+use parquet::schema::types::ColumnPath;
+use parquet::file::metadata::KeyValue;
+use parquet::file::properties::WriterProperties;
+use std::collections::HashMap;
+use std::fs::{self, File};
+use std::io;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+/// The git commit the tool was built from, when the build could tell.
+pub const GIT_COMMIT: Option<&str> = option_env!("AEOLIAN_GIT_COMMIT");
+
+fn list_of(t: DataType) -> DataType {
+    DataType::List(Arc::new(Field::new("item", t, true)))
+}
+
+/// The runs table's schema: the standard columns, one per axis, `scene_json`, `outcome_json`.
+/// It depends only on the sweep file, so every part of a dataset has the same one.
+pub fn runs_schema(axes: &[AxisColumn]) -> SchemaRef {
+    let mut fields: Vec<Field> = STANDARD_COLUMNS
+        .iter()
+        .map(|&name| {
+            let (t, nullable) = match name {
+                "run_id" | "status" => (DataType::Utf8, false),
+                "wall_s" => (DataType::Float64, false),
+                "error" | "grid" | "damper_type" => (DataType::Utf8, true),
+                "damper_count" | "elements" | "particles" | "steps" => (DataType::Int64, true),
+                "damper_mirror" | "surrogate" | "steady" => (DataType::Boolean, true),
+                "amplitude_probes_m" | "amplitude_at_dampers_m" => (list_of(DataType::Float64), true),
+                "stand_ins" => (list_of(DataType::Utf8), true),
+                _ => (DataType::Float64, true),
+            };
+            Field::new(name, t, nullable)
+        })
+        .collect();
+    for a in axes {
+        let t = match a.kind {
+            AxisKind::Int => DataType::Int64,
+            AxisKind::Float => DataType::Float64,
+            AxisKind::Bool => DataType::Boolean,
+            AxisKind::Str | AxisKind::Text => DataType::Utf8,
+        };
+        fields.push(Field::new(&a.name, t, true));
+    }
+    fields.push(Field::new("scene_json", DataType::Utf8, true));
+    fields.push(Field::new("outcome_json", DataType::Utf8, true));
+    Arc::new(Schema::new(fields))
+}
+
+/// The histories table's schema (long format: one row per probe sample).
+pub fn histories_schema() -> SchemaRef {
+    Arc::new(Schema::new(vec![
+        Field::new("run_id", DataType::Utf8, false),
+        Field::new("probe", DataType::Int32, false),
+        Field::new("position_m", DataType::Float64, false),
+        Field::new("t_s", DataType::Float64, false),
+        Field::new("y_m", DataType::Float64, false),
+    ]))
+}
+
+fn f64_col(rows: &[&RunRow], f: impl Fn(&RunRow) -> Option<f64>) -> ArrayRef {
+    Arc::new(rows.iter().map(|r| f(r)).collect::<Float64Array>())
+}
+fn i64_col(rows: &[&RunRow], f: impl Fn(&RunRow) -> Option<i64>) -> ArrayRef {
+    let mut b = Int64Builder::with_capacity(rows.len());
+    rows.iter().for_each(|r| b.append_option(f(r)));
+    Arc::new(b.finish())
+}
+fn bool_col(rows: &[&RunRow], f: impl Fn(&RunRow) -> Option<bool>) -> ArrayRef {
+    let mut b = BooleanBuilder::with_capacity(rows.len());
+    rows.iter().for_each(|r| b.append_option(f(r)));
+    Arc::new(b.finish())
+}
+fn str_col(rows: &[&RunRow], f: impl Fn(&RunRow) -> Option<&str>) -> ArrayRef {
+    Arc::new(rows.iter().map(|r| f(r)).collect::<StringArray>())
+}
+fn f64_list_col(rows: &[&RunRow], f: impl Fn(&RunRow) -> Option<&Vec<f64>>) -> ArrayRef {
+    let mut b = ListBuilder::new(Float64Builder::new());
+    for r in rows {
+        match f(r) {
+            Some(v) => {
+                v.iter().for_each(|x| b.values().append_value(*x));
+                b.append(true);
+            }
+            None => b.append(false),
+        }
+    }
+    Arc::new(b.finish())
+}
+fn str_list_col(rows: &[&RunRow], f: impl Fn(&RunRow) -> Option<&Vec<String>>) -> ArrayRef {
+    let mut b = ListBuilder::new(StringBuilder::new());
+    for r in rows {
+        match f(r) {
+            Some(v) => {
+                v.iter().for_each(|x| b.values().append_value(x));
+                b.append(true);
+            }
+            None => b.append(false),
+        }
+    }
+    Arc::new(b.finish())
+}
+
+/// An axis value as its column stores it.
+fn axis_col(rows: &[&RunRow], i: usize, kind: AxisKind) -> ArrayRef {
+    let v = |r: &RunRow| r.axes[i].clone();
+    match kind {
+        AxisKind::Int => i64_col(rows, |r| v(r).and_then(|x| x.as_integer())),
+        AxisKind::Float => f64_col(rows, |r| v(r).and_then(|x| x.as_float().or_else(|| x.as_integer().map(|i| i as f64)))),
+        AxisKind::Bool => bool_col(rows, |r| v(r).and_then(|x| x.as_bool())),
+        AxisKind::Str | AxisKind::Text => {
+            let texts: Vec<Option<String>> = rows
+                .iter()
+                .map(|r| {
+                    v(r).map(|x| match x {
+                        toml::Value::String(s) => s,
+                        other => other.to_string(),
+                    })
+                })
+                .collect();
+            Arc::new(texts.iter().map(|s| s.as_deref()).collect::<StringArray>())
+        }
+    }
+}
+
+/// The runs of a batch as one record batch.
+pub fn runs_batch(schema: &SchemaRef, axes: &[AxisColumn], rows: &[&RunRow]) -> Result<RecordBatch> {
+    let mut cols: Vec<ArrayRef> = Vec::with_capacity(schema.fields().len());
+    for &name in STANDARD_COLUMNS {
+        let c = match name {
+            "run_id" => str_col(rows, |r| Some(&r.run_id)),
+            "status" => str_col(rows, |r| Some(&r.status)),
+            "error" => str_col(rows, |r| r.error.as_deref()),
+            "grid" => str_col(rows, |r| r.grid.as_deref()),
+            "wind_speed_mps" => f64_col(rows, |r| r.wind_speed_mps),
+            "strouhal_frequency_hz" => f64_col(rows, |r| r.strouhal_frequency_hz),
+            "span_length_m" => f64_col(rows, |r| r.span_length_m),
+            "tension_pct_rts" => f64_col(rows, |r| r.tension_pct_rts),
+            "tension_n" => f64_col(rows, |r| r.tension_n),
+            "damper_type" => str_col(rows, |r| r.damper_type.as_deref()),
+            "damper_position_m" => f64_col(rows, |r| r.damper_position_m),
+            "damper_count" => i64_col(rows, |r| r.damper_count),
+            "damper_mirror" => bool_col(rows, |r| r.damper_mirror),
+            "surrogate" => bool_col(rows, |r| r.surrogate),
+            "amplitude_max_m" => f64_col(rows, |r| r.amplitude_max_m),
+            "amplitude_max_position_m" => f64_col(rows, |r| r.amplitude_max_position_m),
+            "amplitude_midspan_m" => f64_col(rows, |r| r.amplitude_midspan_m),
+            "amplitude_max_broadband_m" => f64_col(rows, |r| r.amplitude_max_broadband_m),
+            "amplitude_probes_m" => f64_list_col(rows, |r| r.amplitude_probes_m.as_ref()),
+            "amplitude_at_dampers_m" => f64_list_col(rows, |r| r.amplitude_at_dampers_m.as_ref()),
+            "frequency_hz" => f64_col(rows, |r| r.frequency_hz),
+            "steady" => bool_col(rows, |r| r.steady),
+            "steady_time_s" => f64_col(rows, |r| r.steady_time_s),
+            "time_s" => f64_col(rows, |r| r.time_s),
+            "dt_s" => f64_col(rows, |r| r.dt_s),
+            "element_length_m" => f64_col(rows, |r| r.element_length_m),
+            "elements" => i64_col(rows, |r| r.elements),
+            "particles" => i64_col(rows, |r| r.particles),
+            "steps" => i64_col(rows, |r| r.steps),
+            "wind_power_w" => f64_col(rows, |r| r.wind_power_w),
+            "self_damping_power_w" => f64_col(rows, |r| r.self_damping_power_w),
+            "damper_power_w" => f64_col(rows, |r| r.damper_power_w),
+            "energy_balance_error" => f64_col(rows, |r| r.energy_balance_error),
+            "stand_ins" => str_list_col(rows, |r| r.stand_ins.as_ref()),
+            "wall_s" => f64_col(rows, |r| Some(r.wall_s)),
+            other => bail!("internal: no builder for runs column `{other}`"),
+        };
+        cols.push(c);
+    }
+    for (i, a) in axes.iter().enumerate() {
+        cols.push(axis_col(rows, i, a.kind));
+    }
+    cols.push(str_col(rows, |r| r.scene_json.as_deref()));
+    cols.push(str_col(rows, |r| r.outcome_json.as_deref()));
+    Ok(RecordBatch::try_new(schema.clone(), cols)?)
+}
+
+/// One run's histories as one record batch.
+pub fn histories_batch(schema: &SchemaRef, r: &RunResult) -> Result<RecordBatch> {
+    let n = r.history_rows();
+    let (mut probe, mut pos, mut t, mut y) = (Vec::with_capacity(n), Vec::with_capacity(n), Vec::with_capacity(n), Vec::with_capacity(n));
+    for (k, h) in r.histories.iter().enumerate() {
+        probe.extend(std::iter::repeat(k as i32).take(h.t_s.len()));
+        pos.extend(std::iter::repeat(h.position_m).take(h.t_s.len()));
+        t.extend_from_slice(&h.t_s);
+        y.extend_from_slice(&h.y_m[..h.t_s.len().min(h.y_m.len())]);
+    }
+    y.resize(n, f64::NAN);
+    let ids = StringArray::from_iter_values(std::iter::repeat(r.row.run_id.as_str()).take(n));
+    Ok(RecordBatch::try_new(
+        schema.clone(),
+        vec![Arc::new(ids), Arc::new(Int32Array::from(probe)), Arc::new(Float64Array::from(pos)), Arc::new(Float64Array::from(t)), Arc::new(Float64Array::from(y))],
+    )?)
+}
+
+/// Fsyncs a directory so a rename or link in it survives a crash (best effort: not every
+/// platform or filesystem allows it).
+fn sync_dir(dir: &Path) {
+    if let Ok(f) = File::open(dir) {
+        let _ = f.sync_all();
+    }
+}
+
+/// Publishes a finished temporary file under its final name without ever replacing a file.
+fn publish(tmp: &Path, dest: &Path) -> io::Result<()> {
+    match fs::hard_link(tmp, dest) {
+        Ok(()) => fs::remove_file(tmp),
+        Err(e) if e.kind() == io::ErrorKind::AlreadyExists => Err(e),
+        // A filesystem without hard links.
+        Err(_) => fs::rename(tmp, dest),
+    }
+}
+
+/// Writes `text` to `path` through a temporary name and a rename.
+pub fn write_atomic(path: &Path, text: &str) -> Result<()> {
+    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let tmp = path.with_file_name(format!(".{name}.{}.tmp", std::process::id()));
+    {
+        use std::io::Write;
+        let mut f = File::create(&tmp).with_context(|| format!("cannot write {}", tmp.display()))?;
+        f.write_all(text.as_bytes())?;
+        f.sync_all()?;
+    }
+    fs::rename(&tmp, path).with_context(|| format!("cannot rename {} to {}", tmp.display(), path.display()))?;
+    if let Some(d) = path.parent() {
+        sync_dir(d);
+    }
+    Ok(())
+}
+
+/// The visible Parquet parts of a table directory, sorted by name.
+pub fn parts(dir: &Path) -> Result<Vec<PathBuf>> {
+    let mut v = Vec::new();
+    let rd = match fs::read_dir(dir) {
+        Ok(rd) => rd,
+        Err(e) if e.kind() == io::ErrorKind::NotFound => return Ok(v),
+        Err(e) => return Err(e).with_context(|| format!("cannot list {}", dir.display())),
+    };
+    for e in rd {
+        let name = e?.file_name().to_string_lossy().into_owned();
+        if !name.starts_with('.') && name.ends_with(".parquet") {
+            v.push(dir.join(name));
+        }
+    }
+    v.sort();
+    Ok(v)
+}
+
+/// Reads a Parquet part whole (or the named columns) into record batches.
+pub fn read_part(path: &Path, columns: Option<&[&str]>) -> Result<(SchemaRef, Vec<RecordBatch>)> {
+    let f = File::open(path).with_context(|| format!("cannot open {}", path.display()))?;
+    let mut b = ParquetRecordBatchReaderBuilder::try_new(f).with_context(|| format!("{} is not a readable Parquet file", path.display()))?;
+    let file_schema = b.schema().clone();
+    if let Some(cols) = columns {
+        let descr = b.parquet_schema();
+        let idx: Vec<usize> = cols.iter().filter_map(|c| (0..descr.num_columns()).find(|&i| descr.column(i).path().parts()[0] == *c)).collect();
+        let mask = ProjectionMask::leaves(descr, idx);
+        b = b.with_projection(mask);
+    }
+    let reader = b.build()?;
+    let batches = reader.collect::<std::result::Result<Vec<_>, _>>().with_context(|| format!("cannot read {}", path.display()))?;
+    Ok((file_schema, batches))
+}
+
+/// The dataset directory of one sweep shard.
+pub struct Store {
+    pub dir: PathBuf,
+    runs_dir: PathBuf,
+    hist_dir: PathBuf,
+    /// `0of1`: the part-name prefix of this shard.
+    shard_tag: String,
+    next_seq: u64,
+    props: WriterProperties,
+    hist_props: WriterProperties,
+    pub runs_schema: SchemaRef,
+    hist_schema: SchemaRef,
+    axes: Vec<AxisColumn>,
+}
+
+fn same_fields(a: &Schema, b: &Schema) -> bool {
+    a.fields().len() == b.fields().len() && a.fields().iter().zip(b.fields()).all(|(x, y)| x.name() == y.name() && x.data_type() == y.data_type() && x.is_nullable() == y.is_nullable())
+}
+
+impl Store {
+    /// Opens (creating) `dir` for shard `k` of `n` of `sweep`: checks that it holds this sweep
+    /// (or nothing, or `force`), cleans this shard's leftovers of a killed writer, and returns
+    /// the store with the run ids already stored (all shards) and their status.
+    pub fn open(dir: &Path, sweep: &Sweep, shard: (usize, usize), force: bool, axes: &[AxisColumn]) -> Result<(Store, HashMap<String, String>)> {
+        let runs_dir = dir.join("runs");
+        let hist_dir = dir.join("histories");
+        for d in [dir, &runs_dir, &hist_dir] {
+            fs::create_dir_all(d).with_context(|| format!("cannot create {}", d.display()))?;
+        }
+        let sweep_toml = dir.join("sweep.toml");
+        let existing_parts = parts(&runs_dir)?;
+        match fs::read_to_string(&sweep_toml) {
+            Ok(text) => {
+                let theirs = Sweep::parse(&text, &sweep_toml.display().to_string(), dir, &sweep.name).map(|s| s.hash);
+                if theirs.as_deref().ok() != Some(sweep.hash.as_str()) {
+                    if !force {
+                        bail!(
+                            "{} holds a dataset of a different sweep ({}: hash {}, this sweep {}): write into a new --out directory, or pass --force to add to it anyway",
+                            dir.display(),
+                            sweep_toml.display(),
+                            theirs.as_ref().map(|h| &h[..16]).unwrap_or("unreadable"),
+                            &sweep.hash[..16]
+                        );
+                    }
+                    // Keep the old file for provenance: its parts still carry its hash.
+                    let tag = theirs.map(|h| h[..16].to_string()).unwrap_or_else(|_| "unreadable".into());
+                    let _ = fs::rename(&sweep_toml, dir.join(format!("sweep.previous-{tag}.toml")));
+                    write_atomic(&sweep_toml, &sweep.self_contained_text())?;
+                }
+            }
+            Err(e) if e.kind() == io::ErrorKind::NotFound => {
+                if !existing_parts.is_empty() && !force {
+                    bail!("{} has runs but no sweep.toml, so which sweep made it is unknown: write into a new --out directory, or pass --force", dir.display());
+                }
+                write_atomic(&sweep_toml, &sweep.self_contained_text())?;
+            }
+            Err(e) => return Err(e).with_context(|| format!("cannot read {}", sweep_toml.display())),
+        }
+
+        let shard_tag = format!("{}of{}", shard.0, shard.1);
+        let prefix = format!("part-{shard_tag}-");
+        // A killed writer of this shard leaves hidden temporaries, and possibly a histories part
+        // whose runs part was never published: both go (their runs will be run again). Other
+        // shards' files are theirs to clean; they may be writing right now.
+        for d in [&runs_dir, &hist_dir] {
+            for e in fs::read_dir(d)? {
+                let name = e?.file_name().to_string_lossy().into_owned();
+                if name.starts_with(&format!(".{prefix}")) && name.ends_with(".tmp") {
+                    let _ = fs::remove_file(d.join(&name));
+                }
+            }
+        }
+        for h in parts(&hist_dir)? {
+            let name = h.file_name().unwrap().to_string_lossy().into_owned();
+            if name.starts_with(&prefix) && !runs_dir.join(&name).exists() {
+                fs::remove_file(&h).with_context(|| format!("cannot remove the orphaned {}", h.display()))?;
+            }
+        }
+
+        let runs_schema = runs_schema(axes);
+        let mut stored = HashMap::new();
+        for p in &existing_parts {
+            let (schema, batches) = read_part(p, Some(&["run_id", "status"]))?;
+            if !same_fields(&schema, &runs_schema) {
+                bail!(
+                    "{} has a different runs schema from what this sweep writes (another tool version, or other axes): write into a new --out directory; mixing schemas would break readers",
+                    p.display()
+                );
+            }
+            for b in batches {
+                let ids = b.column_by_name("run_id").and_then(|c| c.as_any().downcast_ref::<StringArray>().cloned()).ok_or_else(|| anyhow!("{}: no run_id column", p.display()))?;
+                let st = b.column_by_name("status").and_then(|c| c.as_any().downcast_ref::<StringArray>().cloned()).ok_or_else(|| anyhow!("{}: no status column", p.display()))?;
+                for i in 0..b.num_rows() {
+                    stored.insert(ids.value(i).to_string(), st.value(i).to_string());
+                }
+            }
+        }
+
+        let mut next_seq = 0;
+        for d in [&runs_dir, &hist_dir] {
+            for p in parts(d)? {
+                let name = p.file_name().unwrap().to_string_lossy().into_owned();
+                if let Some(rest) = name.strip_prefix(&prefix) {
+                    if let Ok(seq) = rest.trim_end_matches(".parquet").parse::<u64>() {
+                        next_seq = next_seq.max(seq + 1);
+                    }
+                }
+            }
+        }
+
+        let mut meta = vec![
+            KeyValue::new("aeolian.version".into(), env!("CARGO_PKG_VERSION").to_string()),
+            KeyValue::new("aeolian.sweep_name".into(), sweep.name.clone()),
+            KeyValue::new("aeolian.sweep_hash".into(), sweep.hash.clone()),
+            KeyValue::new("aeolian.shard".into(), format!("{}/{}", shard.0, shard.1)),
+        ];
+        if let Some(c) = GIT_COMMIT {
+            meta.push(KeyValue::new("aeolian.git_commit".into(), c.to_string()));
+        }
+        let props = WriterProperties::builder().set_compression(Compression::ZSTD(ZstdLevel::try_new(3)?)).set_key_value_metadata(Some(meta.clone())).build();
+        // Histories are long float columns: a dictionary would never pay (every sample differs)
+        // and costs a hash per value before it gives up; byte-stream-split lets zstd see the
+        // slowly changing exponent bytes together.
+        let mut hb = WriterProperties::builder().set_compression(Compression::ZSTD(ZstdLevel::try_new(1)?)).set_key_value_metadata(Some(meta)).set_statistics_enabled(EnabledStatistics::Chunk);
+        for c in ["t_s", "y_m"] {
+            hb = hb.set_column_dictionary_enabled(ColumnPath::from(c), false).set_column_encoding(ColumnPath::from(c), Encoding::BYTE_STREAM_SPLIT);
+        }
+        let hist_props = hb.build();
+        let store = Store { dir: dir.to_path_buf(), runs_dir, hist_dir, shard_tag, next_seq, props, hist_props, runs_schema, hist_schema: histories_schema(), axes: axes.to_vec() };
+        Ok((store, stored))
+    }
+
+    fn write_file(&self, dir: &Path, name: &str, schema: &SchemaRef, props: &WriterProperties, batches: impl Iterator<Item = Result<RecordBatch>>) -> Result<PathBuf> {
+        let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
+        let f = File::create(&tmp).with_context(|| format!("cannot create {}", tmp.display()))?;
+        let mut w = ArrowWriter::try_new(f, schema.clone(), Some(props.clone()))?;
+        for b in batches {
+            w.write(&b?)?;
+        }
+        let f = w.into_inner().with_context(|| format!("cannot finish {}", tmp.display()))?;
+        f.sync_all().with_context(|| format!("cannot sync {}", tmp.display()))?;
+        Ok(tmp)
+    }
+
+    /// Writes one batch of finished runs: its histories part, then its runs part.
+    pub fn write_batch(&mut self, results: &[RunResult]) -> Result<()> {
+        if results.is_empty() {
+            return Ok(());
+        }
+        loop {
+            let name = format!("part-{}-{:06}.parquet", self.shard_tag, self.next_seq);
+            self.next_seq += 1;
+            let (runs_dest, hist_dest) = (self.runs_dir.join(&name), self.hist_dir.join(&name));
+            if runs_dest.exists() || hist_dest.exists() {
+                continue;
+            }
+            let hist_schema = self.hist_schema.clone();
+            let tmp_h = self.write_file(&self.hist_dir, &name, &hist_schema, &self.hist_props, results.iter().filter(|r| r.history_rows() > 0).map(|r| histories_batch(&hist_schema, r)))?;
+            match publish(&tmp_h, &hist_dest) {
+                Ok(()) => {}
+                Err(e) if e.kind() == io::ErrorKind::AlreadyExists => {
+                    let _ = fs::remove_file(&tmp_h);
+                    continue;
+                }
+                Err(e) => return Err(e).with_context(|| format!("cannot publish {}", hist_dest.display())),
+            }
+            sync_dir(&self.hist_dir);
+            let rows: Vec<&RunRow> = results.iter().map(|r| &r.row).collect();
+            let batch = runs_batch(&self.runs_schema, &self.axes, &rows)?;
+            let runs_schema = self.runs_schema.clone();
+            let tmp_r = self.write_file(&self.runs_dir, &name, &runs_schema, &self.props, std::iter::once(Ok(batch)))?;
+            publish(&tmp_r, &runs_dest).with_context(|| format!("cannot publish {}", runs_dest.display()))?;
+            sync_dir(&self.runs_dir);
+            return Ok(());
+        }
+    }
+}
