@@ -9,17 +9,21 @@ all: build
 build:
 	$(CARGO) build --release --workspace
 
-## The main job: the paper's Table III conditions on the embedded default scene, local files only.
+## The main job: the paper's sweep (Tables III and IV) on the embedded default scene into a local
+## Parquet dataset, then our amplitudes beside the paper's.
 run: build
-	python3 scripts/table3.py $(BIN) results/table3
+	$(BIN) sweep sweeps/paper.toml --out results/paper || [ $$? -eq 1 ]
+	$(BIN) tables results/paper
 
 ## Every test, in release mode (the physics tests need it).
 test: build
 	$(CARGO) test --release --workspace
+	tests/python/run.sh $(BIN)
 
 ## Speed: particle-steps/s against the plain reference step, and with dampers against without.
 bench:
 	$(CARGO) bench -p aeolian-solver --bench step
+	$(CARGO) bench -p aeolian-sweep --bench sweep
 
 ## Long studies, out of the default test set: speed against error over element length.
 study: build

@@ -34,6 +34,42 @@ enum Cmd {
         #[arg(long)]
         out: Option<PathBuf>,
     },
+    /// Run a sweep: a grid of scenes in parallel into a Parquet dataset (resumable, shardable).
+    Sweep {
+        /// The sweep file (TOML).
+        sweep: PathBuf,
+        /// Dataset directory (default results/<name>).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Worker threads (default: all cores).
+        #[arg(long)]
+        jobs: Option<usize>,
+        /// Run only shard K of N (default from SLURM_ARRAY_TASK_ID / SLURM_ARRAY_TASK_COUNT).
+        #[arg(long, value_name = "K/N", value_parser = aeolian_sweep::parse_shard)]
+        shard: Option<(usize, usize)>,
+        /// Stop at the first failed run.
+        #[arg(long)]
+        fail_fast: bool,
+        /// Resume into a directory made by a different sweep file.
+        #[arg(long)]
+        force: bool,
+    },
+    /// Plot a dataset: amplitude against wind speed per damper, and one run's history.
+    Plot {
+        /// The dataset directory.
+        dir: PathBuf,
+        /// The PNG to write.
+        #[arg(long, default_value = "plot.png")]
+        out: PathBuf,
+        /// The run whose history to plot (default: the largest amplitude).
+        #[arg(long)]
+        run: Option<String>,
+    },
+    /// Print the paper's Tables III and IV from a dataset of `sweeps/paper.toml`, ours beside theirs.
+    Tables {
+        /// The dataset directory.
+        dir: PathBuf,
+    },
 }
 
 fn main() -> ExitCode {
@@ -45,6 +81,31 @@ fn main() -> ExitCode {
             json,
             out,
         } => cmd_run(&scene, &sets, json, out.as_deref()),
+        Cmd::Sweep {
+            sweep,
+            out,
+            jobs,
+            shard,
+            fail_fast,
+            force,
+        } => {
+            let opts = aeolian_sweep::SweepOptions {
+                out,
+                jobs,
+                shard,
+                fail_fast,
+                force,
+            };
+            aeolian_sweep::run_sweep(&sweep, &opts).map(|report| {
+                eprintln!("{report}");
+                ExitCode::from(report.exit_code())
+            })
+        }
+        Cmd::Plot { dir, out, run } => aeolian_sweep::plot(&dir, &out, run.as_deref()).map(|()| {
+            eprintln!("wrote {}", out.display());
+            ExitCode::SUCCESS
+        }),
+        Cmd::Tables { dir } => cmd_tables(&dir),
     };
     match result {
         Ok(code) => code,
@@ -185,4 +246,96 @@ fn print_human(scene: &Scene, o: &Outcome) {
     for s in &o.stand_ins {
         println!("stand-in          {s}");
     }
+}
+
+/// The paper's published amplitudes (Xie et al. 2017), mm: Table III by wind speed, Table IV by
+/// (damper, position).
+const PAPER_TABLE_III: [(f64, f64); 6] = [
+    (2.0, 8.5),
+    (2.5, 9.3),
+    (3.0, 10.8),
+    (3.5, 13.5),
+    (4.0, 18.5),
+    (4.5, 22.6),
+];
+const PAPER_TABLE_IV: [(&str, f64, f64); 4] = [
+    ("FR-3", 1.0, 3.9),
+    ("FR-3", 2.0, 3.2),
+    ("FR-4", 1.0, 6.5),
+    ("FR-4", 2.0, 4.8),
+];
+
+fn cmd_tables(dir: &Path) -> Result<ExitCode> {
+    let runs = aeolian_sweep::read_runs(dir)?;
+    let num =
+        |r: &serde_json::Map<String, serde_json::Value>, k: &str| r.get(k).and_then(|v| v.as_f64());
+    let text = |r: &serde_json::Map<String, serde_json::Value>, k: &str| {
+        r.get(k).and_then(|v| v.as_str()).unwrap_or("").to_string()
+    };
+    let mm = |v: Option<f64>| {
+        v.map(|v| format!("{:.2}", v * 1e3))
+            .unwrap_or_else(|| "-".into())
+    };
+    let steady = |r: &serde_json::Map<String, serde_json::Value>| match (
+        r.get("steady").and_then(|v| v.as_bool()),
+        num(r, "steady_time_s"),
+    ) {
+        (Some(true), Some(t)) => format!("{t:.0}"),
+        _ => "no".into(),
+    };
+    println!(
+        "Table III (no damper): zero-to-peak amplitudes in mm; ours the span maximum (antinode)."
+    );
+    println!(
+        "{:>6} {:>8} {:>9} {:>9} {:>8} {:>9} {:>7} {:>6}",
+        "U m/s", "f_st Hz", "span max", "mid-span", "f Hz", "steady s", "wall s", "paper"
+    );
+    for (u, paper) in PAPER_TABLE_III {
+        let r = runs.iter().find(|r| {
+            text(r, "damper_type") == "none"
+                && num(r, "wind_speed_mps").is_some_and(|v| (v - u).abs() < 1e-9)
+        });
+        match r {
+            Some(r) => println!(
+                "{u:>6.1} {:>8.2} {:>9} {:>9} {:>8} {:>9} {:>7.1} {paper:>6.1}",
+                num(r, "strouhal_frequency_hz").unwrap_or(f64::NAN),
+                mm(num(r, "amplitude_max_m")),
+                mm(num(r, "amplitude_midspan_m")),
+                num(r, "frequency_hz")
+                    .map(|f| format!("{f:.3}"))
+                    .unwrap_or_else(|| "-".into()),
+                steady(r),
+                num(r, "wall_s").unwrap_or(f64::NAN),
+            ),
+            None => println!("{u:>6.1} (not in the dataset)"),
+        }
+    }
+    println!();
+    println!("Table IV (U = 2 m/s, one damper x_d from each clamp). FR-3/FR-4 are SURROGATE parameter sets (physics.md §6).");
+    println!(
+        "{:>6} {:>6} {:>9} {:>9} {:>11} {:>9} {:>6}",
+        "damper", "x_d m", "span max", "at damper", "damper W", "steady s", "paper"
+    );
+    for (kind, x, paper) in PAPER_TABLE_IV {
+        let r = runs.iter().find(|r| {
+            text(r, "damper_type") == kind
+                && num(r, "damper_position_m").is_some_and(|v| (v - x).abs() < 1e-9)
+        });
+        match r {
+            Some(r) => println!(
+                "{kind:>6} {x:>6.1} {:>9} {:>9} {:>11.3e} {:>9} {paper:>6.1}",
+                mm(num(r, "amplitude_max_m")),
+                r.get("amplitude_at_dampers_m")
+                    .and_then(|v| v.as_array())
+                    .and_then(|a| a.first())
+                    .and_then(|v| v.as_f64())
+                    .map(|v| format!("{:.3}", v * 1e3))
+                    .unwrap_or_else(|| "-".into()),
+                num(r, "damper_power_w").unwrap_or(f64::NAN),
+                steady(r),
+            ),
+            None => println!("{kind:>6} {x:>6.1} (not in the dataset)"),
+        }
+    }
+    Ok(ExitCode::SUCCESS)
 }

@@ -43,6 +43,9 @@ fi
 # Two shards into one directory, so the readers see several part files (and failed rows).
 "${SWEEP[@]}" "$WORK/small.toml" --out "$WORK/ds" --shard 0/2 --jobs 2 || [ $? -eq 1 ]
 "${SWEEP[@]}" "$WORK/small.toml" --out "$WORK/ds" --shard 1/2 --jobs 2 || [ $? -eq 1 ]
+# What a killed writer leaves (hidden temporaries) must not trouble a reader.
+printf 'half a part' > "$WORK/ds/runs/.part-0of2-000099.parquet.12345.tmp"
+printf 'half a part' > "$WORK/ds/histories/.part-0of2-000099.parquet.12345.tmp"
 "$EXAMPLE" expect "$WORK/ds" > "$WORK/expected.json"
 "$VENV/bin/python" tests/python/read_dataset.py "$WORK/ds" "$WORK/expected.json"
 echo "python round trip: 3 passed, 0 failed"

@@ -28,7 +28,11 @@ fn real_main() -> anyhow::Result<u8> {
     let rest: Vec<String> = args.collect();
     if first == "plot" {
         anyhow::ensure!(rest.len() >= 2, "usage: sweep plot DIR OUT.png [RUN_ID]");
-        plot(&PathBuf::from(&rest[0]), &PathBuf::from(&rest[1]), rest.get(2).map(String::as_str))?;
+        plot(
+            &PathBuf::from(&rest[0]),
+            &PathBuf::from(&rest[1]),
+            rest.get(2).map(String::as_str),
+        )?;
         eprintln!("wrote {}", rest[1]);
         return Ok(0);
     }
@@ -39,7 +43,11 @@ fn real_main() -> anyhow::Result<u8> {
     }
     let mut opts = SweepOptions::default();
     let mut i = 0;
-    let value = |i: usize| rest.get(i + 1).cloned().ok_or_else(|| anyhow::anyhow!("{} needs a value", rest[i]));
+    let value = |i: usize| {
+        rest.get(i + 1)
+            .cloned()
+            .ok_or_else(|| anyhow::anyhow!("{} needs a value", rest[i]))
+    };
     while i < rest.len() {
         match rest[i].as_str() {
             "--out" => opts.out = Some(PathBuf::from(value(i)?)),
@@ -68,7 +76,11 @@ fn real_main() -> anyhow::Result<u8> {
 fn expect(dir: &Path) -> anyhow::Result<String> {
     let rows = read_runs(dir)?;
     // An ok row: a failed one may hold NaN, which JSON cannot carry.
-    let first = rows.iter().find(|r| r["status"] == "ok").or(rows.first()).ok_or_else(|| anyhow::anyhow!("{} has no runs", dir.display()))?;
+    let first = rows
+        .iter()
+        .find(|r| r["status"] == "ok")
+        .or(rows.first())
+        .ok_or_else(|| anyhow::anyhow!("{} has no runs", dir.display()))?;
     let run_parts = parts(&dir.join("runs"))?;
     let (schema, _) = read_part(&run_parts[0], Some(&["run_id"]))?;
     let columns: Vec<String> = schema.fields().iter().map(|f| f.name().clone()).collect();

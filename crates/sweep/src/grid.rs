@@ -32,7 +32,11 @@ fn expand_grid(gi: usize, g: &Grid, out: &mut Vec<Point>) {
     let mut seen: HashSet<String> = HashSet::new();
     let mut idx = vec![0usize; g.dims.len()];
     for _ in 0..n {
-        let mut values: BTreeMap<String, toml::Value> = g.set.iter().map(|f| (f.path.clone(), f.value.clone())).collect();
+        let mut values: BTreeMap<String, toml::Value> = g
+            .set
+            .iter()
+            .map(|f| (f.path.clone(), f.value.clone()))
+            .collect();
         for (d, &i) in g.dims.iter().zip(&idx) {
             for a in &d.axes {
                 values.insert(a.path.clone(), a.values[i].clone());
@@ -42,7 +46,11 @@ fn expand_grid(gi: usize, g: &Grid, out: &mut Vec<Point>) {
             values.retain(|k, _| k == "dampers.type" || !k.starts_with("dampers."));
         }
         // A canonical text of the point for the duplicate check (BTreeMap order is fixed).
-        let key = values.iter().map(|(k, v)| format!("{k}={v}")).collect::<Vec<_>>().join("\u{1f}");
+        let key = values
+            .iter()
+            .map(|(k, v)| format!("{k}={v}"))
+            .collect::<Vec<_>>()
+            .join("\u{1f}");
         if seen.insert(key) {
             out.push(Point { grid: gi, values });
         }
@@ -62,5 +70,9 @@ pub fn describe(p: &Point) -> String {
     if p.values.is_empty() {
         return "the base scene".into();
     }
-    p.values.iter().map(|(k, v)| format!("{k}={v}")).collect::<Vec<_>>().join(", ")
+    p.values
+        .iter()
+        .map(|(k, v)| format!("{k}={v}"))
+        .collect::<Vec<_>>()
+        .join(", ")
 }

@@ -57,16 +57,25 @@ impl Plan {
     pub fn new(sweep: &Sweep, standard_columns: &[&str]) -> Result<Plan, SweepError> {
         precheck(sweep)?;
         let points = expand(sweep);
-        let resolved: Vec<(String, Result<Scene, SceneError>)> = points.par_iter().map(|p| resolve_point(sweep, p)).collect();
+        let resolved: Vec<(String, Result<Scene, SceneError>)> =
+            points.par_iter().map(|p| resolve_point(sweep, p)).collect();
         let mut runs = Vec::new();
         let mut by_id: HashMap<String, ()> = HashMap::new();
         for (p, (id, scene)) in points.iter().zip(resolved) {
             if by_id.insert(id.clone(), ()).is_none() {
-                runs.push(Planned { run_id: id, point: p.clone(), scene });
+                runs.push(Planned {
+                    run_id: id,
+                    point: p.clone(),
+                    scene,
+                });
             }
         }
         let axes = axis_columns(sweep, standard_columns);
-        Ok(Plan { runs, points: points.len(), axes })
+        Ok(Plan {
+            runs,
+            points: points.len(),
+            axes,
+        })
     }
 }
 
@@ -91,7 +100,14 @@ fn resolve_point(sweep: &Sweep, p: &Point) -> (String, Result<Scene, SceneError>
         // The precheck sets every key once, so this is not expected; still a row, not a panic.
         Err(m) => {
             let id = short_hash(&format!("invalid\n{}", describe(p)));
-            return (id, Err(SceneError { file: from, key: "(set)".into(), message: m }));
+            return (
+                id,
+                Err(SceneError {
+                    file: from,
+                    key: "(set)".into(),
+                    message: m,
+                }),
+            );
         }
     };
     let doc_json = serde_json::to_string(&doc).unwrap_or_default();
@@ -108,7 +124,14 @@ fn short_hash(text: &str) -> String {
 /// A deserialisation error (the key does not exist, or the value has the wrong type), as opposed
 /// to a value out of range: a mistake in the sweep file, not a grid point to record.
 fn is_schema_error(e: &SceneError) -> bool {
-    ["unknown field", "invalid type", "unknown variant", "invalid length"].iter().any(|p| e.message.starts_with(p))
+    [
+        "unknown field",
+        "invalid type",
+        "unknown variant",
+        "invalid length",
+    ]
+    .iter()
+    .any(|p| e.message.starts_with(p))
 }
 
 /// Before anything runs: the base scene with each grid's fixed keys, then with each axis value
@@ -117,14 +140,34 @@ fn precheck(sweep: &Sweep) -> Result<(), SweepError> {
     for g in &sweep.grids {
         let mut doc = sweep.base.clone();
         for f in &g.set {
-            set_path(&mut doc, &f.path, f.value.clone()).map_err(|m| SweepError { file: sweep.file.clone(), key: f.key.clone(), message: m })?;
+            set_path(&mut doc, &f.path, f.value.clone()).map_err(|m| SweepError {
+                file: sweep.file.clone(),
+                key: f.key.clone(),
+                message: m,
+            })?;
         }
         if let Err(e) = Scene::from_table(doc.clone(), &sweep.scene_file) {
             if is_schema_error(&e) {
-                let key = g.set.iter().find(|f| e.key.replace("[0]", "") == f.path).map(|f| f.key.clone());
+                let key = g
+                    .set
+                    .iter()
+                    .find(|f| e.key.replace("[0]", "") == f.path)
+                    .map(|f| f.key.clone());
                 return Err(match key {
-                    Some(key) => SweepError { file: sweep.file.clone(), key, message: format!("not a scene key, or not a value it takes: {e}") },
-                    None => SweepError { file: e.file.clone(), key: e.key.clone(), message: e.message.clone() },
+                    Some(key) => SweepError {
+                        file: sweep.file.clone(),
+                        key,
+                        message: format!(
+                            "not a scene key, or not a value it takes: `{}`: {}",
+                            e.key,
+                            e.message.lines().next().unwrap_or("")
+                        ),
+                    },
+                    None => SweepError {
+                        file: e.file.clone(),
+                        key: e.key.clone(),
+                        message: e.message.clone(),
+                    },
                 });
             }
         }
@@ -136,11 +179,27 @@ fn precheck(sweep: &Sweep) -> Result<(), SweepError> {
                 }
                 tried.push(v);
                 let mut d = doc.clone();
-                set_path(&mut d, &a.path, v.clone()).map_err(|m| SweepError { file: sweep.file.clone(), key: a.key.clone(), message: m })?;
+                set_path(&mut d, &a.path, v.clone()).map_err(|m| SweepError {
+                    file: sweep.file.clone(),
+                    key: a.key.clone(),
+                    message: m,
+                })?;
                 if let Err(e) = Scene::from_table(d, &sweep.scene_file) {
                     if is_schema_error(&e) {
-                        let what = if e.message.starts_with("unknown field") { format!("\"{}\" is not a scene key", a.path) } else { format!("value {v} is not one the scene key takes") };
-                        return Err(SweepError { file: sweep.file.clone(), key: a.key.clone(), message: format!("{what}: `{}`: {}", e.key, e.message.lines().next().unwrap_or("")) });
+                        let what = if e.message.starts_with("unknown field") {
+                            format!("\"{}\" is not a scene key", a.path)
+                        } else {
+                            format!("value {v} is not one the scene key takes")
+                        };
+                        return Err(SweepError {
+                            file: sweep.file.clone(),
+                            key: a.key.clone(),
+                            message: format!(
+                                "{what}: `{}`: {}",
+                                e.key,
+                                e.message.lines().next().unwrap_or("")
+                            ),
+                        });
                     }
                 }
             }
@@ -159,7 +218,18 @@ fn axis_columns(sweep: &Sweep, standard: &[&str]) -> Vec<AxisColumn> {
         let values: Vec<&toml::Value> = sweep
             .grids
             .iter()
-            .flat_map(|g| g.set.iter().filter(|f| f.path == path).map(|f| &f.value).chain(g.dims.iter().flat_map(|d| d.axes.iter().filter(|a| a.path == path).flat_map(|a| a.values.iter()))))
+            .flat_map(|g| {
+                g.set
+                    .iter()
+                    .filter(|f| f.path == path)
+                    .map(|f| &f.value)
+                    .chain(g.dims.iter().flat_map(|d| {
+                        d.axes
+                            .iter()
+                            .filter(|a| a.path == path)
+                            .flat_map(|a| a.values.iter())
+                    }))
+            })
             .collect();
         let all = |f: fn(&toml::Value) -> bool| values.iter().all(|v| f(v));
         let kind = if all(|v| v.is_integer()) {

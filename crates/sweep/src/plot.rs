@@ -17,7 +17,9 @@ const FONT: &str = "sans-serif";
 
 fn ensure_font() -> Result<()> {
     static OK: OnceLock<bool> = OnceLock::new();
-    let ok = *OK.get_or_init(|| register_font(FONT, FontStyle::Normal, epaint_default_fonts::HACK_REGULAR).is_ok());
+    let ok = *OK.get_or_init(|| {
+        register_font(FONT, FontStyle::Normal, epaint_default_fonts::HACK_REGULAR).is_ok()
+    });
     if ok {
         Ok(())
     } else {
@@ -42,31 +44,77 @@ struct Series {
 /// Groups the ok runs by damper type and position (and by any other axis that varies, so a
 /// line never mixes, say, two tensions), each line sorted by wind speed; amplitudes in mm.
 fn amplitude_series(rows: &[Map<String, Value>]) -> Vec<Series> {
-    let ok: Vec<&Map<String, Value>> = rows.iter().filter(|r| r.get("status").and_then(|v| v.as_str()) == Some("ok") && num(r, "wind_speed_mps").is_some() && num(r, "amplitude_max_m").is_some()).collect();
+    let ok: Vec<&Map<String, Value>> = rows
+        .iter()
+        .filter(|r| {
+            r.get("status").and_then(|v| v.as_str()) == Some("ok")
+                && num(r, "wind_speed_mps").is_some()
+                && num(r, "amplitude_max_m").is_some()
+        })
+        .collect();
     // Axis columns other than wind and the damper keys (which damper_type/_position_m cover).
     let extra: Vec<String> = ok
         .first()
-        .map(|r| r.keys().filter(|k| !STANDARD_COLUMNS.contains(&k.as_str()) && !k.ends_with("_json") && !k.starts_with("dampers_") && !k.starts_with("wind_")).cloned().collect())
+        .map(|r| {
+            r.keys()
+                .filter(|k| {
+                    !STANDARD_COLUMNS.contains(&k.as_str())
+                        && !k.ends_with("_json")
+                        && !k.starts_with("dampers_")
+                        && !k.starts_with("wind_")
+                })
+                .cloned()
+                .collect()
+        })
         .unwrap_or_default();
-    let varying: Vec<&String> = extra.iter().filter(|k| ok.iter().any(|r| r.get(*k) != ok[0].get(*k))).collect();
+    let varying: Vec<&String> = extra
+        .iter()
+        .filter(|k| ok.iter().any(|r| r.get(*k) != ok[0].get(*k)))
+        .collect();
     let mut groups: Vec<(String, Series)> = Vec::new();
     for r in ok {
-        let ty = r.get("damper_type").and_then(|v| v.as_str()).unwrap_or("?").to_string();
+        let ty = r
+            .get("damper_type")
+            .and_then(|v| v.as_str())
+            .unwrap_or("?")
+            .to_string();
         let mut label = match num(r, "damper_position_m") {
-            Some(p) => format!("{ty} at {p} m{}", if r.get("damper_mirror") == Some(&Value::Bool(true)) { " (+ mirror)" } else { "" }),
+            Some(p) => format!(
+                "{ty} at {p} m{}",
+                if r.get("damper_mirror") == Some(&Value::Bool(true)) {
+                    " (+ mirror)"
+                } else {
+                    ""
+                }
+            ),
             None => ty,
         };
         for k in &varying {
             let v = r.get(*k).cloned().unwrap_or(Value::Null);
-            let _ = write!(label, ", {k}={}", v.as_str().map(String::from).unwrap_or_else(|| v.to_string()));
+            let _ = write!(
+                label,
+                ", {k}={}",
+                v.as_str()
+                    .map(String::from)
+                    .unwrap_or_else(|| v.to_string())
+            );
         }
         if r.get("surrogate") == Some(&Value::Bool(true)) {
             label.push_str(" [surrogate damper]");
         }
-        let pt = (num(r, "wind_speed_mps").unwrap(), num(r, "amplitude_max_m").unwrap() * 1e3);
+        let pt = (
+            num(r, "wind_speed_mps").unwrap(),
+            num(r, "amplitude_max_m").unwrap() * 1e3,
+        );
         match groups.iter_mut().find(|(l, _)| *l == label) {
             Some((_, s)) => s.points.push(pt),
-            None => groups.push((label.clone(), Series { label, points: vec![pt] })),
+            None => groups.push((
+                label.clone(),
+                Series {
+                    label,
+                    points: vec![pt],
+                },
+            )),
         }
     }
     let mut out: Vec<Series> = groups.into_iter().map(|(_, s)| s).collect();
@@ -89,55 +137,111 @@ pub fn plot(dir: &Path, out_png: &Path, run_id: Option<&str>) -> Result<()> {
     }
     let series = amplitude_series(&rows);
     let chosen: &Map<String, Value> = match run_id {
-        Some(id) => rows.iter().find(|r| r.get("run_id").and_then(|v| v.as_str()) == Some(id)).ok_or_else(|| anyhow!("no run `{id}` in {}", dir.display()))?,
+        Some(id) => rows
+            .iter()
+            .find(|r| r.get("run_id").and_then(|v| v.as_str()) == Some(id))
+            .ok_or_else(|| anyhow!("no run `{id}` in {}", dir.display()))?,
         None => rows
             .iter()
             .filter(|r| r.get("status").and_then(|v| v.as_str()) == Some("ok"))
-            .max_by(|a, b| num(a, "amplitude_max_m").unwrap_or(f64::MIN).total_cmp(&num(b, "amplitude_max_m").unwrap_or(f64::MIN)))
+            .max_by(|a, b| {
+                num(a, "amplitude_max_m")
+                    .unwrap_or(f64::MIN)
+                    .total_cmp(&num(b, "amplitude_max_m").unwrap_or(f64::MIN))
+            })
             .unwrap_or(&rows[0]),
     };
-    let chosen_id = chosen.get("run_id").and_then(|v| v.as_str()).unwrap_or("").to_string();
+    let chosen_id = chosen
+        .get("run_id")
+        .and_then(|v| v.as_str())
+        .unwrap_or("")
+        .to_string();
     let hist = read_histories(dir, &chosen_id)?;
 
     let mut txt = String::new();
-    let _ = writeln!(txt, "aeolian plot of {} ({} runs)", dir.display(), rows.len());
+    let _ = writeln!(
+        txt,
+        "aeolian plot of {} ({} runs)",
+        dir.display(),
+        rows.len()
+    );
     let _ = writeln!(txt, "\ntop: steady amplitude, zero-to-peak (mm) against wind speed (m/s), runs with status ok; one line per damper type and position");
     if series.is_empty() {
         let _ = writeln!(txt, "  (no ok runs with wind)");
     }
     for (i, s) in series.iter().enumerate() {
         let c = Palette99::pick(i).to_rgba();
-        let _ = writeln!(txt, "  line {} colour #{:02x}{:02x}{:02x}: {}", i + 1, c.0, c.1, c.2, s.label);
+        let _ = writeln!(
+            txt,
+            "  line {} colour #{:02x}{:02x}{:02x}: {}",
+            i + 1,
+            c.0,
+            c.1,
+            c.2,
+            s.label
+        );
         for (x, y) in &s.points {
             let _ = writeln!(txt, "    {x:8.3} m/s  {y:10.4} mm");
         }
     }
     let describe = |r: &Map<String, Value>| {
         let ty = r.get("damper_type").and_then(|v| v.as_str()).unwrap_or("?");
-        let pos = num(r, "damper_position_m").map(|p| format!(" at {p} m")).unwrap_or_default();
-        let sur = if r.get("surrogate") == Some(&Value::Bool(true)) { " [surrogate damper]" } else { "" };
-        let wind = num(r, "wind_speed_mps").map(|w| format!("wind {w} m/s, ")).unwrap_or_default();
-        format!("{wind}damper {ty}{pos}{sur}, status {}", r.get("status").and_then(|v| v.as_str()).unwrap_or("?"))
+        let pos = num(r, "damper_position_m")
+            .map(|p| format!(" at {p} m"))
+            .unwrap_or_default();
+        let sur = if r.get("surrogate") == Some(&Value::Bool(true)) {
+            " [surrogate damper]"
+        } else {
+            ""
+        };
+        let wind = num(r, "wind_speed_mps")
+            .map(|w| format!("wind {w} m/s, "))
+            .unwrap_or_default();
+        format!(
+            "{wind}damper {ty}{pos}{sur}, status {}",
+            r.get("status").and_then(|v| v.as_str()).unwrap_or("?")
+        )
     };
     let title2 = format!("run {chosen_id}: {}", describe(chosen));
-    let _ = writeln!(txt, "\nbottom: displacement y (mm) against time t (s) of {title2}");
+    let _ = writeln!(
+        txt,
+        "\nbottom: displacement y (mm) against time t (s) of {title2}"
+    );
     for (i, h) in hist.iter().enumerate() {
         let c = Palette99::pick(i).to_rgba();
-        let (lo, hi) = h.y_m.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &y| (a.min(y), b.max(y)));
+        let (lo, hi) = h
+            .y_m
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &y| {
+                (a.min(y), b.max(y))
+            });
         let _ = writeln!(txt, "  probe {} at {} m, colour #{:02x}{:02x}{:02x}: {} samples, t {}..{} s, y {:.4}..{:.4} mm", h.probe, h.position_m, c.0, c.1, c.2, h.t_s.len(), h.t_s.first().unwrap_or(&0.0), h.t_s.last().unwrap_or(&0.0), lo * 1e3, hi * 1e3);
     }
 
     // Drawn under a hidden name ending in .png (the encoder goes by the extension), then renamed.
-    let tmp_png = out_png.with_file_name(format!(".{}.{}.tmp.png", out_png.file_stem().unwrap_or_default().to_string_lossy(), std::process::id()));
+    let tmp_png = out_png.with_file_name(format!(
+        ".{}.{}.tmp.png",
+        out_png.file_stem().unwrap_or_default().to_string_lossy(),
+        std::process::id()
+    ));
     {
         let root = BitMapBackend::new(&tmp_png, (1200, 1000)).into_drawing_area();
         root.fill(&WHITE).map_err(pe)?;
         let (top, bottom) = root.split_vertically(500);
 
         let xs = series.iter().flat_map(|s| s.points.iter().map(|p| p.0));
-        let (x0, x1) = xs.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(x), b.max(x)));
-        let (x0, x1) = if x0.is_finite() { (x0 - 0.25, x1 + 0.25) } else { (0.0, 1.0) };
-        let y1 = series.iter().flat_map(|s| s.points.iter().map(|p| p.1)).fold(0.0f64, f64::max);
+        let (x0, x1) = xs.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+            (a.min(x), b.max(x))
+        });
+        let (x0, x1) = if x0.is_finite() {
+            (x0 - 0.25, x1 + 0.25)
+        } else {
+            (0.0, 1.0)
+        };
+        let y1 = series
+            .iter()
+            .flat_map(|s| s.points.iter().map(|p| p.1))
+            .fold(0.0f64, f64::max);
         let y1 = if y1 > 0.0 { y1 * 1.15 } else { 1.0 };
         let mut c = ChartBuilder::on(&top)
             .caption("steady amplitude against wind speed", (FONT, 22))
@@ -146,40 +250,91 @@ pub fn plot(dir: &Path, out_png: &Path, run_id: Option<&str>) -> Result<()> {
             .y_label_area_size(70)
             .build_cartesian_2d(x0..x1, 0.0..y1)
             .map_err(pe)?;
-        c.configure_mesh().x_desc("wind speed (m/s)").y_desc("amplitude, zero-to-peak (mm)").label_style((FONT, 14)).draw().map_err(pe)?;
+        c.configure_mesh()
+            .x_desc("wind speed (m/s)")
+            .y_desc("amplitude, zero-to-peak (mm)")
+            .label_style((FONT, 14))
+            .draw()
+            .map_err(pe)?;
         for (i, s) in series.iter().enumerate() {
             let color = Palette99::pick(i).mix(1.0);
             c.draw_series(LineSeries::new(s.points.clone(), color.stroke_width(2)))
                 .map_err(pe)?
                 .label(s.label.clone())
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
-            c.draw_series(s.points.iter().map(|&p| Circle::new(p, 3, color.filled()))).map_err(pe)?;
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+                });
+            c.draw_series(s.points.iter().map(|&p| Circle::new(p, 3, color.filled())))
+                .map_err(pe)?;
         }
         if !series.is_empty() {
-            c.configure_series_labels().label_font((FONT, 13)).background_style(WHITE.mix(0.85)).border_style(BLACK).position(SeriesLabelPosition::UpperLeft).draw().map_err(pe)?;
+            c.configure_series_labels()
+                .label_font((FONT, 13))
+                .background_style(WHITE.mix(0.85))
+                .border_style(BLACK)
+                .position(SeriesLabelPosition::UpperLeft)
+                .draw()
+                .map_err(pe)?;
         }
 
-        let t1 = hist.iter().filter_map(|h| h.t_s.last().copied()).fold(0.0f64, f64::max);
-        let t0 = hist.iter().filter_map(|h| h.t_s.first().copied()).fold(t1, f64::min);
-        let ya = hist.iter().flat_map(|h| h.y_m.iter()).filter(|y| y.is_finite()).fold(0.0f64, |m, y| m.max(y.abs())) * 1e3;
+        let t1 = hist
+            .iter()
+            .filter_map(|h| h.t_s.last().copied())
+            .fold(0.0f64, f64::max);
+        let t0 = hist
+            .iter()
+            .filter_map(|h| h.t_s.first().copied())
+            .fold(t1, f64::min);
+        let ya = hist
+            .iter()
+            .flat_map(|h| h.y_m.iter())
+            .filter(|y| y.is_finite())
+            .fold(0.0f64, |m, y| m.max(y.abs()))
+            * 1e3;
         let ya = if ya > 0.0 { ya * 1.1 } else { 1.0 };
         let t1 = if t1 > t0 { t1 } else { t0 + 1.0 };
-        let mut c = ChartBuilder::on(&bottom).caption(&title2, (FONT, 18)).margin(15).x_label_area_size(45).y_label_area_size(70).build_cartesian_2d(t0..t1, -ya..ya).map_err(pe)?;
-        c.configure_mesh().x_desc("time (s)").y_desc("displacement y (mm)").label_style((FONT, 14)).draw().map_err(pe)?;
+        let mut c = ChartBuilder::on(&bottom)
+            .caption(&title2, (FONT, 18))
+            .margin(15)
+            .x_label_area_size(45)
+            .y_label_area_size(70)
+            .build_cartesian_2d(t0..t1, -ya..ya)
+            .map_err(pe)?;
+        c.configure_mesh()
+            .x_desc("time (s)")
+            .y_desc("displacement y (mm)")
+            .label_style((FONT, 14))
+            .draw()
+            .map_err(pe)?;
         for (i, h) in hist.iter().enumerate() {
             let color = Palette99::pick(i).mix(1.0);
-            let pts: Vec<(f64, f64)> = h.t_s.iter().zip(&h.y_m).filter(|(_, y)| y.is_finite()).map(|(&t, &y)| (t, y * 1e3)).collect();
+            let pts: Vec<(f64, f64)> = h
+                .t_s
+                .iter()
+                .zip(&h.y_m)
+                .filter(|(_, y)| y.is_finite())
+                .map(|(&t, &y)| (t, y * 1e3))
+                .collect();
             c.draw_series(LineSeries::new(pts, color.stroke_width(1)))
                 .map_err(pe)?
                 .label(format!("probe {} at {} m", h.probe, h.position_m))
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+                });
         }
         if !hist.is_empty() {
-            c.configure_series_labels().label_font((FONT, 13)).background_style(WHITE.mix(0.85)).border_style(BLACK).position(SeriesLabelPosition::UpperRight).draw().map_err(pe)?;
+            c.configure_series_labels()
+                .label_font((FONT, 13))
+                .background_style(WHITE.mix(0.85))
+                .border_style(BLACK)
+                .position(SeriesLabelPosition::UpperRight)
+                .draw()
+                .map_err(pe)?;
         }
         root.present().map_err(pe)?;
     }
-    std::fs::rename(&tmp_png, out_png).map_err(|e| anyhow!("cannot write {}: {e}", out_png.display()))?;
+    std::fs::rename(&tmp_png, out_png)
+        .map_err(|e| anyhow!("cannot write {}: {e}", out_png.display()))?;
     crate::store::write_atomic(&out_png.with_extension("txt"), &txt)?;
     Ok(())
 }

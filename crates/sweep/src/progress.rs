@@ -32,7 +32,15 @@ impl Progress {
             b
         });
         let now = Instant::now();
-        Progress { bar, label: label.into(), total: total as u64, done: 0, failed: 0, start: now, last_line: now }
+        Progress {
+            bar,
+            label: label.into(),
+            total: total as u64,
+            done: 0,
+            failed: 0,
+            start: now,
+            last_line: now,
+        }
     }
 
     /// Counts one finished run.
@@ -67,8 +75,18 @@ impl Progress {
         self.last_line = Instant::now();
         let t = self.start.elapsed().as_secs_f64();
         let rate = if t > 0.0 { self.done as f64 / t } else { 0.0 };
-        let eta = if rate > 0.0 { format!("{:.0} s", (self.total - self.done.min(self.total)) as f64 / rate) } else { "-".into() };
-        eprintln!("{}: {}/{} runs, {rate:.2} runs/s, ETA {eta}, {} failed", self.label, self.done, self.total, self.failed);
+        let eta = if rate > 0.0 {
+            format!(
+                "{:.0} s",
+                (self.total - self.done.min(self.total)) as f64 / rate
+            )
+        } else {
+            "-".into()
+        };
+        eprintln!(
+            "{}: {}/{} runs, {rate:.2} runs/s, ETA {eta}, {} failed",
+            self.label, self.done, self.total, self.failed
+        );
     }
 
     /// Ends the display (the bar is cleared; the plain form prints a last line).

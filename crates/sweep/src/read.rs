@@ -30,14 +30,22 @@ fn cell(a: &dyn Array, i: usize) -> Value {
 pub(crate) fn read_runs_parts(dir: &Path) -> Result<Vec<(PathBuf, Map<String, Value>)>> {
     let runs = dir.join("runs");
     if !runs.is_dir() {
-        anyhow::bail!("{} is not a sweep dataset: it has no runs/ directory", dir.display());
+        anyhow::bail!(
+            "{} is not a sweep dataset: it has no runs/ directory",
+            dir.display()
+        );
     }
     let mut out = Vec::new();
     for p in parts(&runs)? {
         let (schema, batches) = read_part(&p, None)?;
         for b in batches {
             for i in 0..b.num_rows() {
-                let row: Map<String, Value> = schema.fields().iter().zip(b.columns()).map(|(f, c)| (f.name().clone(), cell(c.as_ref(), i))).collect();
+                let row: Map<String, Value> = schema
+                    .fields()
+                    .iter()
+                    .zip(b.columns())
+                    .map(|(f, c)| (f.name().clone(), cell(c.as_ref(), i)))
+                    .collect();
                 out.push((p.clone(), row));
             }
         }
@@ -48,8 +56,13 @@ pub(crate) fn read_runs_parts(dir: &Path) -> Result<Vec<(PathBuf, Map<String, Va
 /// Reads every row of a dataset's runs table (all parts), sorted by `run_id`. Each row maps
 /// column name → value; nulls (and non-finite floats) are `null`, list columns are arrays.
 pub fn read_runs(dir: &Path) -> Result<Vec<Map<String, Value>>> {
-    let mut rows: Vec<Map<String, Value>> = read_runs_parts(dir)?.into_iter().map(|(_, r)| r).collect();
-    rows.sort_by(|a, b| a.get("run_id").and_then(|v| v.as_str()).cmp(&b.get("run_id").and_then(|v| v.as_str())));
+    let mut rows: Vec<Map<String, Value>> =
+        read_runs_parts(dir)?.into_iter().map(|(_, r)| r).collect();
+    rows.sort_by(|a, b| {
+        a.get("run_id")
+            .and_then(|v| v.as_str())
+            .cmp(&b.get("run_id").and_then(|v| v.as_str()))
+    });
     Ok(rows)
 }
 
@@ -66,13 +79,25 @@ pub struct History {
 /// that holds the run, so only one file is read).
 pub fn read_histories(dir: &Path, run_id: &str) -> Result<Vec<History>> {
     let rows = read_runs_parts(dir)?;
-    let (part, _) = rows.iter().find(|(_, r)| r.get("run_id").and_then(|v| v.as_str()) == Some(run_id)).with_context(|| format!("no run `{run_id}` in {}", dir.display()))?;
+    let (part, _) = rows
+        .iter()
+        .find(|(_, r)| r.get("run_id").and_then(|v| v.as_str()) == Some(run_id))
+        .with_context(|| format!("no run `{run_id}` in {}", dir.display()))?;
     let hpart = dir.join("histories").join(part.file_name().unwrap());
     let (_, batches) = read_part(&hpart, None)?;
     let mut out: Vec<History> = Vec::new();
     for b in batches {
-        let col = |n: &str| b.column_by_name(n).with_context(|| format!("{}: no column `{n}`", hpart.display()));
-        let (ids, probe, pos, t, y) = (col("run_id")?.as_string::<i32>(), col("probe")?.as_primitive::<Int32Type>(), col("position_m")?.as_primitive::<Float64Type>(), col("t_s")?.as_primitive::<Float64Type>(), col("y_m")?.as_primitive::<Float64Type>());
+        let col = |n: &str| {
+            b.column_by_name(n)
+                .with_context(|| format!("{}: no column `{n}`", hpart.display()))
+        };
+        let (ids, probe, pos, t, y) = (
+            col("run_id")?.as_string::<i32>(),
+            col("probe")?.as_primitive::<Int32Type>(),
+            col("position_m")?.as_primitive::<Float64Type>(),
+            col("t_s")?.as_primitive::<Float64Type>(),
+            col("y_m")?.as_primitive::<Float64Type>(),
+        );
         for i in 0..b.num_rows() {
             if ids.value(i) != run_id {
                 continue;
@@ -81,7 +106,12 @@ pub fn read_histories(dir: &Path, run_id: &str) -> Result<Vec<History>> {
             let h = match out.iter_mut().find(|h| h.probe == k) {
                 Some(h) => h,
                 None => {
-                    out.push(History { probe: k, position_m: pos.value(i), t_s: vec![], y_m: vec![] });
+                    out.push(History {
+                        probe: k,
+                        position_m: pos.value(i),
+                        t_s: vec![],
+                        y_m: vec![],
+                    });
                     out.last_mut().unwrap()
                 }
             };

@@ -122,7 +122,10 @@ fn base_row(p: &Planned, axes: &[AxisColumn], grid_label: Option<&str>) -> RunRo
     RunRow {
         run_id: p.run_id.clone(),
         grid: grid_label.map(String::from),
-        axes: axes.iter().map(|a| p.point.values.get(&a.path).cloned()).collect(),
+        axes: axes
+            .iter()
+            .map(|a| p.point.values.get(&a.path).cloned())
+            .collect(),
         ..Default::default()
     }
 }
@@ -142,7 +145,11 @@ fn scene_columns(r: &mut RunRow, s: &Scene) {
             kinds.push(&d.kind);
         }
     }
-    r.damper_type = Some(if kinds.is_empty() { "none".into() } else { kinds.join("+") });
+    r.damper_type = Some(if kinds.is_empty() {
+        "none".into()
+    } else {
+        kinds.join("+")
+    });
     r.damper_position_m = s.dampers.iter().find(|d| !d.mirrored).map(|d| d.position_m);
     r.damper_count = Some(s.dampers.len() as i64);
     r.damper_mirror = Some(s.dampers.iter().any(|d| d.mirrored));
@@ -162,7 +169,14 @@ pub fn invalid_row(p: &Planned, axes: &[AxisColumn], grid_label: Option<&str>) -
 }
 
 /// The row of a run whose solver panicked (a bug; the sweep goes on).
-pub fn panicked_row(p: &Planned, scene: &Scene, axes: &[AxisColumn], grid_label: Option<&str>, message: String, wall_s: f64) -> RunRow {
+pub fn panicked_row(
+    p: &Planned,
+    scene: &Scene,
+    axes: &[AxisColumn],
+    grid_label: Option<&str>,
+    message: String,
+    wall_s: f64,
+) -> RunRow {
     let mut r = base_row(p, axes, grid_label);
     scene_columns(&mut r, scene);
     r.status = "panicked".into();
@@ -174,7 +188,13 @@ pub fn panicked_row(p: &Planned, scene: &Scene, axes: &[AxisColumn], grid_label:
 /// The row of a finished run. Fields the solver may add later (`damper_power_w`,
 /// `amplitude_at_dampers_m`) are read from its serialised outcome, so they fill in when they
 /// appear; the whole outcome (less timings) is kept in `outcome_json`.
-pub fn outcome_row(p: &Planned, scene: &Scene, o: &Outcome, axes: &[AxisColumn], grid_label: Option<&str>) -> RunRow {
+pub fn outcome_row(
+    p: &Planned,
+    scene: &Scene,
+    o: &Outcome,
+    axes: &[AxisColumn],
+    grid_label: Option<&str>,
+) -> RunRow {
     let mut r = base_row(p, axes, grid_label);
     scene_columns(&mut r, scene);
     r.status = match o.status {
@@ -209,7 +229,10 @@ pub fn outcome_row(p: &Planned, scene: &Scene, o: &Outcome, axes: &[AxisColumn],
             m.remove(*k);
         }
         r.damper_power_w = m.get("damper_power_w").and_then(|v| v.as_f64());
-        r.amplitude_at_dampers_m = m.get("amplitude_at_dampers_m").and_then(|v| v.as_array()).map(|a| a.iter().map(|x| x.as_f64().unwrap_or(f64::NAN)).collect());
+        r.amplitude_at_dampers_m = m
+            .get("amplitude_at_dampers_m")
+            .and_then(|v| v.as_array())
+            .map(|a| a.iter().map(|x| x.as_f64().unwrap_or(f64::NAN)).collect());
     }
     r.outcome_json = Some(json.to_string());
     r

@@ -57,9 +57,15 @@ pub struct SweepReport {
     pub out_dir: PathBuf,
     /// Wall time of the whole sweep, s.
     pub wall_s: f64,
-    /// Time the writer spent building and writing parts, s (on its own thread, overlapping
-    /// the runs).
+    /// Time the writer spent encoding and writing parts, s: an upper bound on what the store
+    /// costs, as it runs on its own thread, overlapping the runs.
     pub store_s: f64,
+    /// Of that, the time after the last run finished (the last commit): what the store adds to
+    /// the wall time for certain, s.
+    pub store_tail_s: f64,
+    /// CPU time of the writer thread, s (where the platform tells): on a machine whose cores
+    /// are all running runs, the busy time above stretches with the contention; this does not.
+    pub store_cpu_s: Option<f64>,
 }
 
 impl SweepReport {
@@ -78,7 +84,7 @@ impl SweepReport {
 
 impl fmt::Display for SweepReport {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let left = self.total - self.skipped.min(self.total) - self.ran.min(self.total - self.skipped.min(self.total));
+        let left = self.total.saturating_sub(self.skipped + self.ran);
         write!(
             f,
             "sweep {} (shard {}/{}): {} runs, {} already stored, {} ran, {} failed{} in {:.1} s → {}",
@@ -102,11 +108,25 @@ impl fmt::Display for SweepReport {
 /// batched. A kill loses the runs in flight and at most about (cost / STORE_BUDGET) ≈ 4 s of
 /// finished compute.
 const STORE_BUDGET: f64 = 0.005;
-/// Nothing waits longer than this to be written (invalid rows cost no compute).
+/// Nothing waits longer than this to be written (invalid rows cost no compute), unless the
+/// environment says otherwise: `AEOLIAN_SWEEP_COMMIT_S` (seconds; 0 writes each run as it
+/// finishes, for machines that get preempted often).
 const MAX_PENDING_AGE: Duration = Duration::from_secs(10);
+/// The environment variable that overrides [`MAX_PENDING_AGE`].
+pub const COMMIT_ENV: &str = "AEOLIAN_SWEEP_COMMIT_S";
+
+fn max_pending_age() -> Result<Duration> {
+    match std::env::var(COMMIT_ENV) {
+        Err(_) => Ok(MAX_PENDING_AGE),
+        Ok(v) => match v.trim().parse::<f64>() {
+            Ok(s) if s.is_finite() && s >= 0.0 => Ok(Duration::from_secs_f64(s)),
+            _ => bail!("environment {COMMIT_ENV}=\"{v}\" is not allowed: seconds, ≥ 0 (0 writes each run as it finishes)"),
+        },
+    }
+}
 /// Most runs in one part.
 const MAX_BATCH_RUNS: usize = 256;
-/// Most history rows held before a part is written (bounds the writer's memory, ~80 MB).
+/// Most history rows in one part (a few row groups: parts stay a size readers handle well).
 const MAX_BATCH_HISTORY_ROWS: usize = 2_000_000;
 /// The first guess of a part's cost, s, before one has been measured.
 const FIRST_COST_GUESS_S: f64 = 0.02;
@@ -125,10 +145,15 @@ fn register(flags: &Arc<Flags>) {
         // Best effort: a host program may have its own handler already.
         let _ = ctrlc::set_handler(|| {
             let list = ACTIVE.lock().unwrap_or_else(|e| e.into_inner());
-            let mut again = false;
+            let (mut again, mut active) = (false, 0);
             for f in list.iter().filter_map(Weak::upgrade) {
                 again |= f.interrupted.swap(true, Ordering::SeqCst);
                 f.stop.store(true, Ordering::SeqCst);
+                active += 1;
+            }
+            // No sweep running (the handler outlives them): Ctrl-C means what it usually does.
+            if active == 0 {
+                std::process::exit(130);
             }
             if again {
                 eprintln!("\nCtrl-C again: exiting now (stored parts are whole; finished runs not yet written are lost)");
@@ -144,15 +169,27 @@ fn register(flags: &Arc<Flags>) {
 
 /// The shard from the options or from a Slurm job array's environment.
 fn resolve_shard(opt: Option<(usize, usize)>) -> Result<(usize, usize)> {
+    shard_from(opt, |k| std::env::var(k).ok())
+}
+
+/// [`resolve_shard`] with the environment as a function (for tests).
+pub fn shard_from(
+    opt: Option<(usize, usize)>,
+    env: impl Fn(&str) -> Option<String>,
+) -> Result<(usize, usize)> {
     let (k, n) = match opt {
         Some(s) => s,
-        None => match (std::env::var("SLURM_ARRAY_TASK_ID"), std::env::var("SLURM_ARRAY_TASK_COUNT")) {
-            (Ok(id), Ok(count)) => {
-                let num = |name: &str, v: &str| -> Result<usize> { v.trim().parse().with_context(|| format!("environment {name}=\"{v}\" is not a whole number")) };
+        None => match (env("SLURM_ARRAY_TASK_ID"), env("SLURM_ARRAY_TASK_COUNT")) {
+            (Some(id), Some(count)) => {
+                let num = |name: &str, v: &str| -> Result<usize> {
+                    v.trim().parse().with_context(|| {
+                        format!("environment {name}=\"{v}\" is not a whole number")
+                    })
+                };
                 let id = num("SLURM_ARRAY_TASK_ID", &id)?;
-                let min = match std::env::var("SLURM_ARRAY_TASK_MIN") {
-                    Ok(m) => num("SLURM_ARRAY_TASK_MIN", &m)?,
-                    Err(_) => 0,
+                let min = match env("SLURM_ARRAY_TASK_MIN") {
+                    Some(m) => num("SLURM_ARRAY_TASK_MIN", &m)?,
+                    None => 0,
                 };
                 if id < min {
                     bail!("SLURM_ARRAY_TASK_ID={id} is below SLURM_ARRAY_TASK_MIN={min}");
@@ -163,7 +200,7 @@ fn resolve_shard(opt: Option<(usize, usize)>) -> Result<(usize, usize)> {
         },
     };
     if n == 0 || k >= n {
-        bail!("shard {k}/{n} is not allowed: 0 ≤ K < N (the array must be contiguous, e.g. --array=0-{})", n.max(1) - 1);
+        bail!("shard {k}/{n} is not allowed: 0 ≤ K < N (a Slurm array must be one contiguous range, e.g. --array=0-{})", n.max(1) - 1);
     }
     Ok((k, n))
 }
@@ -172,7 +209,10 @@ fn resolve_shard(opt: Option<(usize, usize)>) -> Result<(usize, usize)> {
 pub fn parse_shard(text: &str) -> Result<(usize, usize)> {
     let bad = || anyhow::anyhow!("--shard `{text}`: expected K/N with 0 ≤ K < N, e.g. --shard 0/4");
     let (k, n) = text.split_once('/').ok_or_else(bad)?;
-    let (k, n): (usize, usize) = (k.trim().parse().map_err(|_| bad())?, n.trim().parse().map_err(|_| bad())?);
+    let (k, n): (usize, usize) = (
+        k.trim().parse().map_err(|_| bad())?,
+        n.trim().parse().map_err(|_| bad())?,
+    );
     if n == 0 || k >= n {
         return Err(bad());
     }
@@ -187,19 +227,46 @@ pub fn run_sweep(sweep_path: &Path, opts: &SweepOptions) -> Result<SweepReport> 
     let jobs = match opts.jobs {
         Some(0) => bail!("--jobs 0 is not allowed: at least 1"),
         Some(j) => j,
-        None => std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1),
+        None => std::thread::available_parallelism()
+            .map(|n| n.get())
+            .unwrap_or(1),
     };
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(jobs).thread_name(|i| format!("aeolian-run-{i}")).build()?;
+    let max_age = max_pending_age()?;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs)
+        .thread_name(|i| format!("aeolian-run-{i}"))
+        .build()?;
     let plan = pool.install(|| Plan::new(&sweep, STANDARD_COLUMNS))?;
-    let mine: Vec<&Planned> = plan.runs.iter().filter(|p| shard_of(&p.run_id, shard.1) == shard.0).collect();
-    let out_dir = opts.out.clone().unwrap_or_else(|| PathBuf::from("results").join(&sweep.name));
+    let mine: Vec<&Planned> = plan
+        .runs
+        .iter()
+        .filter(|p| shard_of(&p.run_id, shard.1) == shard.0)
+        .collect();
+    let out_dir = opts
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("results").join(&sweep.name));
     let (store, stored) = Store::open(&out_dir, &sweep, shard, opts.force, &plan.axes)?;
 
-    let skipped = mine.iter().filter(|p| stored.contains_key(&p.run_id)).count();
-    let failed_before = mine.iter().filter(|p| stored.get(&p.run_id).is_some_and(|s| s != "ok")).count();
-    let todo: Vec<&Planned> = mine.iter().copied().filter(|p| !stored.contains_key(&p.run_id)).collect();
+    let skipped = mine
+        .iter()
+        .filter(|p| stored.contains_key(&p.run_id))
+        .count();
+    let failed_before = mine
+        .iter()
+        .filter(|p| stored.get(&p.run_id).is_some_and(|s| s != "ok"))
+        .count();
+    let todo: Vec<&Planned> = mine
+        .iter()
+        .copied()
+        .filter(|p| !stored.contains_key(&p.run_id))
+        .collect();
     let invalid: Vec<&&Planned> = todo.iter().filter(|p| p.scene.is_err()).collect();
-    let label = if shard.1 > 1 { format!("{} [{}/{}]", sweep.name, shard.0, shard.1) } else { sweep.name.clone() };
+    let label = if shard.1 > 1 {
+        format!("{} [{}/{}]", sweep.name, shard.0, shard.1)
+    } else {
+        sweep.name.clone()
+    };
     eprintln!(
         "{label}: {} grid points, {} runs in this shard, {} stored, {} to run on {jobs} threads → {}",
         plan.points,
@@ -212,12 +279,17 @@ pub fn run_sweep(sweep_path: &Path, opts: &SweepOptions) -> Result<SweepReport> 
         eprintln!("{label}: {} of the runs to do are not valid scenes and are recorded as \"invalid\"; the first: {}", invalid.len(), first.scene.as_ref().err().unwrap());
     }
 
-    let flags = Arc::new(Flags { stop: AtomicBool::new(false), interrupted: AtomicBool::new(false) });
+    let flags = Arc::new(Flags {
+        stop: AtomicBool::new(false),
+        interrupted: AtomicBool::new(false),
+    });
     register(&flags);
     let (tx, rx) = sync_channel::<RunResult>(4 * jobs + 16);
     let progress = Progress::new(todo.len(), &label);
     let wflags = flags.clone();
-    let writer = std::thread::Builder::new().name("aeolian-store".into()).spawn(move || writer_loop(rx, store, progress, &wflags))?;
+    let writer = std::thread::Builder::new()
+        .name("aeolian-store".into())
+        .spawn(move || writer_loop(rx, store, progress, &wflags, max_age))?;
 
     let axes = &plan.axes;
     let fail_fast = opts.fail_fast;
@@ -229,19 +301,47 @@ pub fn run_sweep(sweep_path: &Path, opts: &SweepOptions) -> Result<SweepReport> 
             }
             let grid_label = sweep.grids[p.point.grid].label.as_deref();
             let result = match &p.scene {
-                Err(_) => RunResult { row: invalid_row(p, axes, grid_label), histories: vec![] },
+                Err(_) => RunResult {
+                    row: invalid_row(p, axes, grid_label),
+                    histories: vec![],
+                },
                 Ok(scene) => {
                     let t = Instant::now();
-                    let run = catch_unwind(AssertUnwindSafe(|| simulate_with(scene, RunOptions { cancel: Some(stop), ..Default::default() })));
+                    let run = catch_unwind(AssertUnwindSafe(|| {
+                        simulate_with(
+                            scene,
+                            RunOptions {
+                                cancel: Some(stop),
+                                ..Default::default()
+                            },
+                        )
+                    }));
                     match run {
                         Ok(o) if o.status == Status::Cancelled => return,
                         Ok(mut o) => {
                             let histories = std::mem::take(&mut o.histories);
-                            RunResult { row: outcome_row(p, scene, &o, axes, grid_label), histories }
+                            RunResult {
+                                row: outcome_row(p, scene, &o, axes, grid_label),
+                                histories,
+                            }
                         }
                         Err(e) => {
-                            let msg = e.downcast_ref::<&str>().map(|s| s.to_string()).or_else(|| e.downcast_ref::<String>().cloned()).unwrap_or_else(|| "the solver panicked".into());
-                            RunResult { row: panicked_row(p, scene, axes, grid_label, format!("solver panicked: {msg}"), t.elapsed().as_secs_f64()), histories: vec![] }
+                            let msg = e
+                                .downcast_ref::<&str>()
+                                .map(|s| s.to_string())
+                                .or_else(|| e.downcast_ref::<String>().cloned())
+                                .unwrap_or_else(|| "the solver panicked".into());
+                            RunResult {
+                                row: panicked_row(
+                                    p,
+                                    scene,
+                                    axes,
+                                    grid_label,
+                                    format!("solver panicked: {msg}"),
+                                    t.elapsed().as_secs_f64(),
+                                ),
+                                histories: vec![],
+                            }
                         }
                     }
                 }
@@ -254,7 +354,9 @@ pub fn run_sweep(sweep_path: &Path, opts: &SweepOptions) -> Result<SweepReport> 
         });
     });
     drop(tx);
-    let w = writer.join().map_err(|_| anyhow::anyhow!("the store's writer thread panicked"))??;
+    let w = writer
+        .join()
+        .map_err(|_| anyhow::anyhow!("the store's writer thread panicked"))??;
     Ok(SweepReport {
         name: sweep.name.clone(),
         shard,
@@ -268,6 +370,8 @@ pub fn run_sweep(sweep_path: &Path, opts: &SweepOptions) -> Result<SweepReport> 
         out_dir,
         wall_s: t0.elapsed().as_secs_f64(),
         store_s: w.store_s,
+        store_tail_s: w.tail_s,
+        store_cpu_s: w.cpu_s,
     })
 }
 
@@ -275,68 +379,120 @@ struct WriterStats {
     ran: usize,
     failed: usize,
     store_s: f64,
+    tail_s: f64,
+    cpu_s: Option<f64>,
 }
 
-/// Collects finished runs and writes them in batches (see [`STORE_BUDGET`]).
-fn writer_loop(rx: Receiver<RunResult>, mut store: Store, mut progress: Progress, flags: &Flags) -> Result<WriterStats> {
-    let mut stats = WriterStats { ran: 0, failed: 0, store_s: 0.0 };
+/// CPU time of the calling thread, s.
+#[cfg(unix)]
+fn thread_cpu_s() -> Option<f64> {
+    let mut ts = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: clock_gettime only writes the timespec it is given.
+    let rc = unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
+    (rc == 0).then(|| ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9)
+}
+#[cfg(not(unix))]
+fn thread_cpu_s() -> Option<f64> {
+    None
+}
+
+/// Collects finished runs and writes them in parts (see [`STORE_BUDGET`]): each run's
+/// histories are encoded as it arrives; a part is committed when due.
+fn writer_loop(
+    rx: Receiver<RunResult>,
+    mut store: Store,
+    mut progress: Progress,
+    flags: &Flags,
+    max_age: Duration,
+) -> Result<WriterStats> {
+    let cpu0 = thread_cpu_s();
+    let mut stats = WriterStats {
+        ran: 0,
+        failed: 0,
+        store_s: 0.0,
+        tail_s: 0.0,
+        cpu_s: None,
+    };
     let mut batch = Batch::default();
     let mut cost_s = FIRST_COST_GUESS_S;
-    let mut flush = |batch: &mut Batch, stats: &mut WriterStats, cost_s: &mut f64| -> Result<()> {
+    let stop_on = |e: anyhow::Error| {
+        flags.stop.store(true, Ordering::SeqCst);
+        e
+    };
+    let commit = |store: &mut Store,
+                  batch: &mut Batch,
+                  stats: &mut WriterStats,
+                  cost_s: &mut f64|
+     -> Result<()> {
         let t = Instant::now();
-        let r = store.write_batch(&batch.runs);
+        store.commit().map_err(stop_on)?;
         let took = t.elapsed().as_secs_f64();
         stats.store_s += took;
         *cost_s = 0.5 * *cost_s + 0.5 * took;
-        if let Err(e) = r {
-            flags.stop.store(true, Ordering::SeqCst);
-            return Err(e);
-        }
-        stats.ran += batch.runs.len();
-        stats.failed += batch.runs.iter().filter(|r| r.failed()).count();
+        stats.ran += batch.runs;
+        stats.failed += batch.failed;
         *batch = Batch::default();
         Ok(())
     };
     loop {
         let now = Instant::now();
-        let age_due = batch.since.map(|t| t + MAX_PENDING_AGE).unwrap_or(now + Duration::from_secs(3600));
-        let wait = age_due.min(progress.next_due()).saturating_duration_since(now);
+        let age_due = batch
+            .since
+            .map(|t| t + max_age)
+            .unwrap_or(now + Duration::from_secs(3600));
+        let wait = age_due
+            .min(progress.next_due())
+            .saturating_duration_since(now);
         match rx.recv_timeout(wait) {
             Ok(r) => {
                 progress.inc(r.failed());
-                batch.push(r);
+                batch.count(&r);
+                let t = Instant::now();
+                store.append(r).map_err(stop_on)?;
+                stats.store_s += t.elapsed().as_secs_f64();
             }
             Err(RecvTimeoutError::Timeout) => {}
             Err(RecvTimeoutError::Disconnected) => break,
         }
-        if batch.due(cost_s) {
-            flush(&mut batch, &mut stats, &mut cost_s)?;
+        if batch.due(cost_s, max_age) {
+            commit(&mut store, &mut batch, &mut stats, &mut cost_s)?;
         }
         progress.maybe_print();
     }
-    flush(&mut batch, &mut stats, &mut cost_s)?;
+    let t = Instant::now();
+    commit(&mut store, &mut batch, &mut stats, &mut cost_s)?;
+    stats.tail_s = t.elapsed().as_secs_f64();
     progress.finish();
+    stats.cpu_s = cpu0.zip(thread_cpu_s()).map(|(a, b)| b - a);
     Ok(stats)
 }
 
-/// Finished runs not yet written.
+/// What the part being built holds.
 #[derive(Default)]
 struct Batch {
-    runs: Vec<RunResult>,
+    runs: usize,
+    failed: usize,
     history_rows: usize,
     compute_s: f64,
     since: Option<Instant>,
 }
 
 impl Batch {
-    fn push(&mut self, r: RunResult) {
+    fn count(&mut self, r: &RunResult) {
+        self.runs += 1;
+        self.failed += r.failed() as usize;
         self.history_rows += r.history_rows();
         self.compute_s += r.row.wall_s;
         self.since.get_or_insert_with(Instant::now);
-        self.runs.push(r);
     }
-    fn due(&self, cost_s: f64) -> bool {
-        !self.runs.is_empty()
-            && (self.compute_s * STORE_BUDGET >= cost_s || self.runs.len() >= MAX_BATCH_RUNS || self.history_rows >= MAX_BATCH_HISTORY_ROWS || self.since.is_some_and(|t| t.elapsed() >= MAX_PENDING_AGE))
+    fn due(&self, cost_s: f64, max_age: Duration) -> bool {
+        self.runs > 0
+            && (self.compute_s * STORE_BUDGET >= cost_s
+                || self.runs >= MAX_BATCH_RUNS
+                || self.history_rows >= MAX_BATCH_HISTORY_ROWS
+                || self.since.is_some_and(|t| t.elapsed() >= max_age))
     }
 }

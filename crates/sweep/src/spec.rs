@@ -114,19 +114,51 @@ impl Sweep {
     /// Reads and parses a sweep file (and the scene file it names).
     pub fn load(path: &Path) -> Result<Sweep, SweepError> {
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| SweepError { file: file.clone(), key: "(file)".into(), message: format!("cannot read: {e}") })?;
-        let default_name = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "sweep".into());
-        Sweep::parse(&text, &file, path.parent().unwrap_or(Path::new(".")), &default_name)
+        let text = std::fs::read_to_string(path).map_err(|e| SweepError {
+            file: file.clone(),
+            key: "(file)".into(),
+            message: format!("cannot read: {e}"),
+        })?;
+        let default_name = path
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "sweep".into());
+        Sweep::parse(
+            &text,
+            &file,
+            path.parent().unwrap_or(Path::new(".")),
+            &default_name,
+        )
     }
 
     /// Parses sweep text; `dir` is where a relative `scene` path is looked up.
-    pub fn parse(text: &str, file: &str, dir: &Path, default_name: &str) -> Result<Sweep, SweepError> {
-        let err = |key: &str, message: String| SweepError { file: file.into(), key: key.into(), message };
-        let mut top: toml::Table = text.parse().map_err(|e: toml::de::Error| err("(file)", format!("not valid TOML: {}", e.to_string().trim())))?;
+    pub fn parse(
+        text: &str,
+        file: &str,
+        dir: &Path,
+        default_name: &str,
+    ) -> Result<Sweep, SweepError> {
+        let err = |key: &str, message: String| SweepError {
+            file: file.into(),
+            key: key.into(),
+            message,
+        };
+        let mut top: toml::Table = text.parse().map_err(|e: toml::de::Error| {
+            err(
+                "(file)",
+                format!("not valid TOML: {}", e.to_string().trim()),
+            )
+        })?;
         const TOP_KEYS: &[&str] = &["name", "description", "scene", "set", "axes", "zip", "grid"];
         for k in top.keys() {
             if !TOP_KEYS.contains(&k.as_str()) {
-                return Err(err(k, format!("unknown key; allowed at the top level: {}", TOP_KEYS.join(", "))));
+                return Err(err(
+                    k,
+                    format!(
+                        "unknown key; allowed at the top level: {}",
+                        TOP_KEYS.join(", ")
+                    ),
+                ));
             }
         }
 
@@ -135,7 +167,11 @@ impl Sweep {
             Some(toml::Value::String(s)) => s.clone(),
             Some(_) => return Err(err("name", "must be a string".into())),
         };
-        let name_ok = !name.is_empty() && !name.starts_with('.') && name.chars().all(|c| c.is_ascii_alphanumeric() || "._-".contains(c));
+        let name_ok = !name.is_empty()
+            && !name.starts_with('.')
+            && name
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || "._-".contains(c));
         if !name_ok {
             return Err(err("name", format!("\"{name}\" is not allowed: letters, digits, '.', '_' and '-', not starting with '.' (it names the output directory)")));
         }
@@ -162,7 +198,11 @@ impl Sweep {
         let top_dims = parse_dims(top.get("axes"), top.get("zip"), "", file)?;
 
         let grids = match top.get("grid") {
-            None => vec![Grid { label: None, set: top_set.clone(), dims: top_dims.clone() }],
+            None => vec![Grid {
+                label: None,
+                set: top_set.clone(),
+                dims: top_dims.clone(),
+            }],
             Some(toml::Value::Array(blocks)) if !blocks.is_empty() => {
                 let mut grids = Vec::new();
                 for (i, b) in blocks.iter().enumerate() {
@@ -172,22 +212,43 @@ impl Sweep {
                     };
                     for k in b.keys() {
                         if !["label", "set", "axes", "zip"].contains(&k.as_str()) {
-                            return Err(err(&format!("{gk}.{k}"), "unknown key; allowed in a [[grid]] block: label, set, axes, zip".into()));
+                            return Err(err(
+                                &format!("{gk}.{k}"),
+                                "unknown key; allowed in a [[grid]] block: label, set, axes, zip"
+                                    .into(),
+                            ));
                         }
                     }
                     let label = match b.get("label") {
                         None => gk.clone(),
                         Some(toml::Value::String(s)) if !s.is_empty() => s.clone(),
-                        Some(_) => return Err(err(&format!("{gk}.label"), "must be a non-empty string".into())),
+                        Some(_) => {
+                            return Err(err(
+                                &format!("{gk}.label"),
+                                "must be a non-empty string".into(),
+                            ))
+                        }
                     };
-                    if grids.iter().any(|g: &Grid| g.label.as_deref() == Some(label.as_str())) {
+                    if grids
+                        .iter()
+                        .any(|g: &Grid| g.label.as_deref() == Some(label.as_str()))
+                    {
                         return Err(err(&format!("{gk}.label"), format!("\"{label}\" is used by an earlier [[grid]] block; labels must be unique")));
                     }
                     let mut set = top_set.clone();
                     set.extend(parse_set(b.get("set"), &format!("{gk}.set"), file)?);
                     let mut dims = top_dims.clone();
-                    dims.extend(parse_dims(b.get("axes"), b.get("zip"), &format!("{gk}."), file)?);
-                    grids.push(Grid { label: Some(label), set, dims });
+                    dims.extend(parse_dims(
+                        b.get("axes"),
+                        b.get("zip"),
+                        &format!("{gk}."),
+                        file,
+                    )?);
+                    grids.push(Grid {
+                        label: Some(label),
+                        set,
+                        dims,
+                    });
                 }
                 grids
             }
@@ -202,13 +263,19 @@ impl Sweep {
                 points = points.saturating_mul(d.len());
             }
             if points > MAX_POINTS {
-                return Err(err(g.label.as_deref().unwrap_or("axes"), format!("{points} grid points: at most {MAX_POINTS} are allowed in one sweep")));
+                return Err(err(
+                    g.label.as_deref().unwrap_or("axes"),
+                    format!("{points} grid points: at most {MAX_POINTS} are allowed in one sweep"),
+                ));
             }
             for a in g.dims.iter().flat_map(|d| &d.axes) {
                 let col = column_name(&a.path);
                 if let Some(other) = seen_columns.get(&col) {
                     if other != &a.path {
-                        return Err(err(&a.key, format!("its column `{col}` would clash with axis `{other}`'s")));
+                        return Err(err(
+                            &a.key,
+                            format!("its column `{col}` would clash with axis `{other}`'s"),
+                        ));
                     }
                 }
                 seen_columns.insert(col, a.path.clone());
@@ -218,8 +285,20 @@ impl Sweep {
         // The self-contained document: the scene inlined, the name explicit.
         top.insert("name".into(), toml::Value::String(name.clone()));
         top.insert("scene".into(), toml::Value::Table(base.clone()));
-        let hash = hex(&Sha256::digest(toml::to_string(&top).expect("a TOML table always serialises").as_bytes()));
-        Ok(Sweep { name, file: file.into(), base, scene_file, grids, doc: top, hash })
+        let hash = hex(&Sha256::digest(
+            toml::to_string(&top)
+                .expect("a TOML table always serialises")
+                .as_bytes(),
+        ));
+        Ok(Sweep {
+            name,
+            file: file.into(),
+            base,
+            scene_file,
+            grids,
+            doc: top,
+            hash,
+        })
     }
 
     /// The text written to `DIR/sweep.toml`: a header naming the sources, then the
@@ -237,7 +316,15 @@ impl Sweep {
 
     /// Every axis path of every grid, each once, sorted (the runs table's axis columns).
     pub fn axis_paths(&self) -> Vec<String> {
-        let mut v: Vec<String> = self.grids.iter().flat_map(|g| g.dims.iter().flat_map(|d| d.axes.iter().map(|a| a.path.clone()))).collect();
+        let mut v: Vec<String> = self
+            .grids
+            .iter()
+            .flat_map(|g| {
+                g.dims
+                    .iter()
+                    .flat_map(|d| d.axes.iter().map(|a| a.path.clone()))
+            })
+            .collect();
         v.sort();
         v.dedup();
         v
@@ -255,69 +342,129 @@ pub fn hex(bytes: &[u8]) -> String {
 }
 
 fn check_path(path: &str, key: &str, file: &str) -> Result<(), SweepError> {
-    let ok = !path.is_empty() && path.split('.').all(|s| !s.is_empty() && s.chars().all(|c| c.is_ascii_alphanumeric() || c == '_'));
+    let ok = !path.is_empty()
+        && path
+            .split('.')
+            .all(|s| !s.is_empty() && s.chars().all(|c| c.is_ascii_alphanumeric() || c == '_'));
     if ok {
         Ok(())
     } else {
-        Err(SweepError { file: file.into(), key: key.into(), message: "is not a scene key: dotted names like \"wind.speed_mps\" or \"dampers.type\"".into() })
+        Err(SweepError {
+            file: file.into(),
+            key: key.into(),
+            message: "is not a scene key: dotted names like \"wind.speed_mps\" or \"dampers.type\""
+                .into(),
+        })
     }
 }
 
 fn parse_set(v: Option<&toml::Value>, key: &str, file: &str) -> Result<Vec<Fixed>, SweepError> {
     let Some(v) = v else { return Ok(vec![]) };
     let toml::Value::Table(t) = v else {
-        return Err(SweepError { file: file.into(), key: key.into(), message: "must be a table of scene keys and values, e.g. { \"time.duration_s\" = 50.0 }".into() });
+        return Err(SweepError {
+            file: file.into(),
+            key: key.into(),
+            message:
+                "must be a table of scene keys and values, e.g. { \"time.duration_s\" = 50.0 }"
+                    .into(),
+        });
     };
     let mut out = Vec::new();
     for (path, value) in t {
         let k = format!("{key}.\"{path}\"");
         check_path(path, &k, file)?;
         if let toml::Value::Table(_) = value {
-            return Err(SweepError { file: file.into(), key: k, message: "a set value must be a value, not a table: write the full dotted key".into() });
+            return Err(SweepError {
+                file: file.into(),
+                key: k,
+                message: "a set value must be a value, not a table: write the full dotted key"
+                    .into(),
+            });
         }
-        out.push(Fixed { path: path.clone(), value: value.clone(), key: k });
+        out.push(Fixed {
+            path: path.clone(),
+            value: value.clone(),
+            key: k,
+        });
     }
     Ok(out)
 }
 
 /// `axes` (one dim per axis, in the table's order, which is sorted by path) then `zip` groups.
-fn parse_dims(axes: Option<&toml::Value>, zip: Option<&toml::Value>, prefix: &str, file: &str) -> Result<Vec<Dim>, SweepError> {
-    let err = |key: String, message: String| SweepError { file: file.into(), key, message };
+fn parse_dims(
+    axes: Option<&toml::Value>,
+    zip: Option<&toml::Value>,
+    prefix: &str,
+    file: &str,
+) -> Result<Vec<Dim>, SweepError> {
+    let err = |key: String, message: String| SweepError {
+        file: file.into(),
+        key,
+        message,
+    };
     let mut dims = Vec::new();
     if let Some(a) = axes {
         let toml::Value::Table(t) = a else {
-            return Err(err(format!("{prefix}axes"), "must be a table: scene key = list of values or { start, stop, step }".into()));
+            return Err(err(
+                format!("{prefix}axes"),
+                "must be a table: scene key = list of values or { start, stop, step }".into(),
+            ));
         };
         for (path, v) in t {
             let key = format!("{prefix}axes.\"{path}\"");
             check_path(path, &key, file)?;
             let values = parse_values(v, &key, file)?;
-            dims.push(Dim { axes: vec![Axis { path: path.clone(), values, key }] });
+            dims.push(Dim {
+                axes: vec![Axis {
+                    path: path.clone(),
+                    values,
+                    key,
+                }],
+            });
         }
     }
     if let Some(z) = zip {
         let toml::Value::Array(groups) = z else {
-            return Err(err(format!("{prefix}zip"), "must be [[zip]] blocks, each a table of scene key = values of one length".into()));
+            return Err(err(
+                format!("{prefix}zip"),
+                "must be [[zip]] blocks, each a table of scene key = values of one length".into(),
+            ));
         };
         for (i, g) in groups.iter().enumerate() {
             let zk = format!("{prefix}zip[{i}]");
             let toml::Value::Table(t) = g else {
-                return Err(err(zk, "must be a table of scene key = values of one length".into()));
+                return Err(err(
+                    zk,
+                    "must be a table of scene key = values of one length".into(),
+                ));
             };
             if t.is_empty() {
-                return Err(err(zk, "is empty: a zip group needs at least one axis".into()));
+                return Err(err(
+                    zk,
+                    "is empty: a zip group needs at least one axis".into(),
+                ));
             }
             let mut axes = Vec::new();
             for (path, v) in t {
                 let key = format!("{zk}.\"{path}\"");
                 check_path(path, &key, file)?;
                 let values = parse_values(v, &key, file)?;
-                axes.push(Axis { path: path.clone(), values, key });
+                axes.push(Axis {
+                    path: path.clone(),
+                    values,
+                    key,
+                });
             }
             let n = axes[0].values.len();
             if let Some(bad) = axes.iter().find(|a| a.values.len() != n) {
-                let lens: Vec<String> = axes.iter().map(|a| format!("\"{}\" has {}", a.path, a.values.len())).collect();
-                return Err(err(bad.key.clone(), format!("zipped axes must have equal lengths: {}", lens.join(", "))));
+                let lens: Vec<String> = axes
+                    .iter()
+                    .map(|a| format!("\"{}\" has {}", a.path, a.values.len()))
+                    .collect();
+                return Err(err(
+                    bad.key.clone(),
+                    format!("zipped axes must have equal lengths: {}", lens.join(", ")),
+                ));
             }
             dims.push(Dim { axes });
         }
@@ -327,7 +474,11 @@ fn parse_dims(axes: Option<&toml::Value>, zip: Option<&toml::Value>, prefix: &st
 
 /// A list of values, or an inclusive `{ start, stop, step }` range.
 fn parse_values(v: &toml::Value, key: &str, file: &str) -> Result<Vec<toml::Value>, SweepError> {
-    let err = |message: String| SweepError { file: file.into(), key: key.into(), message };
+    let err = |message: String| SweepError {
+        file: file.into(),
+        key: key.into(),
+        message,
+    };
     match v {
         toml::Value::Array(a) if a.is_empty() => Err(err("is empty: an axis needs at least one value".into())),
         toml::Value::Array(a) => {
@@ -347,10 +498,15 @@ fn parse_values(v: &toml::Value, key: &str, file: &str) -> Result<Vec<toml::Valu
 fn range(t: &toml::Table) -> Result<Vec<toml::Value>, String> {
     for k in t.keys() {
         if !["start", "stop", "step"].contains(&k.as_str()) {
-            return Err(format!("unknown key `{k}` in a range; a range is {{ start, stop, step }}"));
+            return Err(format!(
+                "unknown key `{k}` in a range; a range is {{ start, stop, step }}"
+            ));
         }
     }
-    let get = |k: &str| -> Result<&toml::Value, String> { t.get(k).ok_or_else(|| format!("a range needs `{k}`: {{ start, stop, step }}")) };
+    let get = |k: &str| -> Result<&toml::Value, String> {
+        t.get(k)
+            .ok_or_else(|| format!("a range needs `{k}`: {{ start, stop, step }}"))
+    };
     let (a, b, s) = (get("start")?, get("stop")?, get("step")?);
     let num = |k: &str, v: &toml::Value| -> Result<f64, String> {
         match v {
@@ -368,7 +524,10 @@ fn range(t: &toml::Table) -> Result<Vec<toml::Value>, String> {
     }
     let count = ((stop - start) / step + 1e-9).floor();
     if count >= MAX_POINTS as f64 {
-        return Err(format!("range has {} values: at most {MAX_POINTS}", count + 1.0));
+        return Err(format!(
+            "range has {} values: at most {MAX_POINTS}",
+            count + 1.0
+        ));
     }
     let n = count as usize + 1;
     let ints = a.is_integer() && b.is_integer() && s.is_integer();
@@ -390,7 +549,15 @@ fn round12(x: f64) -> f64 {
 
 fn check_unique_paths(g: &Grid, file: &str) -> Result<(), SweepError> {
     let mut seen: BTreeMap<&str, &str> = BTreeMap::new();
-    let all = g.set.iter().map(|f| (f.path.as_str(), f.key.as_str())).chain(g.dims.iter().flat_map(|d| d.axes.iter().map(|a| (a.path.as_str(), a.key.as_str()))));
+    let all = g
+        .set
+        .iter()
+        .map(|f| (f.path.as_str(), f.key.as_str()))
+        .chain(
+            g.dims
+                .iter()
+                .flat_map(|d| d.axes.iter().map(|a| (a.path.as_str(), a.key.as_str()))),
+        );
     for (path, key) in all {
         if let Some(first) = seen.insert(path, key) {
             return Err(SweepError { file: file.into(), key: key.into(), message: format!("\"{path}\" is already given by `{first}`: a scene key may be set or swept once per grid") });
@@ -410,19 +577,48 @@ mod tests {
 
     #[test]
     fn ranges_do_not_accumulate_error() {
-        let s = parse(&format!("[axes]\n\"wind.speed_mps\" = {{ start = 0.1, stop = 0.7, step = 0.1 }}\n{SCENE}")).unwrap();
-        let v: Vec<f64> = s.grids[0].dims[0].axes[0].values.iter().map(|v| v.as_float().unwrap()).collect();
+        let s = parse(&format!(
+            "[axes]\n\"wind.speed_mps\" = {{ start = 0.1, stop = 0.7, step = 0.1 }}\n{SCENE}"
+        ))
+        .unwrap();
+        let v: Vec<f64> = s.grids[0].dims[0].axes[0]
+            .values
+            .iter()
+            .map(|v| v.as_float().unwrap())
+            .collect();
         assert_eq!(v, vec![0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7]);
-        let s = parse(&format!("[axes]\n\"x.y\" = {{ start = 1, stop = 7, step = 3 }}\n{SCENE}")).unwrap();
-        assert_eq!(s.grids[0].dims[0].axes[0].values, vec![toml::Value::Integer(1), toml::Value::Integer(4), toml::Value::Integer(7)]);
+        let s = parse(&format!(
+            "[axes]\n\"x.y\" = {{ start = 1, stop = 7, step = 3 }}\n{SCENE}"
+        ))
+        .unwrap();
+        assert_eq!(
+            s.grids[0].dims[0].axes[0].values,
+            vec![
+                toml::Value::Integer(1),
+                toml::Value::Integer(4),
+                toml::Value::Integer(7)
+            ]
+        );
     }
 
     #[test]
     fn hash_ignores_layout_and_comments() {
-        let a = parse(&format!("name = \"x\"\n[axes]\n\"wind.speed_mps\" = [1.0, 2.0]\n{SCENE}")).unwrap();
-        let b = parse(&format!("# a comment\nname = \"x\"\n\n{SCENE}\n[axes]\n\"wind.speed_mps\" = [ 1.0,\n 2.0 ]\n")).unwrap();
+        let a = parse(&format!(
+            "name = \"x\"\n[axes]\n\"wind.speed_mps\" = [1.0, 2.0]\n{SCENE}"
+        ))
+        .unwrap();
+        let b = parse(&format!(
+            "# a comment\nname = \"x\"\n\n{SCENE}\n[axes]\n\"wind.speed_mps\" = [ 1.0,\n 2.0 ]\n"
+        ))
+        .unwrap();
         assert_eq!(a.hash, b.hash);
-        let back = Sweep::parse(&a.self_contained_text(), "sweep.toml", Path::new("/nonexistent"), "other").unwrap();
+        let back = Sweep::parse(
+            &a.self_contained_text(),
+            "sweep.toml",
+            Path::new("/nonexistent"),
+            "other",
+        )
+        .unwrap();
         assert_eq!(back.hash, a.hash);
         assert_eq!(back.name, "x");
     }

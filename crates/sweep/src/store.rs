@@ -10,15 +10,18 @@ use crate::plan::{AxisColumn, AxisKind};
 use crate::row::{RunResult, RunRow, STANDARD_COLUMNS};
 use crate::spec::Sweep;
 use anyhow::{anyhow, bail, Context, Result};
-use arrow::array::{ArrayRef, BooleanBuilder, Float64Array, Float64Builder, Int32Array, Int64Builder, ListBuilder, RecordBatch, StringArray, StringBuilder};
+use arrow::array::{
+    ArrayRef, BooleanBuilder, Float64Array, Float64Builder, Int32Array, Int64Builder, ListBuilder,
+    RecordBatch, StringArray, StringBuilder,
+};
 use arrow::datatypes::{DataType, Field, Schema, SchemaRef};
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 use parquet::arrow::{ArrowWriter, ProjectionMask};
 use parquet::basic::{Compression, Encoding, ZstdLevel};
-use parquet::file::properties::EnabledStatistics;
-use parquet::schema::types::ColumnPath;
 use parquet::file::metadata::KeyValue;
+use parquet::file::properties::EnabledStatistics;
 use parquet::file::properties::WriterProperties;
+use parquet::schema::types::ColumnPath;
 use std::collections::HashMap;
 use std::fs::{self, File};
 use std::io;
@@ -44,7 +47,9 @@ pub fn runs_schema(axes: &[AxisColumn]) -> SchemaRef {
                 "error" | "grid" | "damper_type" => (DataType::Utf8, true),
                 "damper_count" | "elements" | "particles" | "steps" => (DataType::Int64, true),
                 "damper_mirror" | "surrogate" | "steady" => (DataType::Boolean, true),
-                "amplitude_probes_m" | "amplitude_at_dampers_m" => (list_of(DataType::Float64), true),
+                "amplitude_probes_m" | "amplitude_at_dampers_m" => {
+                    (list_of(DataType::Float64), true)
+                }
                 "stand_ins" => (list_of(DataType::Utf8), true),
                 _ => (DataType::Float64, true),
             };
@@ -124,7 +129,9 @@ fn axis_col(rows: &[&RunRow], i: usize, kind: AxisKind) -> ArrayRef {
     let v = |r: &RunRow| r.axes[i].clone();
     match kind {
         AxisKind::Int => i64_col(rows, |r| v(r).and_then(|x| x.as_integer())),
-        AxisKind::Float => f64_col(rows, |r| v(r).and_then(|x| x.as_float().or_else(|| x.as_integer().map(|i| i as f64)))),
+        AxisKind::Float => f64_col(rows, |r| {
+            v(r).and_then(|x| x.as_float().or_else(|| x.as_integer().map(|i| i as f64)))
+        }),
         AxisKind::Bool => bool_col(rows, |r| v(r).and_then(|x| x.as_bool())),
         AxisKind::Str | AxisKind::Text => {
             let texts: Vec<Option<String>> = rows
@@ -142,7 +149,11 @@ fn axis_col(rows: &[&RunRow], i: usize, kind: AxisKind) -> ArrayRef {
 }
 
 /// The runs of a batch as one record batch.
-pub fn runs_batch(schema: &SchemaRef, axes: &[AxisColumn], rows: &[&RunRow]) -> Result<RecordBatch> {
+pub fn runs_batch(
+    schema: &SchemaRef,
+    axes: &[AxisColumn],
+    rows: &[&RunRow],
+) -> Result<RecordBatch> {
     let mut cols: Vec<ArrayRef> = Vec::with_capacity(schema.fields().len());
     for &name in STANDARD_COLUMNS {
         let c = match name {
@@ -196,18 +207,29 @@ pub fn runs_batch(schema: &SchemaRef, axes: &[AxisColumn], rows: &[&RunRow]) -> 
 /// One run's histories as one record batch.
 pub fn histories_batch(schema: &SchemaRef, r: &RunResult) -> Result<RecordBatch> {
     let n = r.history_rows();
-    let (mut probe, mut pos, mut t, mut y) = (Vec::with_capacity(n), Vec::with_capacity(n), Vec::with_capacity(n), Vec::with_capacity(n));
+    let (mut probe, mut pos, mut t, mut y) = (
+        Vec::with_capacity(n),
+        Vec::with_capacity(n),
+        Vec::with_capacity(n),
+        Vec::with_capacity(n),
+    );
     for (k, h) in r.histories.iter().enumerate() {
-        probe.extend(std::iter::repeat(k as i32).take(h.t_s.len()));
-        pos.extend(std::iter::repeat(h.position_m).take(h.t_s.len()));
+        probe.extend(std::iter::repeat_n(k as i32, h.t_s.len()));
+        pos.extend(std::iter::repeat_n(h.position_m, h.t_s.len()));
         t.extend_from_slice(&h.t_s);
         y.extend_from_slice(&h.y_m[..h.t_s.len().min(h.y_m.len())]);
     }
     y.resize(n, f64::NAN);
-    let ids = StringArray::from_iter_values(std::iter::repeat(r.row.run_id.as_str()).take(n));
+    let ids = StringArray::from_iter_values(std::iter::repeat_n(r.row.run_id.as_str(), n));
     Ok(RecordBatch::try_new(
         schema.clone(),
-        vec![Arc::new(ids), Arc::new(Int32Array::from(probe)), Arc::new(Float64Array::from(pos)), Arc::new(Float64Array::from(t)), Arc::new(Float64Array::from(y))],
+        vec![
+            Arc::new(ids),
+            Arc::new(Int32Array::from(probe)),
+            Arc::new(Float64Array::from(pos)),
+            Arc::new(Float64Array::from(t)),
+            Arc::new(Float64Array::from(y)),
+        ],
     )?)
 }
 
@@ -231,15 +253,20 @@ fn publish(tmp: &Path, dest: &Path) -> io::Result<()> {
 
 /// Writes `text` to `path` through a temporary name and a rename.
 pub fn write_atomic(path: &Path, text: &str) -> Result<()> {
-    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
     let tmp = path.with_file_name(format!(".{name}.{}.tmp", std::process::id()));
     {
         use std::io::Write;
-        let mut f = File::create(&tmp).with_context(|| format!("cannot write {}", tmp.display()))?;
+        let mut f =
+            File::create(&tmp).with_context(|| format!("cannot write {}", tmp.display()))?;
         f.write_all(text.as_bytes())?;
         f.sync_all()?;
     }
-    fs::rename(&tmp, path).with_context(|| format!("cannot rename {} to {}", tmp.display(), path.display()))?;
+    fs::rename(&tmp, path)
+        .with_context(|| format!("cannot rename {} to {}", tmp.display(), path.display()))?;
     if let Some(d) = path.parent() {
         sync_dir(d);
     }
@@ -267,16 +294,24 @@ pub fn parts(dir: &Path) -> Result<Vec<PathBuf>> {
 /// Reads a Parquet part whole (or the named columns) into record batches.
 pub fn read_part(path: &Path, columns: Option<&[&str]>) -> Result<(SchemaRef, Vec<RecordBatch>)> {
     let f = File::open(path).with_context(|| format!("cannot open {}", path.display()))?;
-    let mut b = ParquetRecordBatchReaderBuilder::try_new(f).with_context(|| format!("{} is not a readable Parquet file", path.display()))?;
+    let mut b = ParquetRecordBatchReaderBuilder::try_new(f)
+        .with_context(|| format!("{} is not a readable Parquet file", path.display()))?;
     let file_schema = b.schema().clone();
     if let Some(cols) = columns {
         let descr = b.parquet_schema();
-        let idx: Vec<usize> = cols.iter().filter_map(|c| (0..descr.num_columns()).find(|&i| descr.column(i).path().parts()[0] == *c)).collect();
+        let idx: Vec<usize> = cols
+            .iter()
+            .filter_map(|c| {
+                (0..descr.num_columns()).find(|&i| descr.column(i).path().parts()[0] == *c)
+            })
+            .collect();
         let mask = ProjectionMask::leaves(descr, idx);
         b = b.with_projection(mask);
     }
     let reader = b.build()?;
-    let batches = reader.collect::<std::result::Result<Vec<_>, _>>().with_context(|| format!("cannot read {}", path.display()))?;
+    let batches = reader
+        .collect::<std::result::Result<Vec<_>, _>>()
+        .with_context(|| format!("cannot read {}", path.display()))?;
     Ok((file_schema, batches))
 }
 
@@ -293,50 +328,109 @@ pub struct Store {
     pub runs_schema: SchemaRef,
     hist_schema: SchemaRef,
     axes: Vec<AxisColumn>,
+    open: Option<OpenPart>,
+}
+
+/// The part being built: its histories file (hidden until the commit) and its rows.
+struct OpenPart {
+    hist_tmp: PathBuf,
+    writer: ArrowWriter<File>,
+    rows: Vec<RunRow>,
 }
 
 fn same_fields(a: &Schema, b: &Schema) -> bool {
-    a.fields().len() == b.fields().len() && a.fields().iter().zip(b.fields()).all(|(x, y)| x.name() == y.name() && x.data_type() == y.data_type() && x.is_nullable() == y.is_nullable())
+    a.fields().len() == b.fields().len()
+        && a.fields().iter().zip(b.fields()).all(|(x, y)| {
+            x.name() == y.name()
+                && x.data_type() == y.data_type()
+                && x.is_nullable() == y.is_nullable()
+        })
 }
 
 impl Store {
     /// Opens (creating) `dir` for shard `k` of `n` of `sweep`: checks that it holds this sweep
     /// (or nothing, or `force`), cleans this shard's leftovers of a killed writer, and returns
     /// the store with the run ids already stored (all shards) and their status.
-    pub fn open(dir: &Path, sweep: &Sweep, shard: (usize, usize), force: bool, axes: &[AxisColumn]) -> Result<(Store, HashMap<String, String>)> {
+    pub fn open(
+        dir: &Path,
+        sweep: &Sweep,
+        shard: (usize, usize),
+        force: bool,
+        axes: &[AxisColumn],
+    ) -> Result<(Store, HashMap<String, String>)> {
         let runs_dir = dir.join("runs");
         let hist_dir = dir.join("histories");
-        for d in [dir, &runs_dir, &hist_dir] {
-            fs::create_dir_all(d).with_context(|| format!("cannot create {}", d.display()))?;
-        }
         let sweep_toml = dir.join("sweep.toml");
+
+        // First the checks, which change nothing: a refused sweep leaves the directory as it was.
         let existing_parts = parts(&runs_dir)?;
-        match fs::read_to_string(&sweep_toml) {
+        let replace_sweep_toml = match fs::read_to_string(&sweep_toml) {
             Ok(text) => {
-                let theirs = Sweep::parse(&text, &sweep_toml.display().to_string(), dir, &sweep.name).map(|s| s.hash);
-                if theirs.as_deref().ok() != Some(sweep.hash.as_str()) {
-                    if !force {
-                        bail!(
-                            "{} holds a dataset of a different sweep ({}: hash {}, this sweep {}): write into a new --out directory, or pass --force to add to it anyway",
-                            dir.display(),
-                            sweep_toml.display(),
-                            theirs.as_ref().map(|h| &h[..16]).unwrap_or("unreadable"),
-                            &sweep.hash[..16]
-                        );
-                    }
-                    // Keep the old file for provenance: its parts still carry its hash.
-                    let tag = theirs.map(|h| h[..16].to_string()).unwrap_or_else(|_| "unreadable".into());
-                    let _ = fs::rename(&sweep_toml, dir.join(format!("sweep.previous-{tag}.toml")));
-                    write_atomic(&sweep_toml, &sweep.self_contained_text())?;
+                let theirs =
+                    Sweep::parse(&text, &sweep_toml.display().to_string(), dir, &sweep.name)
+                        .map(|s| s.hash);
+                if theirs.as_deref().ok() == Some(sweep.hash.as_str()) {
+                    None
+                } else if !force {
+                    bail!(
+                        "{} holds a dataset of a different sweep ({}: hash {}, this sweep {}): write into a new --out directory, or pass --force to add to it anyway",
+                        dir.display(),
+                        sweep_toml.display(),
+                        theirs.as_ref().map(|h| &h[..16]).unwrap_or("unreadable"),
+                        &sweep.hash[..16]
+                    );
+                } else {
+                    Some(
+                        theirs
+                            .map(|h| h[..16].to_string())
+                            .unwrap_or_else(|_| "unreadable".into()),
+                    )
                 }
             }
             Err(e) if e.kind() == io::ErrorKind::NotFound => {
                 if !existing_parts.is_empty() && !force {
                     bail!("{} has runs but no sweep.toml, so which sweep made it is unknown: write into a new --out directory, or pass --force", dir.display());
                 }
-                write_atomic(&sweep_toml, &sweep.self_contained_text())?;
+                None
             }
-            Err(e) => return Err(e).with_context(|| format!("cannot read {}", sweep_toml.display())),
+            Err(e) => {
+                return Err(e).with_context(|| format!("cannot read {}", sweep_toml.display()))
+            }
+        };
+        let runs_schema = runs_schema(axes);
+        let mut stored = HashMap::new();
+        for p in &existing_parts {
+            let (schema, batches) = read_part(p, Some(&["run_id", "status"]))?;
+            if !same_fields(&schema, &runs_schema) {
+                bail!(
+                    "{} has a different runs schema from what this sweep writes (another tool version, or other axes): write into a new --out directory; mixing schemas would break readers",
+                    p.display()
+                );
+            }
+            for b in batches {
+                let ids = b
+                    .column_by_name("run_id")
+                    .and_then(|c| c.as_any().downcast_ref::<StringArray>().cloned())
+                    .ok_or_else(|| anyhow!("{}: no run_id column", p.display()))?;
+                let st = b
+                    .column_by_name("status")
+                    .and_then(|c| c.as_any().downcast_ref::<StringArray>().cloned())
+                    .ok_or_else(|| anyhow!("{}: no status column", p.display()))?;
+                for i in 0..b.num_rows() {
+                    stored.insert(ids.value(i).to_string(), st.value(i).to_string());
+                }
+            }
+        }
+
+        for d in [dir, &runs_dir, &hist_dir] {
+            fs::create_dir_all(d).with_context(|| format!("cannot create {}", d.display()))?;
+        }
+        if let Some(tag) = &replace_sweep_toml {
+            // Keep the old file for provenance: its parts still carry its hash.
+            let _ = fs::rename(&sweep_toml, dir.join(format!("sweep.previous-{tag}.toml")));
+        }
+        if replace_sweep_toml.is_some() || !sweep_toml.exists() {
+            write_atomic(&sweep_toml, &sweep.self_contained_text())?;
         }
 
         let shard_tag = format!("{}of{}", shard.0, shard.1);
@@ -355,26 +449,8 @@ impl Store {
         for h in parts(&hist_dir)? {
             let name = h.file_name().unwrap().to_string_lossy().into_owned();
             if name.starts_with(&prefix) && !runs_dir.join(&name).exists() {
-                fs::remove_file(&h).with_context(|| format!("cannot remove the orphaned {}", h.display()))?;
-            }
-        }
-
-        let runs_schema = runs_schema(axes);
-        let mut stored = HashMap::new();
-        for p in &existing_parts {
-            let (schema, batches) = read_part(p, Some(&["run_id", "status"]))?;
-            if !same_fields(&schema, &runs_schema) {
-                bail!(
-                    "{} has a different runs schema from what this sweep writes (another tool version, or other axes): write into a new --out directory; mixing schemas would break readers",
-                    p.display()
-                );
-            }
-            for b in batches {
-                let ids = b.column_by_name("run_id").and_then(|c| c.as_any().downcast_ref::<StringArray>().cloned()).ok_or_else(|| anyhow!("{}: no run_id column", p.display()))?;
-                let st = b.column_by_name("status").and_then(|c| c.as_any().downcast_ref::<StringArray>().cloned()).ok_or_else(|| anyhow!("{}: no status column", p.display()))?;
-                for i in 0..b.num_rows() {
-                    stored.insert(ids.value(i).to_string(), st.value(i).to_string());
-                }
+                fs::remove_file(&h)
+                    .with_context(|| format!("cannot remove the orphaned {}", h.display()))?;
             }
         }
 
@@ -391,7 +467,10 @@ impl Store {
         }
 
         let mut meta = vec![
-            KeyValue::new("aeolian.version".into(), env!("CARGO_PKG_VERSION").to_string()),
+            KeyValue::new(
+                "aeolian.version".into(),
+                env!("CARGO_PKG_VERSION").to_string(),
+            ),
             KeyValue::new("aeolian.sweep_name".into(), sweep.name.clone()),
             KeyValue::new("aeolian.sweep_hash".into(), sweep.hash.clone()),
             KeyValue::new("aeolian.shard".into(), format!("{}/{}", shard.0, shard.1)),
@@ -399,61 +478,145 @@ impl Store {
         if let Some(c) = GIT_COMMIT {
             meta.push(KeyValue::new("aeolian.git_commit".into(), c.to_string()));
         }
-        let props = WriterProperties::builder().set_compression(Compression::ZSTD(ZstdLevel::try_new(3)?)).set_key_value_metadata(Some(meta.clone())).build();
+        let props = WriterProperties::builder()
+            .set_compression(Compression::ZSTD(ZstdLevel::try_new(3)?))
+            .set_key_value_metadata(Some(meta.clone()))
+            .build();
         // Histories are long float columns: a dictionary would never pay (every sample differs)
         // and costs a hash per value before it gives up; byte-stream-split lets zstd see the
         // slowly changing exponent bytes together.
-        let mut hb = WriterProperties::builder().set_compression(Compression::ZSTD(ZstdLevel::try_new(1)?)).set_key_value_metadata(Some(meta)).set_statistics_enabled(EnabledStatistics::Chunk);
+        let mut hb = WriterProperties::builder()
+            .set_compression(Compression::ZSTD(ZstdLevel::try_new(1)?))
+            .set_key_value_metadata(Some(meta))
+            .set_statistics_enabled(EnabledStatistics::Chunk);
         for c in ["t_s", "y_m"] {
-            hb = hb.set_column_dictionary_enabled(ColumnPath::from(c), false).set_column_encoding(ColumnPath::from(c), Encoding::BYTE_STREAM_SPLIT);
+            hb = hb
+                .set_column_dictionary_enabled(ColumnPath::from(c), false)
+                .set_column_encoding(ColumnPath::from(c), Encoding::BYTE_STREAM_SPLIT);
         }
         let hist_props = hb.build();
-        let store = Store { dir: dir.to_path_buf(), runs_dir, hist_dir, shard_tag, next_seq, props, hist_props, runs_schema, hist_schema: histories_schema(), axes: axes.to_vec() };
+        let store = Store {
+            dir: dir.to_path_buf(),
+            runs_dir,
+            hist_dir,
+            shard_tag,
+            next_seq,
+            props,
+            hist_props,
+            runs_schema,
+            hist_schema: histories_schema(),
+            axes: axes.to_vec(),
+            open: None,
+        };
         Ok((store, stored))
     }
 
-    fn write_file(&self, dir: &Path, name: &str, schema: &SchemaRef, props: &WriterProperties, batches: impl Iterator<Item = Result<RecordBatch>>) -> Result<PathBuf> {
+    fn write_file(
+        &self,
+        dir: &Path,
+        name: &str,
+        schema: &SchemaRef,
+        props: &WriterProperties,
+        batches: impl Iterator<Item = Result<RecordBatch>>,
+    ) -> Result<PathBuf> {
         let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
         let f = File::create(&tmp).with_context(|| format!("cannot create {}", tmp.display()))?;
         let mut w = ArrowWriter::try_new(f, schema.clone(), Some(props.clone()))?;
         for b in batches {
             w.write(&b?)?;
         }
-        let f = w.into_inner().with_context(|| format!("cannot finish {}", tmp.display()))?;
-        f.sync_all().with_context(|| format!("cannot sync {}", tmp.display()))?;
+        let f = w
+            .into_inner()
+            .with_context(|| format!("cannot finish {}", tmp.display()))?;
+        f.sync_all()
+            .with_context(|| format!("cannot sync {}", tmp.display()))?;
         Ok(tmp)
     }
 
-    /// Writes one batch of finished runs: its histories part, then its runs part.
-    pub fn write_batch(&mut self, results: &[RunResult]) -> Result<()> {
-        if results.is_empty() {
-            return Ok(());
+    /// Adds a finished run to the part being built. Its histories are encoded into the part's
+    /// (hidden) histories file at once, so the work overlaps the runs still computing and a
+    /// [`commit`](Store::commit) has little left to do; the row waits for the commit.
+    pub fn append(&mut self, r: RunResult) -> Result<()> {
+        if self.open.is_none() {
+            let tmp = self.hist_dir.join(format!(
+                ".part-{}-{:06}.parquet.{}.tmp",
+                self.shard_tag,
+                self.next_seq,
+                std::process::id()
+            ));
+            let f =
+                File::create(&tmp).with_context(|| format!("cannot create {}", tmp.display()))?;
+            let writer =
+                ArrowWriter::try_new(f, self.hist_schema.clone(), Some(self.hist_props.clone()))?;
+            self.open = Some(OpenPart {
+                hist_tmp: tmp,
+                writer,
+                rows: Vec::new(),
+            });
         }
-        loop {
+        let part = self.open.as_mut().unwrap();
+        if r.history_rows() > 0 {
+            part.writer
+                .write(&histories_batch(&self.hist_schema, &r)?)?;
+        }
+        part.rows.push(r.row);
+        Ok(())
+    }
+
+    /// Runs appended since the last commit.
+    pub fn pending(&self) -> usize {
+        self.open.as_ref().map_or(0, |p| p.rows.len())
+    }
+
+    /// Publishes the part being built: its histories file first, then its runs file, under the
+    /// next free `part-<shard>-<seq>` name.
+    pub fn commit(&mut self) -> Result<()> {
+        let Some(part) = self.open.take() else {
+            return Ok(());
+        };
+        let f = part
+            .writer
+            .into_inner()
+            .with_context(|| format!("cannot finish {}", part.hist_tmp.display()))?;
+        f.sync_all()
+            .with_context(|| format!("cannot sync {}", part.hist_tmp.display()))?;
+        let name = loop {
             let name = format!("part-{}-{:06}.parquet", self.shard_tag, self.next_seq);
             self.next_seq += 1;
-            let (runs_dest, hist_dest) = (self.runs_dir.join(&name), self.hist_dir.join(&name));
-            if runs_dest.exists() || hist_dest.exists() {
+            if self.runs_dir.join(&name).exists() {
                 continue;
             }
-            let hist_schema = self.hist_schema.clone();
-            let tmp_h = self.write_file(&self.hist_dir, &name, &hist_schema, &self.hist_props, results.iter().filter(|r| r.history_rows() > 0).map(|r| histories_batch(&hist_schema, r)))?;
-            match publish(&tmp_h, &hist_dest) {
-                Ok(()) => {}
-                Err(e) if e.kind() == io::ErrorKind::AlreadyExists => {
-                    let _ = fs::remove_file(&tmp_h);
-                    continue;
+            match publish(&part.hist_tmp, &self.hist_dir.join(&name)) {
+                Ok(()) => break name,
+                Err(e) if e.kind() == io::ErrorKind::AlreadyExists => continue,
+                Err(e) => {
+                    return Err(e).with_context(|| {
+                        format!("cannot publish {}", self.hist_dir.join(&name).display())
+                    })
                 }
-                Err(e) => return Err(e).with_context(|| format!("cannot publish {}", hist_dest.display())),
             }
-            sync_dir(&self.hist_dir);
-            let rows: Vec<&RunRow> = results.iter().map(|r| &r.row).collect();
-            let batch = runs_batch(&self.runs_schema, &self.axes, &rows)?;
-            let runs_schema = self.runs_schema.clone();
-            let tmp_r = self.write_file(&self.runs_dir, &name, &runs_schema, &self.props, std::iter::once(Ok(batch)))?;
-            publish(&tmp_r, &runs_dest).with_context(|| format!("cannot publish {}", runs_dest.display()))?;
-            sync_dir(&self.runs_dir);
-            return Ok(());
+        };
+        sync_dir(&self.hist_dir);
+        let rows: Vec<&RunRow> = part.rows.iter().collect();
+        let batch = runs_batch(&self.runs_schema, &self.axes, &rows)?;
+        let tmp = self.write_file(
+            &self.runs_dir,
+            &name,
+            &self.runs_schema.clone(),
+            &self.props,
+            std::iter::once(Ok(batch)),
+        )?;
+        let dest = self.runs_dir.join(&name);
+        publish(&tmp, &dest).with_context(|| format!("cannot publish {}", dest.display()))?;
+        sync_dir(&self.runs_dir);
+        Ok(())
+    }
+
+    /// Writes finished runs as one part (append each, then commit).
+    pub fn write_batch(&mut self, results: Vec<RunResult>) -> Result<()> {
+        for r in results {
+            self.append(r)?;
         }
+        self.commit()
     }
 }

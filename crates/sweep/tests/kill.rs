@@ -15,21 +15,31 @@ use std::time::{Duration, Instant};
 
 const CHILD: &str = "AEOLIAN_SWEEP_TEST_CHILD";
 
-/// 32 runs of about 0.25 s each: the writer batches about 4 s of compute into a part (see
-/// `STORE_BUDGET` in run.rs), so the first part comes well before the end and a kill then is
-/// mid-sweep.
+/// 32 runs of about 50 ms each. The child writes each run as it finishes
+/// (`AEOLIAN_SWEEP_COMMIT_S=0`), so the first part comes long before the end, on any machine,
+/// and a kill then is mid-sweep. (Batching is the same append/commit path, tested elsewhere.)
 const TOTAL: usize = 32;
 fn slow_sweep(dir: &Path) -> std::path::PathBuf {
-    let body = "[scene]\nspan = { length_m = 100.0, tension_pct_rts = 20.0 }\nmesh = { element_length_m = 0.5 }\ntime = { duration_s = 25.0 }\nwind = { speed_mps = 2.0 }\n[axes]\n\"wind.speed_mps\" = { start = 1.0, stop = 4.1, step = 0.1 }\n";
+    let body = "[scene]\nspan = { length_m = 100.0, tension_pct_rts = 20.0 }\nmesh = { element_length_m = 0.5 }\ntime = { duration_s = 5.0 }\nwind = { speed_mps = 2.0 }\n[axes]\n\"wind.speed_mps\" = { start = 1.0, stop = 4.1, step = 0.1 }\n";
     write_sweep(dir, "slow", body)
 }
 
 /// The child: runs the sweep named in the environment, then exits with its exit code.
 #[test]
 fn child_sweep() {
-    let Ok(job) = std::env::var(CHILD) else { return };
+    let Ok(job) = std::env::var(CHILD) else {
+        return;
+    };
     let (sweep, out) = job.split_once('\n').unwrap();
-    let rep = run_sweep(Path::new(sweep), &SweepOptions { out: Some(out.into()), jobs: Some(2), ..Default::default() }).unwrap();
+    let rep = run_sweep(
+        Path::new(sweep),
+        &SweepOptions {
+            out: Some(out.into()),
+            jobs: Some(2),
+            ..Default::default()
+        },
+    )
+    .unwrap();
     println!("{rep}");
     std::process::exit(rep.exit_code() as i32);
 }
@@ -38,6 +48,7 @@ fn spawn_child(sweep: &Path, out: &Path) -> std::process::Child {
     Command::new(std::env::current_exe().unwrap())
         .args(["--exact", "child_sweep", "--nocapture", "--test-threads=1"])
         .env(CHILD, format!("{}\n{}", sweep.display(), out.display()))
+        .env(aeolian_sweep::run::COMMIT_ENV, "0")
         .stdout(Stdio::piped())
         .stderr(Stdio::null())
         .spawn()
@@ -47,9 +58,15 @@ fn spawn_child(sweep: &Path, out: &Path) -> std::process::Child {
 /// Waits until the child has published at least one runs part.
 fn wait_for_a_part(out: &Path) {
     let t = Instant::now();
-    while parts(&out.join("runs")).map(|p| p.is_empty()).unwrap_or(true) {
-        assert!(t.elapsed() < Duration::from_secs(30), "the child sweep wrote nothing in 30 s");
-        std::thread::sleep(Duration::from_millis(5));
+    while parts(&out.join("runs"))
+        .map(|p| p.is_empty())
+        .unwrap_or(true)
+    {
+        assert!(
+            t.elapsed() < Duration::from_secs(30),
+            "the child sweep wrote nothing in 30 s"
+        );
+        std::thread::sleep(Duration::from_millis(2));
     }
 }
 
@@ -61,7 +78,9 @@ fn history_parts(out: &Path) -> HashMap<String, HashSet<String>> {
         for b in batches {
             let ids = b.column(0).as_string::<i32>();
             for i in 0..b.num_rows() {
-                m.entry(ids.value(i).to_string()).or_default().insert(p.file_name().unwrap().to_string_lossy().into_owned());
+                m.entry(ids.value(i).to_string())
+                    .or_default()
+                    .insert(p.file_name().unwrap().to_string_lossy().into_owned());
             }
         }
     }
@@ -75,10 +94,16 @@ fn check_exactly_once(out: &Path, total: usize) {
     assert_eq!(ids.len(), total, "no run twice");
     let hp = history_parts(out);
     assert_eq!(hp.len(), total, "every run has histories");
-    assert!(hp.values().all(|p| p.len() == 1), "a run's histories are in one part only");
+    assert!(
+        hp.values().all(|p| p.len() == 1),
+        "a run's histories are in one part only"
+    );
     for r in &rows {
         let h = aeolian_sweep::read_histories(out, s(r, "run_id")).unwrap();
-        assert!(h[0].t_s.windows(2).all(|w| w[0] < w[1]), "histories doubled");
+        assert!(
+            h[0].t_s.windows(2).all(|w| w[0] < w[1]),
+            "histories doubled"
+        );
     }
 }
 
@@ -89,17 +114,25 @@ fn resume_after_sigkill_finds_every_run_exactly_once() {
     let out = dir.path().join("out");
     let mut child = spawn_child(&sweep, &out);
     wait_for_a_part(&out);
-    std::thread::sleep(Duration::from_millis(50));
     child.kill().unwrap(); // SIGKILL
     child.wait().unwrap();
     let stored = read_runs(&out).unwrap().len();
-    assert!(stored > 0 && stored < TOTAL, "the kill was not mid-sweep ({stored} of {TOTAL} stored)");
+    assert!(
+        stored > 0 && stored < TOTAL,
+        "the kill was not mid-sweep ({stored} of {TOTAL} stored)"
+    );
     // Every part left is readable, and every stored run has its histories.
     let hp = history_parts(&out);
-    assert!(read_runs(&out).unwrap().iter().all(|r| hp.contains_key(s(r, "run_id"))));
+    assert!(read_runs(&out)
+        .unwrap()
+        .iter()
+        .all(|r| hp.contains_key(s(r, "run_id"))));
 
     let rep = run(&sweep, &out, 2);
-    assert_eq!((rep.total, rep.skipped, rep.ran, rep.failed), (TOTAL, stored, TOTAL - stored, 0));
+    assert_eq!(
+        (rep.total, rep.skipped, rep.ran, rep.failed),
+        (TOTAL, stored, TOTAL - stored, 0)
+    );
     check_exactly_once(&out, TOTAL);
 }
 
@@ -110,11 +143,18 @@ fn ctrl_c_keeps_finished_runs_and_a_rerun_finishes() {
     let out = dir.path().join("out");
     let child = spawn_child(&sweep, &out);
     wait_for_a_part(&out);
-    let st = Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
+    let st = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
     assert!(st.success());
     let o = child.wait_with_output().unwrap();
     let report = String::from_utf8_lossy(&o.stdout);
-    assert_eq!(o.status.code(), Some(130), "exit status after Ctrl-C; stdout: {report}");
+    assert_eq!(
+        o.status.code(),
+        Some(130),
+        "exit status after Ctrl-C; stdout: {report}"
+    );
     assert!(report.contains("left undone"), "{report}");
     let stored = read_runs(&out).unwrap().len();
     assert!(stored < TOTAL);

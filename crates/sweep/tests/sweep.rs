@@ -23,7 +23,10 @@ fn grid_size_is_the_product_and_ids_are_unique() {
     assert_eq!(plan.runs.len(), 30);
     let ids: HashSet<&str> = plan.runs.iter().map(|r| r.run_id.as_str()).collect();
     assert_eq!(ids.len(), 30);
-    assert!(plan.runs.iter().all(|r| r.run_id.len() == 16 && r.scene.is_ok()));
+    assert!(plan
+        .runs
+        .iter()
+        .all(|r| r.run_id.len() == 16 && r.scene.is_ok()));
 }
 
 #[test]
@@ -32,16 +35,24 @@ fn none_damper_is_not_multiplied_by_positions() {
     let plan = plan_of(&format!("[axes]\n\"wind.speed_mps\" = [2.0, 3.0]\n\"dampers.type\" = [\"none\", \"FR-3\", \"FR-4\"]\n\"dampers.position_m\" = [1.0, 2.0, 3.0]\n{TINY_SCENE}"));
     assert_eq!(plan.points, 14);
     assert_eq!(plan.runs.len(), 14);
-    let none: Vec<_> = plan.runs.iter().filter(|r| r.scene.as_ref().unwrap().dampers.is_empty()).collect();
+    let none: Vec<_> = plan
+        .runs
+        .iter()
+        .filter(|r| r.scene.as_ref().unwrap().dampers.is_empty())
+        .collect();
     assert_eq!(none.len(), 2);
     // The none points carry no position (their axis column is null).
-    assert!(none.iter().all(|r| !r.point.values.contains_key("dampers.position_m")));
+    assert!(none
+        .iter()
+        .all(|r| !r.point.values.contains_key("dampers.position_m")));
 }
 
 #[test]
 fn identical_scenes_are_one_run() {
     // An axis with a repeated value.
-    let plan = plan_of(&format!("[axes]\n\"wind.speed_mps\" = [2.0, 2.0, 3.0]\n{TINY_SCENE}"));
+    let plan = plan_of(&format!(
+        "[axes]\n\"wind.speed_mps\" = [2.0, 2.0, 3.0]\n{TINY_SCENE}"
+    ));
     assert_eq!(plan.runs.len(), 2);
     // And across [[grid]] blocks.
     let plan = plan_of(&format!("[[grid]]\naxes = {{ \"wind.speed_mps\" = [2.0, 3.0] }}\n[[grid]]\naxes = {{ \"wind.speed_mps\" = [3.0, 4.0] }}\n{TINY_SCENE}"));
@@ -54,10 +65,37 @@ fn runs_table_has_the_columns_and_surrogates_say_so() {
     let sweep = write_sweep(dir.path(), "cols", &format!("[axes]\n\"wind.speed_mps\" = [2.0, 3.0]\n\"dampers.type\" = [\"none\", \"FR-3\"]\n\"dampers.position_m\" = [1.0]\n[set]\n\"dampers.mirror\" = true\n{TINY_SCENE}"));
     let out = dir.path().join("out");
     let rep = run(&sweep, &out, 2);
-    assert_eq!((rep.total, rep.ran, rep.failed, rep.exit_code()), (4, 4, 0, 0));
+    assert_eq!(
+        (rep.total, rep.ran, rep.failed, rep.exit_code()),
+        (4, 4, 0, 0)
+    );
     let rows = read_runs(&out).unwrap();
     assert_eq!(rows.len(), 4);
-    for c in ["run_id", "status", "error", "wind_speed_mps", "strouhal_frequency_hz", "tension_pct_rts", "tension_n", "damper_type", "damper_position_m", "amplitude_max_m", "amplitude_midspan_m", "frequency_hz", "steady", "steady_time_s", "dt_s", "element_length_m", "steps", "wall_s", "surrogate", "dampers_type", "dampers_position_m", "scene_json", "outcome_json"] {
+    for c in [
+        "run_id",
+        "status",
+        "error",
+        "wind_speed_mps",
+        "strouhal_frequency_hz",
+        "tension_pct_rts",
+        "tension_n",
+        "damper_type",
+        "damper_position_m",
+        "amplitude_max_m",
+        "amplitude_midspan_m",
+        "frequency_hz",
+        "steady",
+        "steady_time_s",
+        "dt_s",
+        "element_length_m",
+        "steps",
+        "wall_s",
+        "surrogate",
+        "dampers_type",
+        "dampers_position_m",
+        "scene_json",
+        "outcome_json",
+    ] {
         assert!(rows[0].contains_key(c), "no column {c}");
     }
     for r in &rows {
@@ -65,7 +103,10 @@ fn runs_table_has_the_columns_and_surrogates_say_so() {
         let fr3 = s(r, "damper_type") == "FR-3";
         assert_eq!(r["surrogate"], serde_json::Value::Bool(fr3));
         assert_eq!(r["damper_mirror"], serde_json::Value::Bool(fr3));
-        assert_eq!(r["damper_count"], serde_json::json!(if fr3 { 2 } else { 0 }));
+        assert_eq!(
+            r["damper_count"],
+            serde_json::json!(if fr3 { 2 } else { 0 })
+        );
         if fr3 {
             assert_eq!(r["dampers_position_m"], serde_json::json!(1.0));
             assert_eq!(r["damper_position_m"], serde_json::json!(1.0));
@@ -86,21 +127,53 @@ fn runs_table_has_the_columns_and_surrogates_say_so() {
 fn jobs_1_equals_jobs_2_and_shards_equal_unsharded() {
     let dir = tempfile::tempdir().unwrap();
     let sweep = write_sweep(dir.path(), "det", &format!("[axes]\n\"wind.speed_mps\" = {{ start = 1.0, stop = 4.0, step = 0.5 }}\n\"dampers.type\" = [\"none\", \"FR-3\", \"FR-4\"]\n\"dampers.position_m\" = [1.0, 2.0]\n{TINY_SCENE}"));
-    let (a, b, sh) = (dir.path().join("j1"), dir.path().join("j2"), dir.path().join("sharded"));
+    let (a, b, sh) = (
+        dir.path().join("j1"),
+        dir.path().join("j2"),
+        dir.path().join("sharded"),
+    );
     let ra = run(&sweep, &a, 1);
     run(&sweep, &b, 2);
     assert_eq!(ra.total, 7 * 5);
     let rows_a = rows_less_wall(&a);
     assert_eq!(rows_a.len(), 35);
     assert_eq!(rows_a, rows_less_wall(&b), "--jobs 1 and --jobs 2 differ");
-    let r0 = run_with(&sweep, &sh, SweepOptions { jobs: Some(2), shard: Some((0, 2)), ..Default::default() });
-    let r1 = run_with(&sweep, &sh, SweepOptions { jobs: Some(2), shard: Some((1, 2)), ..Default::default() });
+    // Millisecond runs are batched: a part costs fsyncs, so it waits for seconds of compute.
+    assert!(aeolian_sweep::store::parts(&a.join("runs")).unwrap().len() <= 2);
+    let r0 = run_with(
+        &sweep,
+        &sh,
+        SweepOptions {
+            jobs: Some(2),
+            shard: Some((0, 2)),
+            ..Default::default()
+        },
+    );
+    let r1 = run_with(
+        &sweep,
+        &sh,
+        SweepOptions {
+            jobs: Some(2),
+            shard: Some((1, 2)),
+            ..Default::default()
+        },
+    );
     assert_eq!(r0.total + r1.total, 35);
     assert!(r0.total > 0 && r1.total > 0);
-    assert_eq!(rows_a, rows_less_wall(&sh), "shards 0/2 + 1/2 differ from the unsharded dataset");
+    assert_eq!(
+        rows_a,
+        rows_less_wall(&sh),
+        "shards 0/2 + 1/2 differ from the unsharded dataset"
+    );
     // Each shard wrote its own parts.
-    let names: Vec<String> = std::fs::read_dir(sh.join("runs")).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
-    assert!(names.iter().any(|n| n.starts_with("part-0of2-")) && names.iter().any(|n| n.starts_with("part-1of2-")));
+    let names: Vec<String> = std::fs::read_dir(sh.join("runs"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert!(
+        names.iter().any(|n| n.starts_with("part-0of2-"))
+            && names.iter().any(|n| n.starts_with("part-1of2-"))
+    );
 }
 
 #[test]
@@ -114,18 +187,30 @@ fn diverged_and_invalid_runs_are_rows_and_the_sweep_goes_on() {
     assert_eq!(rep.exit_code(), 1);
     let rows = read_runs(&out).unwrap();
     let count = |st: &str| rows.iter().filter(|r| s(r, "status") == st).count();
-    assert_eq!((count("ok"), count("diverged"), count("invalid")), (1, 1, 2));
+    assert_eq!(
+        (count("ok"), count("diverged"), count("invalid")),
+        (1, 1, 2)
+    );
     let inv = rows.iter().find(|r| s(r, "status") == "invalid").unwrap();
     let err = s(inv, "error");
-    assert!(err.contains("wind.speed_mps") && err.contains("40"), "unclear error: {err}");
+    assert!(
+        err.contains("wind.speed_mps") && err.contains("40"),
+        "unclear error: {err}"
+    );
     assert!(inv["amplitude_max_m"].is_null() && inv["scene_json"].is_null());
     assert_eq!(inv["wind_speed_mps"], serde_json::Value::Null);
     let div = rows.iter().find(|r| s(r, "status") == "diverged").unwrap();
     assert!(!s(div, "error").is_empty());
-    assert_eq!(div["time_divergence_bound_diameters"], serde_json::json!(1e-9));
+    assert_eq!(
+        div["time_divergence_bound_diameters"],
+        serde_json::json!(1e-9)
+    );
     // A rerun skips them all and still reports the failures.
     let again = run(&sweep, &out, 2);
-    assert_eq!((again.skipped, again.ran, again.failed, again.exit_code()), (4, 0, 3, 1));
+    assert_eq!(
+        (again.skipped, again.ran, again.failed, again.exit_code()),
+        (4, 0, 3, 1)
+    );
 }
 
 #[test]
@@ -133,31 +218,59 @@ fn fail_fast_stops_at_the_first_failure() {
     let dir = tempfile::tempdir().unwrap();
     let sweep = write_sweep(dir.path(), "ff", &format!("[axes]\n\"time.divergence_bound_diameters\" = [1e-9]\n\"wind.speed_mps\" = [1.0, 1.5, 2.0, 2.5, 3.0, 3.5]\n{TINY_SCENE}"));
     let out = dir.path().join("out");
-    let rep = run_with(&sweep, &out, SweepOptions { jobs: Some(1), fail_fast: true, ..Default::default() });
+    let rep = run_with(
+        &sweep,
+        &out,
+        SweepOptions {
+            jobs: Some(1),
+            fail_fast: true,
+            ..Default::default()
+        },
+    );
     assert_eq!((rep.ran, rep.failed, rep.cancelled), (1, 1, true));
     assert_eq!(read_runs(&out).unwrap().len(), 1);
     // Without --fail-fast, a rerun does the rest.
     let rep = run(&sweep, &out, 2);
-    assert_eq!((rep.skipped, rep.ran, rep.failed, rep.cancelled), (1, 5, 6, false));
+    assert_eq!(
+        (rep.skipped, rep.ran, rep.failed, rep.cancelled),
+        (1, 5, 6, false)
+    );
 }
 
 #[test]
 fn resume_skips_stored_runs_and_cleans_leftovers() {
     let dir = tempfile::tempdir().unwrap();
-    let sweep = write_sweep(dir.path(), "res", &format!("[axes]\n\"wind.speed_mps\" = [1.0, 2.0, 3.0]\n{TINY_SCENE}"));
+    let sweep = write_sweep(
+        dir.path(),
+        "res",
+        &format!("[axes]\n\"wind.speed_mps\" = [1.0, 2.0, 3.0]\n{TINY_SCENE}"),
+    );
     let out = dir.path().join("out");
     assert_eq!(run(&sweep, &out, 2).ran, 3);
     // What a writer killed mid-batch leaves: a hidden temporary and a histories part whose runs
     // part was never published (a copy of a real one, so its run ids would be doubled).
-    let first_hist = std::fs::read_dir(out.join("histories")).unwrap().next().unwrap().unwrap().path();
+    let first_hist = std::fs::read_dir(out.join("histories"))
+        .unwrap()
+        .next()
+        .unwrap()
+        .unwrap()
+        .path();
     std::fs::copy(&first_hist, out.join("histories/part-0of1-000099.parquet")).unwrap();
-    std::fs::write(out.join("runs/.part-0of1-000100.parquet.1234.tmp"), b"half a file").unwrap();
+    std::fs::write(
+        out.join("runs/.part-0of1-000100.parquet.1234.tmp"),
+        b"half a file",
+    )
+    .unwrap();
     let rep = run(&sweep, &out, 2);
     assert_eq!((rep.skipped, rep.ran), (3, 0));
     assert!(!out.join("histories/part-0of1-000099.parquet").exists());
     assert!(!out.join("runs/.part-0of1-000100.parquet.1234.tmp").exists());
     // Comments and layout do not make it another sweep.
-    std::fs::write(&sweep, format!("# edited\n{TINY_SCENE}\n[axes]\n\"wind.speed_mps\" = [ 1.0, 2.0, 3.0 ]\n")).unwrap();
+    std::fs::write(
+        &sweep,
+        format!("# edited\n{TINY_SCENE}\n[axes]\n\"wind.speed_mps\" = [ 1.0, 2.0, 3.0 ]\n"),
+    )
+    .unwrap();
     assert_eq!(run(&sweep, &out, 2).skipped, 3);
     // The copy in the directory is a sweep file that resumes the same dataset.
     assert_eq!(run(&out.join("sweep.toml"), &out, 2).skipped, 3);
@@ -166,26 +279,85 @@ fn resume_skips_stored_runs_and_cleans_leftovers() {
 #[test]
 fn another_sweep_into_the_same_directory_needs_force() {
     let dir = tempfile::tempdir().unwrap();
-    let a = write_sweep(dir.path(), "a", &format!("name = \"x\"\n[axes]\n\"wind.speed_mps\" = [1.0, 2.0]\n{TINY_SCENE}"));
-    let b = write_sweep(dir.path(), "b", &format!("name = \"x\"\n[axes]\n\"wind.speed_mps\" = [1.0, 2.0, 3.0]\n{TINY_SCENE}"));
+    let a = write_sweep(
+        dir.path(),
+        "a",
+        &format!("name = \"x\"\n[axes]\n\"wind.speed_mps\" = [1.0, 2.0]\n{TINY_SCENE}"),
+    );
+    let b = write_sweep(
+        dir.path(),
+        "b",
+        &format!("name = \"x\"\n[axes]\n\"wind.speed_mps\" = [1.0, 2.0, 3.0]\n{TINY_SCENE}"),
+    );
     let out = dir.path().join("out");
     run(&a, &out, 2);
-    let e = run_sweep(&b, &SweepOptions { out: Some(out.clone()), jobs: Some(2), ..Default::default() }).unwrap_err().to_string();
-    assert!(e.contains("different sweep") && e.contains("--force"), "{e}");
-    let rep = run_with(&b, &out, SweepOptions { jobs: Some(2), force: true, ..Default::default() });
+    let e = run_sweep(
+        &b,
+        &SweepOptions {
+            out: Some(out.clone()),
+            jobs: Some(2),
+            ..Default::default()
+        },
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        e.contains("different sweep") && e.contains("--force"),
+        "{e}"
+    );
+    let rep = run_with(
+        &b,
+        &out,
+        SweepOptions {
+            jobs: Some(2),
+            force: true,
+            ..Default::default()
+        },
+    );
     assert_eq!((rep.skipped, rep.ran), (2, 1));
-    assert!(std::fs::read_dir(&out).unwrap().any(|e| e.unwrap().file_name().to_string_lossy().starts_with("sweep.previous-")));
-    // Other axes mean another schema: refused even with --force, as readers would choke.
+    assert!(std::fs::read_dir(&out).unwrap().any(|e| e
+        .unwrap()
+        .file_name()
+        .to_string_lossy()
+        .starts_with("sweep.previous-")));
+    // Other axes mean another schema: refused even with --force, as readers would choke; and
+    // a refused sweep leaves the directory as it was.
+    let before = std::fs::read_to_string(out.join("sweep.toml")).unwrap();
     let c = write_sweep(dir.path(), "c", &format!("name = \"x\"\n[axes]\n\"wind.speed_mps\" = [1.0]\n\"time.duration_s\" = [0.4]\n{TINY_SCENE}"));
-    let e = run_sweep(&c, &SweepOptions { out: Some(out.clone()), jobs: Some(2), force: true, ..Default::default() }).unwrap_err().to_string();
+    let e = run_sweep(
+        &c,
+        &SweepOptions {
+            out: Some(out.clone()),
+            jobs: Some(2),
+            force: true,
+            ..Default::default()
+        },
+    )
+    .unwrap_err()
+    .to_string();
     assert!(e.contains("schema"), "{e}");
+    assert_eq!(
+        std::fs::read_to_string(out.join("sweep.toml")).unwrap(),
+        before
+    );
 }
 
 fn load_err(dir: &Path, body: &str) -> String {
     let p = write_sweep(dir, "bad", body);
     let out = dir.join("never");
-    let e = run_sweep(&p, &SweepOptions { out: Some(out.clone()), jobs: Some(1), ..Default::default() }).unwrap_err();
-    assert!(!out.exists(), "a bad sweep file must not create its output directory");
+    let e = run_sweep(
+        &p,
+        &SweepOptions {
+            out: Some(out.clone()),
+            jobs: Some(1),
+            ..Default::default()
+        },
+    )
+    .unwrap_err();
+    assert!(
+        !out.exists(),
+        "a bad sweep file must not create its output directory"
+    );
     format!("{e:#}")
 }
 
@@ -218,4 +390,106 @@ fn bad_sweep_files_get_clear_errors() {
             assert!(e.contains(w), "error for\n{body}\nlacks `{w}`:\n{e}");
         }
     }
+}
+
+#[test]
+fn shipped_sweeps_resolve_to_valid_runs() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../sweeps");
+    for (name, points) in [
+        ("paper", 10),
+        ("placement", 13 + 2 * 6 * 13),
+        ("overnight", 3 * 3 * 25 * (1 + 2 * 11)),
+    ] {
+        let sweep = Sweep::load(&root.join(format!("{name}.toml"))).unwrap();
+        let plan = Plan::new(&sweep, STANDARD_COLUMNS).unwrap();
+        assert_eq!((plan.points, plan.runs.len()), (points, points), "{name}");
+        if let Some(bad) = plan.runs.iter().find(|r| r.scene.is_err()) {
+            panic!("{name}: {}", bad.scene.as_ref().unwrap_err());
+        }
+    }
+    // Table IV: four damped runs at 2 m/s, each with its mirror image.
+    let paper = Plan::new(
+        &Sweep::load(&root.join("paper.toml")).unwrap(),
+        STANDARD_COLUMNS,
+    )
+    .unwrap();
+    let damped: Vec<_> = paper
+        .runs
+        .iter()
+        .map(|r| r.scene.as_ref().unwrap())
+        .filter(|s| !s.dampers.is_empty())
+        .collect();
+    assert_eq!(damped.len(), 4);
+    assert!(damped.iter().all(|s| s.dampers.len() == 2
+        && s.dampers[1].mirrored
+        && s.strouhal_frequency_hz().is_some()));
+}
+
+#[test]
+fn shard_comes_from_the_slurm_environment() {
+    use aeolian_sweep::run::shard_from;
+    let env = |vars: &'static [(&'static str, &'static str)]| {
+        move |k: &str| {
+            vars.iter()
+                .find(|(n, _)| *n == k)
+                .map(|(_, v)| v.to_string())
+        }
+    };
+    assert_eq!(shard_from(None, env(&[])).unwrap(), (0, 1));
+    assert_eq!(
+        shard_from(
+            None,
+            env(&[
+                ("SLURM_ARRAY_TASK_ID", "2"),
+                ("SLURM_ARRAY_TASK_COUNT", "4")
+            ])
+        )
+        .unwrap(),
+        (2, 4)
+    );
+    assert_eq!(
+        shard_from(
+            None,
+            env(&[
+                ("SLURM_ARRAY_TASK_ID", "7"),
+                ("SLURM_ARRAY_TASK_MIN", "5"),
+                ("SLURM_ARRAY_TASK_COUNT", "4")
+            ])
+        )
+        .unwrap(),
+        (2, 4)
+    );
+    assert_eq!(
+        shard_from(
+            Some((1, 3)),
+            env(&[
+                ("SLURM_ARRAY_TASK_ID", "2"),
+                ("SLURM_ARRAY_TASK_COUNT", "4")
+            ])
+        )
+        .unwrap(),
+        (1, 3)
+    );
+    assert!(shard_from(
+        None,
+        env(&[
+            ("SLURM_ARRAY_TASK_ID", "4"),
+            ("SLURM_ARRAY_TASK_COUNT", "4")
+        ])
+    )
+    .is_err());
+    assert!(shard_from(
+        None,
+        env(&[
+            ("SLURM_ARRAY_TASK_ID", "x"),
+            ("SLURM_ARRAY_TASK_COUNT", "4")
+        ])
+    )
+    .unwrap_err()
+    .to_string()
+    .contains("SLURM_ARRAY_TASK_ID"));
+    assert!(
+        aeolian_sweep::parse_shard("2/2").is_err()
+            && aeolian_sweep::parse_shard("1/2").unwrap() == (1, 2)
+    );
 }

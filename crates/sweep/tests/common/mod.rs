@@ -18,7 +18,14 @@ pub fn write_sweep(dir: &Path, name: &str, body: &str) -> PathBuf {
 
 /// Runs a sweep into `out` with `jobs` threads.
 pub fn run(sweep: &Path, out: &Path, jobs: usize) -> SweepReport {
-    run_with(sweep, out, SweepOptions { jobs: Some(jobs), ..Default::default() })
+    run_with(
+        sweep,
+        out,
+        SweepOptions {
+            jobs: Some(jobs),
+            ..Default::default()
+        },
+    )
 }
 
 pub fn run_with(sweep: &Path, out: &Path, mut opts: SweepOptions) -> SweepReport {
@@ -40,5 +47,7 @@ pub fn rows_less_wall(dir: &Path) -> Vec<Map<String, Value>> {
 
 /// The value of a string column.
 pub fn s<'a>(r: &'a Map<String, Value>, k: &str) -> &'a str {
-    r.get(k).and_then(|v| v.as_str()).unwrap_or_else(|| panic!("column {k} is not a string in {r:?}"))
+    r.get(k)
+        .and_then(|v| v.as_str())
+        .unwrap_or_else(|| panic!("column {k} is not a string in {r:?}"))
 }
