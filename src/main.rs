@@ -65,6 +65,24 @@ enum Cmd {
         #[arg(long)]
         run: Option<String>,
     },
+    /// A Stockbridge damper's frequency response with its clamp shaken harmonically: impedance,
+    /// dissipated power, clamp-held eigenfrequencies (a catalogue name, or a scene's dampers).
+    Damper {
+        /// A catalogue name (FR-3, FR-4) or a scene file with [[dampers]].
+        damper: String,
+        #[arg(long, default_value_t = 3.0)]
+        freq_min_hz: f64,
+        #[arg(long, default_value_t = 150.0)]
+        freq_max_hz: f64,
+        /// Number of log-spaced frequencies.
+        #[arg(long, default_value_t = 200)]
+        points: usize,
+        #[arg(long)]
+        json: bool,
+        /// Write impedance.csv and power.png (the damper characteristic) into this directory.
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// Print the paper's Tables III and IV from a dataset of `sweeps/paper.toml`, ours beside theirs.
     Tables {
         /// The dataset directory.
@@ -106,6 +124,21 @@ fn main() -> ExitCode {
             ExitCode::SUCCESS
         }),
         Cmd::Tables { dir } => cmd_tables(&dir),
+        Cmd::Damper {
+            damper,
+            freq_min_hz,
+            freq_max_hz,
+            points,
+            json,
+            out,
+        } => cmd_damper(
+            &damper,
+            freq_min_hz,
+            freq_max_hz,
+            points,
+            json,
+            out.as_deref(),
+        ),
     };
     match result {
         Ok(code) => code,
@@ -335,6 +368,151 @@ fn cmd_tables(dir: &Path) -> Result<ExitCode> {
                 steady(r),
             ),
             None => println!("{kind:>6} {x:>6.1} (not in the dataset)"),
+        }
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// The dampers `arg` names: a catalogue entry, or the (unmirrored) dampers of a scene file.
+fn dampers_of(arg: &str) -> Result<Vec<aeolian_solver::damper::DamperParams>> {
+    if let Some(p) = aeolian_solver::damper::catalogue(arg) {
+        return Ok(vec![p]);
+    }
+    let path = Path::new(arg);
+    if !path.exists() {
+        bail!(
+            "`{arg}` is neither a catalogue damper ({}) nor a scene file",
+            aeolian_solver::damper::CATALOGUE_NAMES.join(", ")
+        );
+    }
+    let scene = load_scene(path, &[])?;
+    let v: Vec<_> = scene
+        .dampers
+        .iter()
+        .filter(|d| !d.mirrored)
+        .map(|d| d.params.clone())
+        .collect();
+    if v.is_empty() {
+        bail!("{arg}: the scene has no [[dampers]]");
+    }
+    Ok(v)
+}
+
+fn cmd_damper(
+    arg: &str,
+    f_min: f64,
+    f_max: f64,
+    points: usize,
+    json: bool,
+    out: Option<&Path>,
+) -> Result<ExitCode> {
+    if !(f_min > 0.0 && f_max > f_min && f_max.is_finite()) {
+        bail!("--freq-min-hz {f_min} / --freq-max-hz {f_max}: allowed 0 < min < max");
+    }
+    if points < 2 {
+        bail!("--points {points}: allowed ≥ 2");
+    }
+    let dampers = dampers_of(arg)?;
+    let freqs: Vec<f64> = (0..points)
+        .map(|k| f_min * (f_max / f_min).powf(k as f64 / (points - 1) as f64))
+        .collect();
+    let mut reports = Vec::new();
+    for d in &dampers {
+        let table: Vec<serde_json::Value> = freqs
+            .iter()
+            .map(|&f| {
+                let z = d.impedance(f);
+                serde_json::json!({
+                    "freq_hz": f, "z_re_n_s_per_m": z.re, "z_im_n_s_per_m": z.im, "z_abs_n_s_per_m": z.abs(),
+                    "z_phase_deg": z.arg().to_degrees(), "power_per_velocity_sq_w_s2_per_m2": d.power_per_velocity_sq(f),
+                })
+            })
+            .collect();
+        let sides: Vec<[f64; 2]> = d.sides.iter().map(|s| s.eigenfrequencies_hz()).collect();
+        reports.push(serde_json::json!({
+            "name": d.name, "surrogate": d.surrogate, "clamp_mass_kg": d.clamp_mass_kg, "total_mass_kg": d.total_mass_kg(),
+            "resonances_hz": d.resonances_hz(), "side_eigenfrequencies_hz": sides, "impedance": table,
+        }));
+    }
+    if let Some(dir) = out {
+        std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+        let mut csv = String::from("damper,freq_hz,z_re_n_s_per_m,z_im_n_s_per_m,z_abs_n_s_per_m,z_phase_deg,power_per_velocity_sq_w_s2_per_m2,surrogate\n");
+        let mut series = Vec::new();
+        for (d, r) in dampers.iter().zip(&reports) {
+            let mut pts = Vec::new();
+            for row in r["impedance"].as_array().unwrap() {
+                let g = |k: &str| row[k].as_f64().unwrap();
+                csv.push_str(&format!(
+                    "{},{},{},{},{},{},{},{}\n",
+                    d.name,
+                    g("freq_hz"),
+                    g("z_re_n_s_per_m"),
+                    g("z_im_n_s_per_m"),
+                    g("z_abs_n_s_per_m"),
+                    g("z_phase_deg"),
+                    g("power_per_velocity_sq_w_s2_per_m2"),
+                    d.surrogate
+                ));
+                pts.push((g("freq_hz"), g("power_per_velocity_sq_w_s2_per_m2")));
+            }
+            let label = if d.surrogate {
+                format!("{} (surrogate)", d.name)
+            } else {
+                d.name.clone()
+            };
+            series.push((label, pts));
+        }
+        write_atomic(&dir.join("impedance.csv"), csv.as_bytes())?;
+        aeolian_sweep::line_plot(
+            &dir.join("power.png"),
+            "Damper power characteristic: mean power per (clamp velocity amplitude)^2",
+            "frequency (Hz)",
+            "P / V^2 = Re Z / 2 (W s^2/m^2)",
+            &series,
+        )?;
+    }
+    if json {
+        let v = if reports.len() == 1 {
+            reports.remove(0)
+        } else {
+            serde_json::Value::Array(reports)
+        };
+        println!("{}", serde_json::to_string_pretty(&v)?);
+    } else {
+        for (d, r) in dampers.iter().zip(&reports) {
+            println!(
+                "damper {}{}: clamp {:.3} kg, total {:.3} kg",
+                d.name,
+                if d.surrogate {
+                    " (SURROGATE parameter set, physics.md §6)"
+                } else {
+                    ""
+                },
+                d.clamp_mass_kg,
+                d.total_mass_kg()
+            );
+            println!(
+                "  clamp-held eigenfrequencies: {}",
+                d.resonances_hz()
+                    .iter()
+                    .map(|f| format!("{f:.2} Hz"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            );
+            let _ = r;
+            println!(
+                "  {:>8} {:>12} {:>12} {:>10}",
+                "f Hz", "Re Z N·s/m", "Im Z N·s/m", "P/V² W·s²/m²"
+            );
+            for &f in freqs.iter().step_by((points / 12).max(1)) {
+                let z = d.impedance(f);
+                println!(
+                    "  {f:>8.2} {:>12.2} {:>12.2} {:>10.2}",
+                    z.re,
+                    z.im,
+                    d.power_per_velocity_sq(f)
+                );
+            }
         }
     }
     Ok(ExitCode::SUCCESS)

@@ -415,3 +415,66 @@ fn fast_kernel_matches_the_plain_reference_step() {
         assert!((ch.x[i] - r.particles[i].pos[0]).abs() < 1e-9);
     }
 }
+
+/// A 30 m span forced at f_st by the lift term (C_L = 0.3) with an FR-3 1 m from each clamp;
+/// a high H_c so the start-up transient of the low modes is gone well before the end.
+fn forced_damped(coupling: &str) -> aeolian_solver::Outcome {
+    let text = format!(
+        "[span]\nlength_m = 30.0\ntension_pct_rts = 18.0\n[mesh]\nelement_length_m = 0.125\n[time]\nduration_s = 60.0\n\
+         [wind]\nspeed_mps = 2.0\nlift_coefficient = 0.3\n[self_damping]\nlaw = \"paper\"\nh_c = 2.0e4\n\
+         [initial]\nkind = \"mode\"\nmode = 8\namplitude_m = 1e-6\n\
+         [[dampers]]\ntype = \"FR-3\"\nposition_m = 1.0\nmirror = true\ncoupling = \"{coupling}\"\n"
+    );
+    simulate(&Scene::from_toml_str(&text, "forced.toml", &[]).unwrap())
+}
+
+#[test]
+fn energy_bookkeeping_with_dampers_closes_at_steady_state() {
+    for coupling in ["dynamic", "impedance"] {
+        let o = forced_damped(coupling);
+        assert!(o.steady, "{coupling}: not steady");
+        assert!(
+            o.damper_power_w > 0.1 * o.self_damping_power_w,
+            "{coupling}: the dampers must matter here"
+        );
+        assert!(
+            o.energy_balance_error.abs() < 0.02,
+            "{coupling}: wind {} W against self-damping {} W + dampers {} W",
+            o.wind_power_w,
+            o.self_damping_power_w,
+            o.damper_power_w
+        );
+    }
+}
+
+#[test]
+fn dynamic_coupling_matches_the_impedance_at_the_forcing_frequency() {
+    // Forced at exactly f_st, where the paper's impedance coupling is evaluated: the time-integrated
+    // hammers must absorb the same power.
+    let (d, i) = (forced_damped("dynamic"), forced_damped("impedance"));
+    let rel = (d.damper_power_w - i.damper_power_w).abs() / i.damper_power_w;
+    assert!(
+        rel < 0.02,
+        "dynamic {} W against impedance {} W",
+        d.damper_power_w,
+        i.damper_power_w
+    );
+}
+
+#[test]
+fn each_table_iv_damper_lowers_the_span_amplitude() {
+    let run = |dampers: &str| {
+        let text = format!(
+            "[span]\nlength_m = 300.0\ntension_pct_rts = 18.0\n[mesh]\nelement_length_m = 1.0\n[time]\nduration_s = 100.0\nstep_s = 1e-4\n\
+             [wind]\nspeed_mps = 2.0\n[self_damping]\nlaw = \"paper\"\nh_c = 1000.0\n[initial]\nkind = \"mode\"\nmode = 82\namplitude_m = 0.01\n{dampers}"
+        );
+        simulate(&Scene::from_toml_str(&text, "t4.toml", &[]).unwrap()).amplitude_max_m
+    };
+    let bare = run("");
+    for (kind, x) in [("FR-3", 1.0), ("FR-3", 2.0), ("FR-4", 1.0), ("FR-4", 2.0)] {
+        let a = run(&format!(
+            "[[dampers]]\ntype = \"{kind}\"\nposition_m = {x}\nmirror = true\n"
+        ));
+        assert!(a < bare, "{kind} at {x} m: {a} m, bare span {bare} m");
+    }
+}
