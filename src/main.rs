@@ -2,6 +2,8 @@
 //! results; the physics is in `aeolian-solver`, sweeps in `aeolian-sweep`.
 
 use aeolian_solver::{simulate, Outcome, Scene, Status};
+// The store's atomic write (temporary name, fsync, rename) serves the CLI's outputs too.
+use aeolian_sweep::store::write_atomic;
 use anyhow::{bail, Context, Result};
 use clap::{Parser, Subcommand};
 use std::path::{Path, PathBuf};
@@ -202,22 +204,12 @@ fn write_run_dir(dir: &Path, scene: &Scene, o: &Outcome, summary: &str) -> Resul
             csv.push_str(&format!("{k},{},{t},{y:e}\n", h.position_m));
         }
     }
-    write_atomic(&dir.join("history.csv"), csv.as_bytes())?;
+    write_atomic(&dir.join("history.csv"), &csv)?;
     write_atomic(
         &dir.join("scene.json"),
-        serde_json::to_string_pretty(scene)?.as_bytes(),
+        &serde_json::to_string_pretty(scene)?,
     )?;
-    write_atomic(&dir.join("summary.json"), summary.as_bytes())?;
-    Ok(())
-}
-
-fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    let tmp = path.with_file_name(format!(
-        ".{}.tmp",
-        path.file_name().unwrap().to_string_lossy()
-    ));
-    std::fs::write(&tmp, bytes).with_context(|| format!("cannot write {}", tmp.display()))?;
-    std::fs::rename(&tmp, path).with_context(|| format!("cannot rename to {}", path.display()))?;
+    write_atomic(&dir.join("summary.json"), summary)?;
     Ok(())
 }
 
@@ -462,7 +454,7 @@ fn cmd_damper(
             };
             series.push((label, pts));
         }
-        write_atomic(&dir.join("impedance.csv"), csv.as_bytes())?;
+        write_atomic(&dir.join("impedance.csv"), &csv)?;
         aeolian_sweep::line_plot(
             &dir.join("power.png"),
             "Damper power characteristic: mean power per (clamp velocity amplitude)^2",
@@ -479,7 +471,7 @@ fn cmd_damper(
         };
         println!("{}", serde_json::to_string_pretty(&v)?);
     } else {
-        for (d, r) in dampers.iter().zip(&reports) {
+        for d in &dampers {
             println!(
                 "damper {}{}: clamp {:.3} kg, total {:.3} kg",
                 d.name,
@@ -499,7 +491,6 @@ fn cmd_damper(
                     .collect::<Vec<_>>()
                     .join(", ")
             );
-            let _ = r;
             println!(
                 "  {:>8} {:>12} {:>12} {:>10}",
                 "f Hz", "Re Z N·s/m", "Im Z N·s/m", "P/V² W·s²/m²"

@@ -28,7 +28,10 @@ enum Model {
     Dynamic {
         stepper: DamperStepper,
         state: DamperState,
+        /// 1/(1 − f1·g) for the implicit solve, and the step coefficient `a` it was made for
+        /// (g scales with `a`, which changes when an amplitude-dependent law updates μ).
         inv: f64,
+        inv_for_a: f64,
     },
     /// The paper's: force −(k u + c u̇) with k, c from Z(ω_st).
     Impedance { k_n_per_m: f64, c_n_s_per_m: f64 },
@@ -51,30 +54,22 @@ pub struct Dampers {
 }
 
 impl Dampers {
-    /// Attaches `specs` to `ch` (the coupling constants depend on the step's `a`, so a change of
-    /// μ must rebuild them); the dynamic model's viscous β equals each side's loss factor at
+    /// Attaches `specs` to `ch`; the dynamic model's viscous β equals each side's loss factor at
     /// `f_ref_hz`, and the impedance model is evaluated there (the Strouhal frequency with wind).
-    pub fn new(specs: &[DamperSpec], ch: &Chain, co: &Coef, f_ref_hz: f64) -> Dampers {
-        let dt_s = co.dt_s;
+    pub fn new(specs: &[DamperSpec], ch: &Chain, dt_s: f64, f_ref_hz: f64) -> Dampers {
         let ne = ch.elements();
         let items = specs
             .iter()
             .map(|s| {
                 let (i, w) = ch.locate(s.position_m);
                 let free = |j: usize| if j == 0 || j == ne { 0.0 } else { 1.0 };
-                let share = [(1.0 - w) * free(i), w * free(i + 1)];
-                let g_per_kg = co.a * (share[0] * (1.0 - w) + share[1] * w) / (dt_s * dt_s);
                 let model = match s.coupling {
-                    Coupling::Dynamic => {
-                        let stepper =
-                            DamperStepper::with_reference_frequency(&s.params, dt_s, f_ref_hz);
-                        let inv = 1.0 / (1.0 - stepper.affine_slope_kg() * g_per_kg);
-                        Model::Dynamic {
-                            stepper,
-                            state: DamperState::new(&s.params),
-                            inv,
-                        }
-                    }
+                    Coupling::Dynamic => Model::Dynamic {
+                        stepper: DamperStepper::with_reference_frequency(&s.params, dt_s, f_ref_hz),
+                        state: DamperState::new(&s.params),
+                        inv: f64::NAN,
+                        inv_for_a: f64::NAN,
+                    },
                     Coupling::Impedance => {
                         let (k, c) = s.params.equivalent_spring_dashpot(f_ref_hz);
                         Model::Impedance {
@@ -113,8 +108,13 @@ impl PointLoads for Dampers {
                     stepper,
                     state,
                     inv,
+                    inv_for_a,
                 } => {
                     // F = f0 + f1·ü and ü = (u* + g F − 2u_n + u_{n−1})/Δt²: solve both at once.
+                    if *inv_for_a != co.a {
+                        *inv = 1.0 / (1.0 - stepper.affine_slope_kg() * g * inv_dt2);
+                        *inv_for_a = co.a;
+                    }
                     let base = (u_star - 2.0 * u_n + d.u_prev) * inv_dt2;
                     stepper.advance_coupled_with(state, base, g * inv_dt2, *inv)
                 }

@@ -466,12 +466,6 @@ impl DamperState {
 /// Per-side constants of the stepper.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 struct SideStep {
-    /// `(M/Δt² + C/(2Δt))⁻¹`.
-    a_inv: Mat2,
-    /// `2M/Δt² − K`, applied to `x_n`.
-    r_cur: Mat2,
-    /// `M/Δt² − C/(2Δt)`, applied to `x_{n−1}` (subtracted).
-    r_prev: Mat2,
     /// `A⁻¹ b`: `x_{n+1}` falls by this per unit ü_n.
     p: [f64; 2],
     /// First rows of K and C: the messenger shear is `S = K₁·x + C₁·ẋ`.
@@ -548,17 +542,19 @@ impl DamperStepper {
             let c = k.map(|row| row.map(|v| beta * v));
             let (h, h2) = (1.0 / (2.0 * dt_s), 1.0 / (dt_s * dt_s));
             let mut a = [[0.0; 2]; 2];
+            let (mut r_cur, mut r_prev) = ([[0.0; 2]; 2], [[0.0; 2]; 2]);
             for i in 0..2 {
                 for j in 0..2 {
                     a[i][j] = m[i][j] * h2 + c[i][j] * h;
-                    st.r_cur[i][j] = 2.0 * m[i][j] * h2 - k[i][j];
-                    st.r_prev[i][j] = m[i][j] * h2 - c[i][j] * h;
+                    r_cur[i][j] = 2.0 * m[i][j] * h2 - k[i][j];
+                    r_prev[i][j] = m[i][j] * h2 - c[i][j] * h;
                 }
             }
-            st.a_inv = mat_inv(&a);
-            st.q_cur = mat_mul(&st.a_inv, &st.r_cur);
-            st.q_prev = mat_mul(&st.a_inv, &st.r_prev);
-            st.p = mat_vec(&st.a_inv, &side.base_load_vector());
+            // A = M/Δt² + C/(2Δt); x_{n+1} = A⁻¹(R_cur x_n − R_prev x_{n−1}) − A⁻¹b ü_n.
+            let a_inv = mat_inv(&a);
+            st.q_cur = mat_mul(&a_inv, &r_cur);
+            st.q_prev = mat_mul(&a_inv, &r_prev);
+            st.p = mat_vec(&a_inv, &side.base_load_vector());
             st.k_row = k[0];
             st.c_row = c[0];
             st.c = c;
@@ -586,9 +582,9 @@ impl DamperStepper {
 
     /// `x_{n+1}` at ü_n = 0.
     fn predictor(st: &SideStep, x: &[f64; 2], x_prev: &[f64; 2]) -> [f64; 2] {
-        let a = mat_vec(&st.r_cur, x);
-        let b = mat_vec(&st.r_prev, x_prev);
-        mat_vec(&st.a_inv, &[a[0] - b[0], a[1] - b[1]])
+        let a = mat_vec(&st.q_cur, x);
+        let b = mat_vec(&st.q_prev, x_prev);
+        [a[0] - b[0], a[1] - b[1]]
     }
 
     /// The force on the conductor at step n is affine in the clamp acceleration, `F_n = f0 + f1·ü_n`
@@ -597,39 +593,47 @@ impl DamperStepper {
     /// `−m_clamp` plus a term of order `βω²Δt·m` (exactly `−m_clamp` for β = 0): the hammers reach
     /// the clamp only through their messengers, so the implicit solve stays well conditioned.
     pub fn force_affine(&self, state: &DamperState) -> (f64, f64) {
+        (self.predict(state).1, self.f1_kg)
+    }
+
+    /// Each side's predictor x_{n+1}(ü = 0) and the force offset f0 of [`Self::force_affine`].
+    #[inline(always)]
+    fn predict(&self, state: &DamperState) -> ([[f64; 2]; MAX_SIDES], f64) {
         let h = 1.0 / (2.0 * self.dt_s);
+        let mut q = [[0.0; 2]; MAX_SIDES];
         let mut f0 = 0.0;
-        let mut f1 = -self.clamp_mass_kg;
         for (i, st) in self.sides.iter().enumerate().take(self.n_sides) {
             let (x, xp) = (&state.x[i], &state.x_prev[i]);
-            let q = Self::predictor(st, x, xp);
-            let v0 = [(q[0] - xp[0]) * h, (q[1] - xp[1]) * h];
+            q[i] = Self::predictor(st, x, xp);
+            let v0 = [(q[i][0] - xp[0]) * h, (q[i][1] - xp[1]) * h];
             f0 += dot(&st.k_row, x) + dot(&st.c_row, &v0);
-            f1 += st.ds_du;
         }
-        (f0, f1)
+        (q, f0)
     }
 
     /// Given the clamp acceleration ü_n (m/s²), advances the state from n to n + 1 and returns the
     /// force on the conductor at step n, `F_n = Σ S − m_clamp ü_n` (N), equal to `force_affine`'s
     /// `f0 + f1·ü_n` (physics.md §6).
     pub fn advance(&self, state: &mut DamperState, clamp_accel_mps2: f64) -> f64 {
+        let (q, f0) = self.predict(state);
+        self.finish(state, &q, clamp_accel_mps2);
+        f0 + self.f1_kg * clamp_accel_mps2
+    }
+
+    /// Moves the state to n + 1 from the predictor `q` and the clamp acceleration ü_n.
+    #[inline(always)]
+    fn finish(&self, state: &mut DamperState, q: &[[f64; 2]; MAX_SIDES], clamp_accel_mps2: f64) {
         let h = 1.0 / (2.0 * self.dt_s);
-        let mut force = -self.clamp_mass_kg * clamp_accel_mps2;
         for (i, st) in self.sides.iter().enumerate().take(self.n_sides) {
-            let (x, xp) = (state.x[i], state.x_prev[i]);
-            let q = Self::predictor(st, &x, &xp);
+            let xp = state.x_prev[i];
             let next = [
-                q[0] - st.p[0] * clamp_accel_mps2,
-                q[1] - st.p[1] * clamp_accel_mps2,
+                q[i][0] - st.p[0] * clamp_accel_mps2,
+                q[i][1] - st.p[1] * clamp_accel_mps2,
             ];
-            let v = [(next[0] - xp[0]) * h, (next[1] - xp[1]) * h];
-            force += dot(&st.k_row, &x) + dot(&st.c_row, &v);
-            state.x_prev[i] = x;
+            state.v[i] = [(next[0] - xp[0]) * h, (next[1] - xp[1]) * h];
+            state.x_prev[i] = state.x[i];
             state.x[i] = next;
-            state.v[i] = v;
         }
-        force
     }
 
     /// One coupled step: the clamp acceleration is `ü = base + g·F` (the conductor's response to
@@ -656,18 +660,7 @@ impl DamperStepper {
     /// (a state at rest needs none; call it after [`DamperState::set_side`]).
     #[inline(always)]
     pub fn prepare(&self, state: &mut DamperState) {
-        let h = 1.0 / (2.0 * self.dt_s);
-        let mut f0 = 0.0;
-        for (i, st) in self.sides.iter().enumerate().take(self.n_sides) {
-            let (x, xp) = (&state.x[i], &state.x_prev[i]);
-            let a = mat_vec(&st.q_cur, x);
-            let b = mat_vec(&st.q_prev, xp);
-            let q = [a[0] - b[0], a[1] - b[1]];
-            let v0 = [(q[0] - xp[0]) * h, (q[1] - xp[1]) * h];
-            f0 += dot(&st.k_row, x) + dot(&st.c_row, &v0);
-            state.next_q[i] = q;
-        }
-        state.next_f0 = f0;
+        (state.next_q, state.next_f0) = self.predict(state);
     }
 
     /// [`Self::advance_coupled`] with `inv = 1/(1 − f1·g)` precomputed by the caller (it is fixed
@@ -682,16 +675,9 @@ impl DamperStepper {
         g_per_kg: f64,
         inv: f64,
     ) -> f64 {
-        let h = 1.0 / (2.0 * self.dt_s);
-        let force = (state.next_f0 + self.affine_slope_kg() * base_accel_mps2) * inv;
-        let acc = base_accel_mps2 + g_per_kg * force;
-        for (i, st) in self.sides.iter().enumerate().take(self.n_sides) {
-            let (q, xp) = (state.next_q[i], state.x_prev[i]);
-            let next = [q[0] - st.p[0] * acc, q[1] - st.p[1] * acc];
-            state.v[i] = [(next[0] - xp[0]) * h, (next[1] - xp[1]) * h];
-            state.x_prev[i] = state.x[i];
-            state.x[i] = next;
-        }
+        let force = (state.next_f0 + self.f1_kg * base_accel_mps2) * inv;
+        let q = state.next_q;
+        self.finish(state, &q, base_accel_mps2 + g_per_kg * force);
         self.prepare(state);
         force
     }

@@ -644,7 +644,6 @@ fn resolve(raw: RawScene, file: &str) -> Result<Scene, SceneError> {
         .concat();
 
     // A damper whose own modes the step cannot follow is refused before the run.
-    let f_ref_d = reference_frequency(&wind, &initial, &cond, tension_n, length_m);
     for (i, d) in dampers.iter().enumerate() {
         let beta = d
             .params
@@ -652,7 +651,7 @@ fn resolve(raw: RawScene, file: &str) -> Result<Scene, SceneError> {
             .iter()
             .map(|s| s.loss_factor)
             .fold(0.0, f64::max)
-            / (2.0 * std::f64::consts::PI * f_ref_d);
+            / (2.0 * std::f64::consts::PI * f_ref);
         let limit = d.params.stable_step_limit_s(beta);
         if step_s >= limit {
             return Err(ck.err(

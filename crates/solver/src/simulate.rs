@@ -203,12 +203,12 @@ impl WindVisitor for Runner<'_> {
         if s.dampers.is_empty() {
             run_loop(s, self.chain, wind, NoLoads, self.opts)
         } else {
-            let co = Coef::new(
+            let dampers = Dampers::new(
+                &s.dampers,
+                &self.chain,
                 s.time.step_s,
-                initial_mu(s, s.reference_frequency_hz()),
-                self.chain.mass_kg,
+                s.reference_frequency_hz(),
             );
-            let dampers = Dampers::new(&s.dampers, &self.chain, &co, s.reference_frequency_hz());
             run_loop(s, self.chain, wind, dampers, self.opts)
         }
     }
