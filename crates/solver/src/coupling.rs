@@ -13,6 +13,9 @@ pub trait PointLoads {
     /// Adds the loads' displacement `a·P` to the predicted positions; on measuring steps adds
     /// the power the loads take out of the conductor to `sums.damper_w`.
     fn apply<const MEASURE: bool>(&mut self, ch: &mut Chain, co: &Coef, sums: &mut PowerSums);
+    /// Called before the loop and whenever the step coefficients change (an amplitude-dependent
+    /// law updating μ), so constants that depend on them are made outside the time step.
+    fn set_coef(&mut self, _co: &Coef) {}
 }
 
 /// No point loads: the step runs the bare chain.
@@ -28,10 +31,8 @@ enum Model {
     Dynamic {
         stepper: DamperStepper,
         state: DamperState,
-        /// 1/(1 − f1·g) for the implicit solve, and the step coefficient `a` it was made for
-        /// (g scales with `a`, which changes when an amplitude-dependent law updates μ).
+        /// 1/(1 − f1·g) for the implicit solve (set by `set_coef`: g scales with the step's `a`).
         inv: f64,
-        inv_for_a: f64,
     },
     /// The paper's: force −(k u + c u̇) with k, c from Z(ω_st).
     Impedance { k_n_per_m: f64, c_n_s_per_m: f64 },
@@ -68,7 +69,6 @@ impl Dampers {
                         stepper: DamperStepper::with_reference_frequency(&s.params, dt_s, f_ref_hz),
                         state: DamperState::new(&s.params),
                         inv: f64::NAN,
-                        inv_for_a: f64::NAN,
                     },
                     Coupling::Impedance => {
                         let (k, c) = s.params.equivalent_spring_dashpot(f_ref_hz);
@@ -92,6 +92,15 @@ impl Dampers {
 }
 
 impl PointLoads for Dampers {
+    fn set_coef(&mut self, co: &Coef) {
+        for d in self.items.iter_mut() {
+            if let Model::Dynamic { stepper, inv, .. } = &mut d.model {
+                let g = co.a * (d.share[0] * (1.0 - d.w) + d.share[1] * d.w) / (co.dt_s * co.dt_s);
+                *inv = 1.0 / (1.0 - stepper.affine_slope_kg() * g);
+            }
+        }
+    }
+
     #[inline(always)]
     fn apply<const MEASURE: bool>(&mut self, ch: &mut Chain, co: &Coef, sums: &mut PowerSums) {
         let dt = co.dt_s;
@@ -108,13 +117,8 @@ impl PointLoads for Dampers {
                     stepper,
                     state,
                     inv,
-                    inv_for_a,
                 } => {
                     // F = f0 + f1·ü and ü = (u* + g F − 2u_n + u_{n−1})/Δt²: solve both at once.
-                    if *inv_for_a != co.a {
-                        *inv = 1.0 / (1.0 - stepper.affine_slope_kg() * g * inv_dt2);
-                        *inv_for_a = co.a;
-                    }
                     let base = (u_star - 2.0 * u_n + d.u_prev) * inv_dt2;
                     stepper.advance_coupled_with(state, base, g * inv_dt2, *inv)
                 }

@@ -199,6 +199,7 @@ impl Neg for Complex {
 
 type Mat2 = [[f64; 2]; 2];
 
+#[inline(always)]
 fn mat_vec(a: &Mat2, x: &[f64; 2]) -> [f64; 2] {
     [
         a[0][0] * x[0] + a[0][1] * x[1],
@@ -224,6 +225,7 @@ fn mat_mul(a: &Mat2, b: &Mat2) -> Mat2 {
     c
 }
 
+#[inline(always)]
 fn dot(a: &[f64; 2], b: &[f64; 2]) -> f64 {
     a[0] * b[0] + a[1] * b[1]
 }
@@ -581,6 +583,7 @@ impl DamperStepper {
     }
 
     /// `x_{n+1}` at ü_n = 0.
+    #[inline(always)]
     fn predictor(st: &SideStep, x: &[f64; 2], x_prev: &[f64; 2]) -> [f64; 2] {
         let a = mat_vec(&st.q_cur, x);
         let b = mat_vec(&st.q_prev, x_prev);

@@ -258,6 +258,7 @@ fn run_loop<W: WindForce, P: PointLoads>(
 
     let mut mu = initial_mu(scene, f_ref);
     let mut coef = Coef::new(dt, mu, ch.mass_kg);
+    loads.set_coef(&coef);
     let mut fw = vec![0.0; interior];
     let mut sums = PowerSums::default();
 
@@ -421,6 +422,7 @@ fn run_loop<W: WindForce, P: PointLoads>(
                 m,
             );
             coef = Coef::new(dt, mu, ch.mass_kg);
+            loads.set_coef(&coef);
         }
         if opts.cancel.is_some_and(|f| f.load(Ordering::Relaxed)) {
             status = Status::Cancelled;
