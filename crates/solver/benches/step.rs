@@ -154,12 +154,13 @@ pub fn dampers_ratio() {
         Scene::from_toml_str(SCENE, "examples/paper.toml", &v).unwrap()
     };
     let (bare, damped) = (sets(false), sets(true));
-    let speed = |s: &Scene| {
-        (0..3)
-            .map(|_| aeolian_solver::simulate(s).particle_steps_per_s)
-            .fold(0.0, f64::max)
-    };
-    let (b, d) = (speed(&bare), speed(&damped));
+    // Interleaved, best of five each: the machine is shared, and a neighbour's burst should hit
+    // both cases alike rather than one of them.
+    let (mut b, mut d) = (0.0f64, 0.0f64);
+    for _ in 0..5 {
+        b = b.max(aeolian_solver::simulate(&bare).particle_steps_per_s);
+        d = d.max(aeolian_solver::simulate(&damped).particle_steps_per_s);
+    }
     println!(
         "whole run, 20 s: bare {b:.3e}, two dampers {d:.3e} particle-steps/s: ratio {:.3}",
         d / b
