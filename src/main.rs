@@ -257,6 +257,18 @@ fn print_human(scene: &Scene, o: &Outcome) {
         "energy            wind {:.4e} W, self-damping {:.4e} W",
         o.wind_power_w, o.self_damping_power_w
     );
+    let fa = &o.fatigue;
+    println!(
+        "clamp bending     Y_b {:.3} mm pp at 89 mm, σ_a {:.2} MPa, ε {:.0} µε pp ({} the 150 µε limit); from f·y_max: {:.2} MPa",
+        fa.bending_amplitude_pp_m * 1e3,
+        fa.bending_stress_pa * 1e-6,
+        fa.bending_strain_pp * 1e6,
+        if fa.within_endurance_limit { "within" } else { "OVER" },
+        fa.bending_stress_antinode_pa * 1e-6
+    );
+    if let (Some(n), Some(h)) = (fa.safe_border_line_cycles, fa.safe_border_line_hours) {
+        println!("CIGRE safe border {n:.3e} cycles = {h:.3e} h of this vibration");
+    }
     println!(
         "mesh              {} particles, dx = {:.4} m, dt = {:.3e} s ({:.2} of the limit)",
         o.particles,
@@ -308,12 +320,28 @@ fn cmd_tables(dir: &Path) -> Result<ExitCode> {
         (Some(true), Some(t)) => format!("{t:.0}"),
         _ => "no".into(),
     };
+    // Bending strain at the clamp (peak-to-peak, µε) and its verdict against 150 µε (physics.md §7).
+    let strain = |r: &serde_json::Map<String, serde_json::Value>| match (
+        num(r, "bending_strain_pp"),
+        r.get("within_endurance_limit").and_then(|v| v.as_bool()),
+    ) {
+        (Some(e), Some(ok)) => format!("{:.0} {}", e * 1e6, if ok { "ok" } else { "OVER" }),
+        _ => "-".into(),
+    };
     println!(
         "Table III (no damper): zero-to-peak amplitudes in mm; ours the span maximum (antinode)."
     );
     println!(
-        "{:>6} {:>8} {:>9} {:>9} {:>8} {:>9} {:>7} {:>6}",
-        "U m/s", "f_st Hz", "span max", "mid-span", "f Hz", "steady s", "wall s", "paper"
+        "{:>6} {:>8} {:>9} {:>9} {:>8} {:>9} {:>7} {:>6} {:>10}",
+        "U m/s",
+        "f_st Hz",
+        "span max",
+        "mid-span",
+        "f Hz",
+        "steady s",
+        "wall s",
+        "paper",
+        "clamp µε"
     );
     for (u, paper) in PAPER_TABLE_III {
         let r = runs.iter().find(|r| {
@@ -322,7 +350,7 @@ fn cmd_tables(dir: &Path) -> Result<ExitCode> {
         });
         match r {
             Some(r) => println!(
-                "{u:>6.1} {:>8.2} {:>9} {:>9} {:>8} {:>9} {:>7.1} {paper:>6.1}",
+                "{u:>6.1} {:>8.2} {:>9} {:>9} {:>8} {:>9} {:>7.1} {paper:>6.1} {:>10}",
                 num(r, "strouhal_frequency_hz").unwrap_or(f64::NAN),
                 mm(num(r, "amplitude_max_m")),
                 mm(num(r, "amplitude_midspan_m")),
@@ -331,6 +359,7 @@ fn cmd_tables(dir: &Path) -> Result<ExitCode> {
                     .unwrap_or_else(|| "-".into()),
                 steady(r),
                 num(r, "wall_s").unwrap_or(f64::NAN),
+                strain(r),
             ),
             None => println!("{u:>6.1} (not in the dataset)"),
         }
@@ -338,8 +367,8 @@ fn cmd_tables(dir: &Path) -> Result<ExitCode> {
     println!();
     println!("Table IV (U = 2 m/s, one damper x_d from each clamp). FR-3/FR-4 are SURROGATE parameter sets (physics.md §6).");
     println!(
-        "{:>6} {:>6} {:>9} {:>9} {:>11} {:>9} {:>6}",
-        "damper", "x_d m", "span max", "at damper", "damper W", "steady s", "paper"
+        "{:>6} {:>6} {:>9} {:>9} {:>11} {:>9} {:>6} {:>10}",
+        "damper", "x_d m", "span max", "at damper", "damper W", "steady s", "paper", "clamp µε"
     );
     for (kind, x, paper) in PAPER_TABLE_IV {
         let r = runs.iter().find(|r| {
@@ -348,7 +377,7 @@ fn cmd_tables(dir: &Path) -> Result<ExitCode> {
         });
         match r {
             Some(r) => println!(
-                "{kind:>6} {x:>6.1} {:>9} {:>9} {:>11.3e} {:>9} {paper:>6.1}",
+                "{kind:>6} {x:>6.1} {:>9} {:>9} {:>11.3e} {:>9} {paper:>6.1} {:>10}",
                 mm(num(r, "amplitude_max_m")),
                 r.get("amplitude_at_dampers_m")
                     .and_then(|v| v.as_array())
@@ -358,6 +387,7 @@ fn cmd_tables(dir: &Path) -> Result<ExitCode> {
                     .unwrap_or_else(|| "-".into()),
                 num(r, "damper_power_w").unwrap_or(f64::NAN),
                 steady(r),
+                strain(r),
             ),
             None => println!("{kind:>6} {x:>6.1} (not in the dataset)"),
         }

@@ -45,13 +45,12 @@ fn p(path: &Path) -> &str {
 #[test]
 fn sigkill_mid_sweep_then_rerun_stores_every_run_once() {
     let dir = tempfile::tempdir().unwrap();
-    // 32 runs of about 50 ms, each written as it finishes (AEOLIAN_SWEEP_COMMIT_S=0), so the
-    // first part comes long before the end.
+    // 32 runs of about 50 ms, each published as it finishes, so the first part comes long
+    // before the end.
     let s = write(dir.path(), "slow.toml", "[scene]\nspan = { length_m = 100.0, tension_pct_rts = 20.0 }\nmesh = { element_length_m = 0.5 }\ntime = { duration_s = 5.0 }\nwind = { speed_mps = 2.0 }\n[axes]\n\"wind.speed_mps\" = { start = 1.0, stop = 4.1, step = 0.1 }\n");
     let out = dir.path().join("out");
     let mut child = Command::new(BIN)
         .args(["sweep", p(&s), "--out", p(&out), "--jobs", "2"])
-        .env("AEOLIAN_SWEEP_COMMIT_S", "0")
         .stdout(Stdio::null())
         .stderr(Stdio::null())
         .spawn()

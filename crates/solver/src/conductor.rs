@@ -17,6 +17,13 @@ pub struct Conductor {
     pub area_m2: f64,
     /// Rated tensile strength (RTS), N.
     pub rated_strength_n: f64,
+    /// Diameter of an outer-layer wire d, m (Poffenberger–Swart, physics.md §7).
+    pub outer_wire_diameter_m: f64,
+    /// Young's modulus of the outer-layer wires E_a, Pa (physics.md §7).
+    pub outer_wire_modulus_pa: f64,
+    /// Minimum bending stiffness EImin (all wires slipping: Σ E_i π d_i⁴/64), N·m²; the value
+    /// the fatigue indicators use (physics.md §7).
+    pub ei_min_n_m2: f64,
 }
 
 /// Names accepted by `conductor.preset`.
@@ -37,6 +44,12 @@ pub fn preset(name: &str) -> Option<Conductor> {
         elastic_modulus_pa: 6.3e10,
         area_m2: 531.68e-6,
         rated_strength_n: 128_100.0,
+        // Outer layer: aluminium wires of 3.60 mm (GB/T 1179), E = 69 GPa (hard-drawn aluminium,
+        // a handbook value). EImin = 48·69e9·π·0.0036⁴/64 + 7·200e9·π·0.0028⁴/64 = 31.5 N·m²
+        // (physics.md §1, [C]).
+        outer_wire_diameter_m: 0.0036,
+        outer_wire_modulus_pa: 69e9,
+        ei_min_n_m2: 31.5,
     })
 }
 

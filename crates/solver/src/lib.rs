@@ -8,6 +8,7 @@ pub mod damper;
 pub mod damper_spec;
 pub mod damping;
 pub mod element;
+pub mod fatigue;
 pub mod integrator;
 pub mod mesh;
 pub mod probe;

@@ -57,6 +57,9 @@ struct RawConductor {
     elastic_modulus_pa: Option<f64>,
     area_m2: Option<f64>,
     rated_strength_n: Option<f64>,
+    outer_wire_diameter_m: Option<f64>,
+    outer_wire_modulus_pa: Option<f64>,
+    ei_min_n_m2: Option<f64>,
 }
 
 #[derive(Deserialize)]
@@ -487,6 +490,15 @@ fn resolve(raw: RawScene, file: &str) -> Result<Scene, SceneError> {
     }
     if let Some(v) = rc.rated_strength_n {
         cond.rated_strength_n = ck.positive("conductor.rated_strength_n", v)?;
+    }
+    if let Some(v) = rc.outer_wire_diameter_m {
+        cond.outer_wire_diameter_m = ck.positive("conductor.outer_wire_diameter_m", v)?;
+    }
+    if let Some(v) = rc.outer_wire_modulus_pa {
+        cond.outer_wire_modulus_pa = ck.positive("conductor.outer_wire_modulus_pa", v)?;
+    }
+    if let Some(v) = rc.ei_min_n_m2 {
+        cond.ei_min_n_m2 = ck.positive("conductor.ei_min_n_m2", v)?;
     }
 
     // Span.

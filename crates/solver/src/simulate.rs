@@ -3,6 +3,7 @@
 
 use crate::coupling::{Dampers, NoLoads, PointLoads};
 use crate::damping;
+use crate::fatigue::{self, Fatigue};
 use crate::integrator::{advance, Coef, Isa, PowerSums};
 use crate::mesh::Chain;
 use crate::probe::{dominant_frequency, Envelope, Ring};
@@ -49,6 +50,10 @@ pub struct Outcome {
     pub amplitude_probes_m: Vec<f64>,
     /// Amplitude at each damper's clamp, m.
     pub amplitude_at_dampers_m: Vec<f64>,
+    /// Bending amplitude, stress and strain at the support clamps, and their verdicts
+    /// (physics.md §7), at the frequency measured (f_ref if none).
+    #[serde(flatten)]
+    pub fatigue: Fatigue,
     /// Span-maximum amplitude without the high-pass, m.
     pub amplitude_max_broadband_m: f64,
     /// Dominant frequency of the last window, ignoring motion below `band_low_hz`, Hz.
@@ -263,13 +268,15 @@ fn run_loop<W: WindForce, P: PointLoads>(
     let mut sums = PowerSums::default();
 
     let probes = &scene.output.probes_m;
-    // Envelope points: the probes, mid-span, then each damper's clamp.
+    // Envelope points: the probes, mid-span, each damper's clamp, then the first particle from
+    // each support clamp (its slope there gives the fatigue indicators).
     let n_probes = probes.len();
     let point_stations: Vec<f64> = probes
         .iter()
         .copied()
         .chain(std::iter::once(l / 2.0))
         .chain(scene.dampers.iter().map(|d| d.position_m))
+        .chain([ch.station_m(1), ch.station_m(ne - 1)])
         .collect();
     let freq_stations: Vec<f64> = probes
         .iter()
@@ -443,6 +450,7 @@ fn run_loop<W: WindForce, P: PointLoads>(
     }
     let (amp, imax) = env.band_peak();
     let np = n_probes + 1;
+    let nd = scene.dampers.len();
     let freq = dominant_frequency(&ring, ring_cap, band_low_hz);
     let freq_bb = dominant_frequency(&ring, ring_cap, 0.0);
     let (pin, pout) = last_powers;
@@ -452,6 +460,18 @@ fn run_loop<W: WindForce, P: PointLoads>(
         stand_ins.push(
             "self_damping.h_c: no published value for this conductor (physics.md §4.1)".to_string(),
         );
+    }
+    if let Some(p) = scene
+        .conductor
+        .preset
+        .as_deref()
+        .and_then(crate::conductor::preset)
+    {
+        if p.ei_min_n_m2 == scene.conductor.ei_min_n_m2
+            && p.outer_wire_modulus_pa == scene.conductor.outer_wire_modulus_pa
+        {
+            stand_ins.push("conductor.ei_min_n_m2, conductor.outer_wire_modulus_pa: computed from the stranding with handbook wire moduli, not measured (physics.md §1, §7)".to_string());
+        }
     }
     for d in scene
         .dampers
@@ -476,7 +496,13 @@ fn run_loop<W: WindForce, P: PointLoads>(
         amplitude_max_position_m: ch.station_m(imax + 1),
         amplitude_midspan_m: env_pts.band_amp[np - 1],
         amplitude_probes_m: env_pts.band_amp[..n_probes].to_vec(),
-        amplitude_at_dampers_m: env_pts.band_amp[np..].to_vec(),
+        amplitude_at_dampers_m: env_pts.band_amp[np..np + nd].to_vec(),
+        fatigue: {
+            let f = freq.map_or(f_ref, |f| f.0);
+            let y1 = env_pts.band_amp[np + nd].max(env_pts.band_amp[np + nd + 1]);
+            let slope = fatigue::clamp_slope_rad(y1, ch.station_m(1), f, c);
+            fatigue::indicators(&scene.conductor, t_n, f, amp, slope)
+        },
         amplitude_max_broadband_m: env.raw_peak(),
         frequency_hz: freq.map(|f| f.0),
         frequency_broadband_hz: freq_bb.map(|f| f.0),

@@ -478,3 +478,30 @@ fn each_table_iv_damper_lowers_the_span_amplitude() {
         assert!(a < bare, "{kind} at {x} m: {a} m, bare span {bare} m");
     }
 }
+
+/// The clamp strain from the simulated shape (the chain's slope at the clamp) and from f·y_max
+/// (physics.md §7) are the same relation for one standing wave (fatigue.rs): on a span vibrating
+/// freely in one mode they must agree. What is left: the span maximum is read on particles, at
+/// most cos(kΔx/2) = 0.6 % below the antinode here; 1 mm keeps the geometric stiffening of the
+/// frequency (which the slope's k = 2πf/c would see) under 0.01 %.
+#[test]
+fn clamp_strain_from_the_shape_matches_the_antinode_formula() {
+    let s = Scene::from_toml_str(
+        "[span]\nlength_m = 60.0\ntension_pct_rts = 18.0\n[mesh]\nelement_length_m = 0.25\n[time]\nduration_s = 10.0\n[wind]\nmodel = \"none\"\n[self_damping]\nlaw = \"none\"\n[initial]\nkind = \"mode\"\nmode = 16\namplitude_m = 0.001\n",
+        "fatigue.toml",
+        &[],
+    )
+    .unwrap();
+    let o = simulate(&s);
+    assert_eq!(o.status, Status::Ok);
+    let f = &o.fatigue;
+    let rel = f.bending_stress_pa / f.bending_stress_antinode_pa - 1.0;
+    assert!(
+        (0.0..0.007).contains(&rel),
+        "shape {} Pa against antinode {} Pa",
+        f.bending_stress_pa,
+        f.bending_stress_antinode_pa
+    );
+    assert!((f.bending_strain_pp - 2.0 * f.bending_stress_pa / 69e9).abs() < 1e-15);
+    assert_eq!(f.within_endurance_limit, f.bending_strain_pp <= 150e-6);
+}

@@ -41,6 +41,10 @@ pub const STANDARD_COLUMNS: &[&str] = &[
     "self_damping_power_w",
     "damper_power_w",
     "energy_balance_error",
+    "bending_amplitude_pp_m",
+    "bending_strain_pp",
+    "bending_stress_pa",
+    "within_endurance_limit",
     "stand_ins",
     "wall_s",
 ];
@@ -92,6 +96,11 @@ pub struct RunRow {
     pub self_damping_power_w: Option<f64>,
     pub damper_power_w: Option<f64>,
     pub energy_balance_error: Option<f64>,
+    /// Fatigue indicators at the support clamp (physics.md §7; the solver's `fatigue`).
+    pub bending_amplitude_pp_m: Option<f64>,
+    pub bending_strain_pp: Option<f64>,
+    pub bending_stress_pa: Option<f64>,
+    pub within_endurance_limit: Option<bool>,
     pub stand_ins: Option<Vec<String>>,
     pub wall_s: f64,
     /// One per axis column, in the plan's order.
@@ -221,6 +230,10 @@ pub fn outcome_row(
     r.wind_power_w = Some(o.wind_power_w);
     r.self_damping_power_w = Some(o.self_damping_power_w);
     r.energy_balance_error = Some(o.energy_balance_error);
+    r.bending_amplitude_pp_m = Some(o.fatigue.bending_amplitude_pp_m);
+    r.bending_strain_pp = Some(o.fatigue.bending_strain_pp);
+    r.bending_stress_pa = Some(o.fatigue.bending_stress_pa);
+    r.within_endurance_limit = Some(o.fatigue.within_endurance_limit);
     r.stand_ins = Some(o.stand_ins.clone());
     r.wall_s = o.wall_s;
     let mut json = serde_json::to_value(o).unwrap_or(serde_json::Value::Null);

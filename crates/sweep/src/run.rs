@@ -66,6 +66,9 @@ pub struct SweepReport {
     /// CPU time of the writer thread, s (where the platform tells): on a machine whose cores
     /// are all running runs, the busy time above stretches with the contention; this does not.
     pub store_cpu_s: Option<f64>,
+    /// Unreadable parts (left by a machine crash) moved to `DIR/quarantine/` at the start; their
+    /// runs were run again.
+    pub quarantined: Vec<PathBuf>,
 }
 
 impl SweepReport {
@@ -98,29 +101,37 @@ impl fmt::Display for SweepReport {
             if self.cancelled { format!(", {left} left undone (rerun to finish)") } else { String::new() },
             self.wall_s,
             self.out_dir.display()
-        )
+        )?;
+        if !self.quarantined.is_empty() {
+            write!(
+                f,
+                "\n{} unreadable part(s) from an earlier crash moved to {} (their runs were run again)",
+                self.quarantined.len(),
+                self.out_dir.join("quarantine").display()
+            )?;
+        }
+        Ok(())
     }
 }
 
-/// When finished runs are written: a part costs a roughly fixed time (two fsyncs, two files), so
-/// a batch is written once the compute it holds is worth 1/STORE_BUDGET times the expected cost
-/// of writing it. Runs of a second or more are written as each finishes; millisecond runs are
-/// batched. A kill loses the runs in flight and at most about (cost / STORE_BUDGET) ≈ 4 s of
-/// finished compute.
-const STORE_BUDGET: f64 = 0.005;
-/// Nothing waits longer than this to be written (invalid rows cost no compute), unless the
-/// environment says otherwise: `AEOLIAN_SWEEP_COMMIT_S` (seconds; 0 writes each run as it
-/// finishes, for machines that get preempted often).
-const MAX_PENDING_AGE: Duration = Duration::from_secs(10);
-/// The environment variable that overrides [`MAX_PENDING_AGE`].
-pub const COMMIT_ENV: &str = "AEOLIAN_SWEEP_COMMIT_S";
+/// When finished runs are written: each run is published as soon as the writer has it (the
+/// runs that finished while the last part was being written go into the next part together), so
+/// a kill -9 loses only the runs in flight. Publishing is atomic against a killed process without
+/// an fsync (the page cache survives the process); fsync only guards against the machine itself
+/// crashing, so published parts are fsynced together every [`SYNC_INTERVAL`] and at the end,
+/// off the runs' critical path. A part that a machine crash left unreadable is moved aside on
+/// resume (see `Store::open`) and its runs are run again.
+const SYNC_INTERVAL: Duration = Duration::from_secs(10);
+/// The environment variable that overrides [`SYNC_INTERVAL`] (seconds; 0 fsyncs every part as
+/// it is published, for machines that lose power or crash often).
+pub const SYNC_ENV: &str = "AEOLIAN_SWEEP_SYNC_S";
 
-fn max_pending_age() -> Result<Duration> {
-    match std::env::var(COMMIT_ENV) {
-        Err(_) => Ok(MAX_PENDING_AGE),
+fn sync_interval() -> Result<Duration> {
+    match std::env::var(SYNC_ENV) {
+        Err(_) => Ok(SYNC_INTERVAL),
         Ok(v) => match v.trim().parse::<f64>() {
             Ok(s) if s.is_finite() && s >= 0.0 => Ok(Duration::from_secs_f64(s)),
-            _ => bail!("environment {COMMIT_ENV}=\"{v}\" is not allowed: seconds, ≥ 0 (0 writes each run as it finishes)"),
+            _ => bail!("environment {SYNC_ENV}=\"{v}\" is not allowed: seconds, ≥ 0 (0 fsyncs every part as it is published)"),
         },
     }
 }
@@ -128,8 +139,6 @@ fn max_pending_age() -> Result<Duration> {
 const MAX_BATCH_RUNS: usize = 256;
 /// Most history rows in one part (a few row groups: parts stay a size readers handle well).
 const MAX_BATCH_HISTORY_ROWS: usize = 2_000_000;
-/// The first guess of a part's cost, s, before one has been measured.
-const FIRST_COST_GUESS_S: f64 = 0.02;
 
 /// The stop flags of one sweep; Ctrl-C sets those of every sweep in the process.
 struct Flags {
@@ -231,7 +240,7 @@ pub fn run_sweep(sweep_path: &Path, opts: &SweepOptions) -> Result<SweepReport> 
             .map(|n| n.get())
             .unwrap_or(1),
     };
-    let max_age = max_pending_age()?;
+    let sync_every = sync_interval()?;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(jobs)
         .thread_name(|i| format!("aeolian-run-{i}"))
@@ -247,6 +256,7 @@ pub fn run_sweep(sweep_path: &Path, opts: &SweepOptions) -> Result<SweepReport> 
         .clone()
         .unwrap_or_else(|| PathBuf::from("results").join(&sweep.name));
     let (store, stored) = Store::open(&out_dir, &sweep, shard, opts.force, &plan.axes)?;
+    let quarantined = store.quarantined.clone();
 
     let skipped = mine
         .iter()
@@ -289,7 +299,7 @@ pub fn run_sweep(sweep_path: &Path, opts: &SweepOptions) -> Result<SweepReport> 
     let wflags = flags.clone();
     let writer = std::thread::Builder::new()
         .name("aeolian-store".into())
-        .spawn(move || writer_loop(rx, store, progress, &wflags, max_age))?;
+        .spawn(move || writer_loop(rx, store, progress, &wflags, sync_every))?;
 
     let axes = &plan.axes;
     let fail_fast = opts.fail_fast;
@@ -372,6 +382,7 @@ pub fn run_sweep(sweep_path: &Path, opts: &SweepOptions) -> Result<SweepReport> 
         store_s: w.store_s,
         store_tail_s: w.tail_s,
         store_cpu_s: w.cpu_s,
+        quarantined,
     })
 }
 
@@ -399,14 +410,15 @@ fn thread_cpu_s() -> Option<f64> {
     None
 }
 
-/// Collects finished runs and writes them in parts (see [`STORE_BUDGET`]): each run's
-/// histories are encoded as it arrives; a part is committed when due.
+/// Collects finished runs and publishes them (see [`SYNC_INTERVAL`]): a part holds the runs
+/// that arrived while the previous one was being written, so the store keeps up with any rate of
+/// runs and nothing finished waits for a timer.
 fn writer_loop(
     rx: Receiver<RunResult>,
     mut store: Store,
     mut progress: Progress,
     flags: &Flags,
-    max_age: Duration,
+    sync_every: Duration,
 ) -> Result<WriterStats> {
     let cpu0 = thread_cpu_s();
     let mut stats = WriterStats {
@@ -416,83 +428,58 @@ fn writer_loop(
         tail_s: 0.0,
         cpu_s: None,
     };
-    let mut batch = Batch::default();
-    let mut cost_s = FIRST_COST_GUESS_S;
     let stop_on = |e: anyhow::Error| {
         flags.stop.store(true, Ordering::SeqCst);
         e
     };
-    let commit = |store: &mut Store,
-                  batch: &mut Batch,
-                  stats: &mut WriterStats,
-                  cost_s: &mut f64|
+    let mut last_sync = Instant::now();
+    let take = |store: &mut Store,
+                progress: &mut Progress,
+                r: RunResult,
+                stats: &mut WriterStats|
      -> Result<()> {
-        let t = Instant::now();
-        store.commit().map_err(stop_on)?;
-        let took = t.elapsed().as_secs_f64();
-        stats.store_s += took;
-        *cost_s = 0.5 * *cost_s + 0.5 * took;
-        stats.ran += batch.runs;
-        stats.failed += batch.failed;
-        *batch = Batch::default();
-        Ok(())
+        progress.inc(r.failed());
+        stats.ran += 1;
+        stats.failed += r.failed() as usize;
+        store.append(r).map_err(stop_on)
     };
     loop {
-        let now = Instant::now();
-        let age_due = batch
-            .since
-            .map(|t| t + max_age)
-            .unwrap_or(now + Duration::from_secs(3600));
-        let wait = age_due
-            .min(progress.next_due())
-            .saturating_duration_since(now);
+        let wait = progress
+            .next_due()
+            .saturating_duration_since(Instant::now());
         match rx.recv_timeout(wait) {
             Ok(r) => {
-                progress.inc(r.failed());
-                batch.count(&r);
                 let t = Instant::now();
-                store.append(r).map_err(stop_on)?;
+                let mut rows = r.history_rows();
+                take(&mut store, &mut progress, r, &mut stats)?;
+                // Whatever else finished meanwhile goes into the same part.
+                while store.pending() < MAX_BATCH_RUNS && rows < MAX_BATCH_HISTORY_ROWS {
+                    match rx.try_recv() {
+                        Ok(r) => {
+                            rows += r.history_rows();
+                            take(&mut store, &mut progress, r, &mut stats)?;
+                        }
+                        Err(_) => break,
+                    }
+                }
+                store.commit().map_err(stop_on)?;
+                if last_sync.elapsed() >= sync_every {
+                    store.sync().map_err(stop_on)?;
+                    last_sync = Instant::now();
+                }
                 stats.store_s += t.elapsed().as_secs_f64();
             }
             Err(RecvTimeoutError::Timeout) => {}
             Err(RecvTimeoutError::Disconnected) => break,
         }
-        if batch.due(cost_s, max_age) {
-            commit(&mut store, &mut batch, &mut stats, &mut cost_s)?;
-        }
         progress.maybe_print();
     }
     let t = Instant::now();
-    commit(&mut store, &mut batch, &mut stats, &mut cost_s)?;
+    store.commit().map_err(stop_on)?;
+    store.sync().map_err(stop_on)?;
     stats.tail_s = t.elapsed().as_secs_f64();
+    stats.store_s += stats.tail_s;
     progress.finish();
     stats.cpu_s = cpu0.zip(thread_cpu_s()).map(|(a, b)| b - a);
     Ok(stats)
-}
-
-/// What the part being built holds.
-#[derive(Default)]
-struct Batch {
-    runs: usize,
-    failed: usize,
-    history_rows: usize,
-    compute_s: f64,
-    since: Option<Instant>,
-}
-
-impl Batch {
-    fn count(&mut self, r: &RunResult) {
-        self.runs += 1;
-        self.failed += r.failed() as usize;
-        self.history_rows += r.history_rows();
-        self.compute_s += r.row.wall_s;
-        self.since.get_or_insert_with(Instant::now);
-    }
-    fn due(&self, cost_s: f64, max_age: Duration) -> bool {
-        self.runs > 0
-            && (self.compute_s * STORE_BUDGET >= cost_s
-                || self.runs >= MAX_BATCH_RUNS
-                || self.history_rows >= MAX_BATCH_HISTORY_ROWS
-                || self.since.is_some_and(|t| t.elapsed() >= max_age))
-    }
 }

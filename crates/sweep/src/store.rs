@@ -1,8 +1,10 @@
 //! The dataset directory: `runs/` and `histories/` Parquet parts (zstd), `sweep.toml`.
 //!
-//! Every part is written under a hidden temporary name, fsynced, and published by a hard link
-//! (which, unlike a rename, never replaces an existing part) or, where the filesystem has no
-//! hard links, a rename. A batch's histories part is published before its runs part, so a run
+//! Every part is written under a hidden temporary name and published by a hard link (which,
+//! unlike a rename, never replaces an existing part) or, where the filesystem has no hard links,
+//! a rename. Publishing is atomic against a killed process; [`Store::sync`] fsyncs what was
+//! published (the sweep calls it every few seconds), and a part that a machine crash left
+//! unreadable is moved to `DIR/quarantine/` when the sweep resumes, so its runs are run again. A batch's histories part is published before its runs part, so a run
 //! id in `runs/` always has its histories. Part names carry the shard (`part-0of1-000003`), so
 //! shards writing into one directory never collide; each shard has one writer at a time.
 
@@ -46,7 +48,9 @@ pub fn runs_schema(axes: &[AxisColumn]) -> SchemaRef {
                 "wall_s" => (DataType::Float64, false),
                 "error" | "grid" | "damper_type" => (DataType::Utf8, true),
                 "damper_count" | "elements" | "particles" | "steps" => (DataType::Int64, true),
-                "damper_mirror" | "surrogate" | "steady" => (DataType::Boolean, true),
+                "damper_mirror" | "surrogate" | "steady" | "within_endurance_limit" => {
+                    (DataType::Boolean, true)
+                }
                 "amplitude_probes_m" | "amplitude_at_dampers_m" => {
                     (list_of(DataType::Float64), true)
                 }
@@ -190,6 +194,10 @@ pub fn runs_batch(
             "self_damping_power_w" => f64_col(rows, |r| r.self_damping_power_w),
             "damper_power_w" => f64_col(rows, |r| r.damper_power_w),
             "energy_balance_error" => f64_col(rows, |r| r.energy_balance_error),
+            "bending_amplitude_pp_m" => f64_col(rows, |r| r.bending_amplitude_pp_m),
+            "bending_strain_pp" => f64_col(rows, |r| r.bending_strain_pp),
+            "bending_stress_pa" => f64_col(rows, |r| r.bending_stress_pa),
+            "within_endurance_limit" => bool_col(rows, |r| r.within_endurance_limit),
             "stand_ins" => str_list_col(rows, |r| r.stand_ins.as_ref()),
             "wall_s" => f64_col(rows, |r| Some(r.wall_s)),
             other => bail!("internal: no builder for runs column `{other}`"),
@@ -315,6 +323,13 @@ pub fn read_part(path: &Path, columns: Option<&[&str]>) -> Result<(SchemaRef, Ve
     Ok((file_schema, batches))
 }
 
+/// Whether a Parquet file's footer decodes (false: truncated or garbage; an error only when the
+/// file cannot be opened at all).
+fn decodes(path: &Path) -> Result<bool> {
+    let f = File::open(path).with_context(|| format!("cannot open {}", path.display()))?;
+    Ok(ParquetRecordBatchReaderBuilder::try_new(f).is_ok())
+}
+
 /// The dataset directory of one sweep shard.
 pub struct Store {
     pub dir: PathBuf,
@@ -329,6 +344,10 @@ pub struct Store {
     hist_schema: SchemaRef,
     axes: Vec<AxisColumn>,
     open: Option<OpenPart>,
+    /// Parts published since the last [`Store::sync`].
+    unsynced: Vec<PathBuf>,
+    /// Parts moved aside by [`Store::open`] because they could not be read.
+    pub quarantined: Vec<PathBuf>,
 }
 
 /// The part being built: its histories file (hidden until the commit) and its rows.
@@ -399,8 +418,26 @@ impl Store {
         };
         let runs_schema = runs_schema(axes);
         let mut stored = HashMap::new();
+        // Parts that cannot be decoded (only a machine crash between publishing and the next
+        // sync makes one): the runs part and its histories partner are moved aside below.
+        let mut broken: Vec<String> = Vec::new();
+        for h in parts(&hist_dir)? {
+            if !decodes(&h)? {
+                broken.push(h.file_name().unwrap().to_string_lossy().into_owned());
+            }
+        }
         for p in &existing_parts {
-            let (schema, batches) = read_part(p, Some(&["run_id", "status"]))?;
+            let name = p.file_name().unwrap().to_string_lossy().into_owned();
+            if broken.contains(&name) {
+                continue;
+            }
+            let Ok((schema, batches)) = read_part(p, Some(&["run_id", "status"])) else {
+                if File::open(p).is_err() {
+                    bail!("cannot open {}", p.display());
+                }
+                broken.push(name);
+                continue;
+            };
             if !same_fields(&schema, &runs_schema) {
                 bail!(
                     "{} has a different runs schema from what this sweep writes (another tool version, or other axes): write into a new --out directory; mixing schemas would break readers",
@@ -431,6 +468,24 @@ impl Store {
         }
         if replace_sweep_toml.is_some() || !sweep_toml.exists() {
             write_atomic(&sweep_toml, &sweep.self_contained_text())?;
+        }
+
+        let mut quarantined = Vec::new();
+        if !broken.is_empty() {
+            let q = dir.join("quarantine");
+            fs::create_dir_all(&q).with_context(|| format!("cannot create {}", q.display()))?;
+            for name in &broken {
+                for (d, tag) in [(&runs_dir, "runs"), (&hist_dir, "histories")] {
+                    let from = d.join(name);
+                    if from.exists() {
+                        let to = q.join(format!("{tag}-{name}"));
+                        fs::rename(&from, &to).with_context(|| {
+                            format!("cannot move the unreadable {} aside", from.display())
+                        })?;
+                        quarantined.push(to);
+                    }
+                }
+            }
         }
 
         let shard_tag = format!("{}of{}", shard.0, shard.1);
@@ -478,10 +533,19 @@ impl Store {
         if let Some(c) = GIT_COMMIT {
             meta.push(KeyValue::new("aeolian.git_commit".into(), c.to_string()));
         }
-        let props = WriterProperties::builder()
-            .set_compression(Compression::ZSTD(ZstdLevel::try_new(3)?))
-            .set_key_value_metadata(Some(meta.clone()))
-            .build();
+        // A runs part holds one or a few rows: zstd on a column of a few numbers only adds its
+        // frame (and starting a compressor per column chunk was half the writer's CPU), so the
+        // scalar columns are stored plain and zstd goes where the bytes are, the text columns.
+        let mut rb = WriterProperties::builder()
+            .set_compression(Compression::UNCOMPRESSED)
+            .set_key_value_metadata(Some(meta.clone()));
+        for c in ["scene_json", "outcome_json", "error"] {
+            rb = rb.set_column_compression(
+                ColumnPath::from(c),
+                Compression::ZSTD(ZstdLevel::try_new(3)?),
+            );
+        }
+        let props = rb.build();
         // Histories are long float columns: a dictionary would never pay (every sample differs)
         // and costs a hash per value before it gives up; byte-stream-split lets zstd see the
         // slowly changing exponent bytes together.
@@ -507,6 +571,8 @@ impl Store {
             hist_schema: histories_schema(),
             axes: axes.to_vec(),
             open: None,
+            unsynced: Vec::new(),
+            quarantined,
         };
         Ok((store, stored))
     }
@@ -525,11 +591,8 @@ impl Store {
         for b in batches {
             w.write(&b?)?;
         }
-        let f = w
-            .into_inner()
+        w.into_inner()
             .with_context(|| format!("cannot finish {}", tmp.display()))?;
-        f.sync_all()
-            .with_context(|| format!("cannot sync {}", tmp.display()))?;
         Ok(tmp)
     }
 
@@ -574,12 +637,9 @@ impl Store {
         let Some(part) = self.open.take() else {
             return Ok(());
         };
-        let f = part
-            .writer
+        part.writer
             .into_inner()
             .with_context(|| format!("cannot finish {}", part.hist_tmp.display()))?;
-        f.sync_all()
-            .with_context(|| format!("cannot sync {}", part.hist_tmp.display()))?;
         let name = loop {
             let name = format!("part-{}-{:06}.parquet", self.shard_tag, self.next_seq);
             self.next_seq += 1;
@@ -596,7 +656,7 @@ impl Store {
                 }
             }
         };
-        sync_dir(&self.hist_dir);
+        self.unsynced.push(self.hist_dir.join(&name));
         let rows: Vec<&RunRow> = part.rows.iter().collect();
         let batch = runs_batch(&self.runs_schema, &self.axes, &rows)?;
         let tmp = self.write_file(
@@ -608,6 +668,33 @@ impl Store {
         )?;
         let dest = self.runs_dir.join(&name);
         publish(&tmp, &dest).with_context(|| format!("cannot publish {}", dest.display()))?;
+        self.unsynced.push(dest);
+        Ok(())
+    }
+
+    /// Fsyncs the parts published since the last call, then their directories: after it, a
+    /// machine crash cannot lose them.
+    pub fn sync(&mut self) -> Result<()> {
+        if self.unsynced.is_empty() {
+            return Ok(());
+        }
+        // One syncfs flushes every new part and both directories with one journal commit,
+        // where an fsync per file pays one each.
+        #[cfg(target_os = "linux")]
+        if let Ok(d) = File::open(&self.runs_dir) {
+            use std::os::fd::AsRawFd;
+            // SAFETY: a valid descriptor, kept open for the call.
+            if unsafe { libc::syncfs(d.as_raw_fd()) } == 0 {
+                self.unsynced.clear();
+                return Ok(());
+            }
+        }
+        for p in self.unsynced.drain(..) {
+            File::open(&p)
+                .and_then(|f| f.sync_all())
+                .with_context(|| format!("cannot sync {}", p.display()))?;
+        }
+        sync_dir(&self.hist_dir);
         sync_dir(&self.runs_dir);
         Ok(())
     }

@@ -15,9 +15,9 @@ use std::time::{Duration, Instant};
 
 const CHILD: &str = "AEOLIAN_SWEEP_TEST_CHILD";
 
-/// 32 runs of about 50 ms each. The child writes each run as it finishes
-/// (`AEOLIAN_SWEEP_COMMIT_S=0`), so the first part comes long before the end, on any machine,
-/// and a kill then is mid-sweep. (Batching is the same append/commit path, tested elsewhere.)
+/// 32 runs of about 50 ms each. Every run is published as it finishes (and, with
+/// `AEOLIAN_SWEEP_SYNC_S=0`, fsynced too), so the first part comes long before the end, on any
+/// machine, and a kill then is mid-sweep.
 const TOTAL: usize = 32;
 fn slow_sweep(dir: &Path) -> std::path::PathBuf {
     let body = "[scene]\nspan = { length_m = 100.0, tension_pct_rts = 20.0 }\nmesh = { element_length_m = 0.5 }\ntime = { duration_s = 5.0 }\nwind = { speed_mps = 2.0 }\n[axes]\n\"wind.speed_mps\" = { start = 1.0, stop = 4.1, step = 0.1 }\n";
@@ -48,7 +48,7 @@ fn spawn_child(sweep: &Path, out: &Path) -> std::process::Child {
     Command::new(std::env::current_exe().unwrap())
         .args(["--exact", "child_sweep", "--nocapture", "--test-threads=1"])
         .env(CHILD, format!("{}\n{}", sweep.display(), out.display()))
-        .env(aeolian_sweep::run::COMMIT_ENV, "0")
+        .env(aeolian_sweep::run::SYNC_ENV, "0")
         .stdout(Stdio::piped())
         .stderr(Stdio::null())
         .spawn()

@@ -138,8 +138,6 @@ fn jobs_1_equals_jobs_2_and_shards_equal_unsharded() {
     let rows_a = rows_less_wall(&a);
     assert_eq!(rows_a.len(), 35);
     assert_eq!(rows_a, rows_less_wall(&b), "--jobs 1 and --jobs 2 differ");
-    // Millisecond runs are batched: a part costs fsyncs, so it waits for seconds of compute.
-    assert!(aeolian_sweep::store::parts(&a.join("runs")).unwrap().len() <= 2);
     let r0 = run_with(
         &sweep,
         &sh,
@@ -274,6 +272,71 @@ fn resume_skips_stored_runs_and_cleans_leftovers() {
     assert_eq!(run(&sweep, &out, 2).skipped, 3);
     // The copy in the directory is a sweep file that resumes the same dataset.
     assert_eq!(run(&out.join("sweep.toml"), &out, 2).skipped, 3);
+}
+
+/// What a machine crash between publishing and the next fsync can leave: a part whose bytes
+/// never reached the disk (truncated). A resume moves it and its partner aside and reruns their
+/// runs; the dataset then holds every run once and readers see no broken file.
+#[test]
+fn parts_a_crash_left_unreadable_are_quarantined_and_rerun() {
+    let dir = tempfile::tempdir().unwrap();
+    let sweep = write_sweep(
+        dir.path(),
+        "crash",
+        &format!("[axes]\n\"wind.speed_mps\" = [1.0, 2.0, 3.0, 4.0]\n{TINY_SCENE}"),
+    );
+    let out = dir.path().join("out");
+    assert_eq!(run(&sweep, &out, 1).ran, 4);
+    let before = rows_less_wall(&out);
+    let parts = |d: &str| -> Vec<std::path::PathBuf> {
+        let mut v: Vec<_> = std::fs::read_dir(out.join(d))
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .filter(|p| !p.file_name().unwrap().to_string_lossy().starts_with('.'))
+            .collect();
+        v.sort();
+        v
+    };
+    let runs = parts("runs");
+    let hist = parts("histories");
+    // One runs part and one (other) histories part cut short.
+    let cut = |p: &std::path::Path| {
+        let b = std::fs::read(p).unwrap();
+        std::fs::write(p, &b[..b.len() / 2]).unwrap();
+    };
+    cut(&runs[0]);
+    cut(&hist[hist.len() - 1]);
+    let rep = run(&sweep, &out, 1);
+    assert!(rep.ran >= 1 && rep.ran + rep.skipped == 4, "{rep}");
+    assert!(!rep.quarantined.is_empty());
+    assert!(rep.to_string().contains("quarantine"), "{rep}");
+    assert_eq!(
+        rows_less_wall(&out),
+        before,
+        "every run exactly once, same values"
+    );
+    // Each run's histories in exactly one readable part.
+    let mut ids = Vec::new();
+    for p in parts("histories") {
+        let (_, batches) = aeolian_sweep::store::read_part(&p, Some(&["run_id"])).unwrap();
+        let mut here: Vec<String> = Vec::new();
+        for b in batches {
+            let c = b
+                .column(0)
+                .as_any()
+                .downcast_ref::<arrow::array::StringArray>()
+                .unwrap()
+                .clone();
+            here.extend(c.iter().flatten().map(str::to_string));
+        }
+        here.sort();
+        here.dedup();
+        ids.extend(here);
+    }
+    ids.sort();
+    let n = ids.len();
+    ids.dedup();
+    assert_eq!((n, ids.len()), (4, 4), "each run's histories once: {ids:?}");
 }
 
 #[test]
