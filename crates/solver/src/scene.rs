@@ -96,6 +96,12 @@ struct RawWind {
     lift_coefficient: Option<f64>,
     lift_phase_rad: Option<f64>,
     band_q: Option<f64>,
+    parameters: Option<String>,
+    wake_epsilon: Option<f64>,
+    coupling_a: Option<f64>,
+    gamma: Option<f64>,
+    wake_q_amplitude: Option<f64>,
+    wake_seed: Option<i64>,
 }
 
 #[derive(Deserialize, Default)]
@@ -187,6 +193,115 @@ pub enum Wind {
     None,
     /// Scanlan–Ehsan vortex-shedding force, paper eq. 1 as corrected in physics.md §3.1.
     Scanlan(ScanlanParams),
+    /// Van der Pol wake oscillator coupled by the conductor's acceleration (Facchinetti, de Langre
+    /// & Biolley 2004), physics.md §3.2.
+    WakeOscillator(WakeParams),
+}
+
+impl Wind {
+    /// Mean wind speed U if the model has one, m/s.
+    pub fn speed_mps(&self) -> Option<f64> {
+        match self {
+            Wind::None => None,
+            Wind::Scanlan(p) => Some(p.speed_mps),
+            Wind::WakeOscillator(p) => Some(p.speed_mps),
+        }
+    }
+    /// Strouhal frequency f_st = St·U/D if the model has wind, Hz (physics.md §0).
+    pub fn strouhal_frequency_hz(&self, diameter_m: f64) -> Option<f64> {
+        match self {
+            Wind::None => None,
+            Wind::Scanlan(p) => Some(p.strouhal_frequency_hz(diameter_m)),
+            Wind::WakeOscillator(p) => Some(p.strouhal_frequency_hz(diameter_m)),
+        }
+    }
+}
+
+/// Named coefficient sets of the wake oscillator (physics.md §3.2).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum WakeSet {
+    /// Facchinetti et al. (2004): St = 0.2, ε = 0.3, A = 12, γ = 0.8, C_L0 = 0.3 (fitted mostly on
+    /// water tests).
+    Literature,
+    /// The same with C_L0 = 0.84, our fit of the net power to the CIGRE wind-power curve
+    /// (physics.md §3.2 [C]): a stand-in, not measured.
+    CigreCalibrated,
+}
+
+impl WakeSet {
+    /// The scene's spelling.
+    pub fn name(self) -> &'static str {
+        match self {
+            WakeSet::Literature => "literature",
+            WakeSet::CigreCalibrated => "cigre-calibrated",
+        }
+    }
+    /// (St, ε, A, γ, C_L0) of the set (physics.md §3.2).
+    pub fn coefficients(self) -> (f64, f64, f64, f64, f64) {
+        match self {
+            WakeSet::Literature => (0.2, 0.3, 12.0, 0.8, 0.3),
+            WakeSet::CigreCalibrated => (0.2, 0.3, 12.0, 0.8, CIGRE_LIFT_COEFFICIENT),
+        }
+    }
+}
+
+/// C_L0 of the `cigre-calibrated` set: fitted so that the wake oscillator's net power matches the
+/// CIGRE wind-power curve with γ = 0.8 (physics.md §3.2 [C]). A stand-in fit.
+pub const CIGRE_LIFT_COEFFICIENT: f64 = 0.84;
+
+/// Parameters of the wake oscillator, physics.md §3.2:
+/// structure `m ÿ + (c_s + c_f) ẏ − T y'' = ¼ρU²D·C_L0·q`, c_f = γΩ_fρD²;
+/// wake `q̈ + ε Ω_f (q² − 1) q̇ + Ω_f² q = (A/D) ÿ`, Ω_f = 2π St U/D.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct WakeParams {
+    /// Mean wind speed U, m/s.
+    pub speed_mps: f64,
+    /// Air density ρ, kg/m³.
+    pub air_density_kg_m3: f64,
+    /// The named set the coefficients below started from.
+    pub parameters: WakeSet,
+    /// Strouhal number St (Ω_f = 2π St U/D).
+    pub strouhal: f64,
+    /// Lift coefficient amplitude C_L0 of the fixed cylinder (the lift coefficient is ½C_L0·q).
+    pub lift_coefficient: f64,
+    /// Van der Pol coefficient ε of the wake equation.
+    pub wake_epsilon: f64,
+    /// Acceleration coupling coefficient A of the wake equation.
+    pub coupling_a: f64,
+    /// Fluid added-damping coefficient γ = C_D/(4π St): c_f = γ Ω_f ρ D².
+    pub gamma: f64,
+    /// Bound of the uniform random initial wake variable, |q| ≤ this.
+    pub wake_q_amplitude: f64,
+    /// Seed of the initial q (splitmix64, the generator of `initial.kind = "random"`).
+    pub wake_seed: u64,
+}
+
+impl WakeParams {
+    /// Strouhal frequency f_st = St·U/D, Hz.
+    pub fn strouhal_frequency_hz(&self, diameter_m: f64) -> f64 {
+        self.strouhal * self.speed_mps / diameter_m
+    }
+    /// The wake's own angular frequency Ω_f = 2π St U/D, rad/s.
+    pub fn omega_f_rad_s(&self, diameter_m: f64) -> f64 {
+        2.0 * std::f64::consts::PI * self.strouhal_frequency_hz(diameter_m)
+    }
+    /// The literature or CIGRE-calibrated set at wind speed U, ρ = 1.225 kg/m³, q within ±0.1, seed 7.
+    pub fn from_set(set: WakeSet, speed_mps: f64) -> WakeParams {
+        let (strouhal, wake_epsilon, coupling_a, gamma, lift_coefficient) = set.coefficients();
+        WakeParams {
+            speed_mps,
+            air_density_kg_m3: 1.225,
+            parameters: set,
+            strouhal,
+            lift_coefficient,
+            wake_epsilon,
+            coupling_a,
+            gamma,
+            wake_q_amplitude: 0.1,
+            wake_seed: 7,
+        }
+    }
 }
 
 /// Parameters of the Scanlan-type force (½ρU²D convention), physics.md §3.1.
@@ -331,10 +446,7 @@ impl Scene {
 
     /// f_st if the scene has wind.
     pub fn strouhal_frequency_hz(&self) -> Option<f64> {
-        match &self.wind {
-            Wind::None => None,
-            Wind::Scanlan(p) => Some(p.strouhal_frequency_hz(self.conductor.diameter_m)),
-        }
+        self.wind.strouhal_frequency_hz(self.conductor.diameter_m)
     }
 
     /// Transverse wave speed c = √(T/m), m/s.
@@ -350,9 +462,11 @@ impl Scene {
 
 fn reference_frequency(wind: &Wind, initial: &Initial, c: &Conductor, t: f64, l: f64) -> f64 {
     let f1 = (t / c.mass_kg_per_m).sqrt() / (2.0 * l);
-    match (wind, initial) {
-        (Wind::Scanlan(p), _) => p.strouhal_frequency_hz(c.diameter_m),
-        (Wind::None, Initial::Mode { mode, .. }) => *mode as f64 * f1,
+    if let Some(f_st) = wind.strouhal_frequency_hz(c.diameter_m) {
+        return f_st;
+    }
+    match initial {
+        Initial::Mode { mode, .. } => *mode as f64 * f1,
         _ => f1,
     }
 }
@@ -589,6 +703,19 @@ fn resolve(raw: RawScene, file: &str) -> Result<Scene, SceneError> {
         }
         None => 0.8 * step_limit_s,
     };
+    if let Wind::WakeOscillator(p) = &wind {
+        // The wake equation is integrated by the same explicit central difference: it needs
+        // Ω_f·Δt well inside its limit 2, and ε·Ω_f·Δt < 2 for the van der Pol term (physics.md §3.2).
+        let w_dt = p.omega_f_rad_s(cond.diameter_m) * step_s * p.wake_epsilon.max(1.0);
+        if w_dt > 0.5 {
+            let key = if rt.step_s.is_some() {
+                "time.step_s"
+            } else {
+                "wind.speed_mps"
+            };
+            return Err(ck.err(key, format!("{step_s:e} s is too long for the wake oscillator at Ω_f = {:.1} rad/s: allowed Ω_f·max(1, ε)·Δt ≤ 0.5, i.e. step_s ≤ {:e}", p.omega_f_rad_s(cond.diameter_m), step_s * 0.5 / w_dt)));
+        }
+    }
     if duration_s / step_s > 1.0e11 {
         let key = if rt.step_s.is_some() {
             "time.step_s"
@@ -696,16 +823,46 @@ fn resolve_wind(ck: &Check, w: RawWind, cond: &Conductor) -> Result<Wind, SceneE
     } else {
         "none"
     });
+    let _ = cond;
+    // Keys that belong to one model only: giving them to another is an error, not silently ignored.
+    let scanlan_only = [
+        ("wind.y1", w.y1.is_some()),
+        ("wind.epsilon", w.epsilon.is_some()),
+        ("wind.y2", w.y2.is_some()),
+        ("wind.lift_phase_rad", w.lift_phase_rad.is_some()),
+        ("wind.band_q", w.band_q.is_some()),
+    ];
+    let wake_only = [
+        ("wind.parameters", w.parameters.is_some()),
+        ("wind.wake_epsilon", w.wake_epsilon.is_some()),
+        ("wind.coupling_a", w.coupling_a.is_some()),
+        ("wind.gamma", w.gamma.is_some()),
+        ("wind.wake_q_amplitude", w.wake_q_amplitude.is_some()),
+        ("wind.wake_seed", w.wake_seed.is_some()),
+    ];
+    let refuse = |keys: &[(&str, bool)], belongs: &str| -> Result<(), SceneError> {
+        match keys.iter().find(|k| k.1) {
+            Some((key, _)) => Err(ck.err(
+                key,
+                format!("applies to `wind.model = \"{belongs}\"` only, not to \"{model}\""),
+            )),
+            None => Ok(()),
+        }
+    };
+    let speed = |w: &RawWind| -> Result<f64, SceneError> {
+        ck.range(
+            "wind.speed_mps",
+            ck.required("wind.speed_mps", w.speed_mps, "m/s, 0 < U < 40")?,
+            0.0,
+            40.0,
+            "0 < speed_mps < 40 m/s",
+        )
+    };
     match model {
         "none" => Ok(Wind::None),
         "scanlan" => {
-            let speed_mps = ck.range(
-                "wind.speed_mps",
-                ck.required("wind.speed_mps", w.speed_mps, "m/s, 0 < U < 40")?,
-                0.0,
-                40.0,
-                "0 < speed_mps < 40 m/s",
-            )?;
+            refuse(&wake_only, "wake-oscillator")?;
+            let speed_mps = speed(&w)?;
             let p = ScanlanParams {
                 speed_mps,
                 strouhal: ck.range(
@@ -746,12 +903,83 @@ fn resolve_wind(ck: &Check, w: RawWind, cond: &Conductor) -> Result<Wind, SceneE
                     ),
                 ));
             }
-            let _ = cond;
             Ok(Wind::Scanlan(p))
+        }
+        "wake-oscillator" => {
+            refuse(&scanlan_only, "scanlan")?;
+            let speed_mps = speed(&w)?;
+            let set = match w.parameters.as_deref().unwrap_or("literature") {
+                "literature" => WakeSet::Literature,
+                "cigre-calibrated" => WakeSet::CigreCalibrated,
+                other => {
+                    return Err(ck.err(
+                        "wind.parameters",
+                        format!(
+                            "unknown parameter set \"{other}\"; known: literature, cigre-calibrated"
+                        ),
+                    ))
+                }
+            };
+            let mut p = WakeParams::from_set(set, speed_mps);
+            // Each coefficient of the set can be overridden by its own key (physics.md §3.2).
+            let within = |key: &str, v: Option<f64>, default: f64, lo: f64, hi: f64| {
+                let v = v.unwrap_or(default);
+                if ck.finite(key, v)? >= lo && v <= hi {
+                    Ok(v)
+                } else {
+                    Err(ck.err(
+                        key,
+                        format!("{v} is out of range: allowed {lo} ≤ {} ≤ {hi}", &key[5..]),
+                    ))
+                }
+            };
+            p.strouhal = ck.range(
+                "wind.strouhal",
+                w.strouhal.unwrap_or(p.strouhal),
+                0.0,
+                1.0,
+                "0 < strouhal < 1",
+            )?;
+            p.air_density_kg_m3 = ck.positive(
+                "wind.air_density_kg_m3",
+                w.air_density_kg_m3.unwrap_or(p.air_density_kg_m3),
+            )?;
+            p.lift_coefficient = within(
+                "wind.lift_coefficient",
+                w.lift_coefficient,
+                p.lift_coefficient,
+                0.0,
+                5.0,
+            )?;
+            p.wake_epsilon = ck.range(
+                "wind.wake_epsilon",
+                w.wake_epsilon.unwrap_or(p.wake_epsilon),
+                0.0,
+                10.0,
+                "0 < wake_epsilon < 10 (the van der Pol term must be self-excited)",
+            )?;
+            p.coupling_a = within("wind.coupling_a", w.coupling_a, p.coupling_a, 0.0, 100.0)?;
+            p.gamma = within("wind.gamma", w.gamma, p.gamma, 0.0, 10.0)?;
+            p.wake_q_amplitude = ck.range(
+                "wind.wake_q_amplitude",
+                w.wake_q_amplitude.unwrap_or(p.wake_q_amplitude),
+                0.0,
+                2.0,
+                "0 < wake_q_amplitude < 2",
+            )?;
+            let seed = w.wake_seed.unwrap_or(p.wake_seed as i64);
+            if seed < 0 {
+                return Err(ck.err(
+                    "wind.wake_seed",
+                    format!("{seed} is not allowed: wake_seed ≥ 0"),
+                ));
+            }
+            p.wake_seed = seed as u64;
+            Ok(Wind::WakeOscillator(p))
         }
         other => Err(ck.err(
             "wind.model",
-            format!("unknown model \"{other}\"; known: scanlan, none"),
+            format!("unknown model \"{other}\"; known: scanlan, wake-oscillator, none"),
         )),
     }
 }

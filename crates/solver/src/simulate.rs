@@ -6,7 +6,7 @@ use crate::damping;
 use crate::integrator::{advance, Coef, Isa, PowerSums};
 use crate::mesh::Chain;
 use crate::probe::{dominant_frequency, Envelope, Ring};
-use crate::scene::{Initial, Scene, SelfDamping, Wind};
+use crate::scene::{Initial, Scene, SelfDamping, WakeSet, Wind};
 use crate::wind::{with_model, WindForce, WindVisitor};
 use serde::Serialize;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -161,12 +161,7 @@ pub fn initial_chain(scene: &Scene) -> Chain {
             // splitmix64: a fixed, documented generator, so a seed means the same start forever.
             let mut s = seed;
             for i in 1..n {
-                s = s.wrapping_add(0x9E37_79B9_7F4A_7C15);
-                let mut z = s;
-                z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-                z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-                z ^= z >> 31;
-                let u = (z >> 11) as f64 / (1u64 << 53) as f64;
+                let u = crate::wind::splitmix64_unit(&mut s);
                 ch.y[i] = amplitude_m * (2.0 * u - 1.0);
             }
         }
@@ -466,6 +461,13 @@ fn run_loop<W: WindForce, P: PointLoads>(
     if let Wind::Scanlan(p) = &scene.wind {
         if p.y1 == 2.26 && p.epsilon == 5.45 {
             stand_ins.push("wind.y1, wind.epsilon: fitted to the CIGRE wind-power curve, not measured (physics.md §3.1)".to_string());
+        }
+    }
+    if let Wind::WakeOscillator(p) = &scene.wind {
+        if p.parameters == WakeSet::CigreCalibrated
+            && p.lift_coefficient == crate::scene::CIGRE_LIFT_COEFFICIENT
+        {
+            stand_ins.push(format!("wind.lift_coefficient = {} (wind.parameters = \"cigre-calibrated\"): fitted to the CIGRE wind-power curve, not measured (physics.md §3.2)", p.lift_coefficient));
         }
     }
     Outcome {

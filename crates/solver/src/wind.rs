@@ -2,7 +2,7 @@
 //! owns its per-particle state; the time loop is generic over it, so a new model touches this
 //! module and the enum only.
 
-use crate::scene::ScanlanParams;
+use crate::scene::{ScanlanParams, WakeParams};
 
 /// A distributed wind load, lumped on the interior particles by tributary length.
 pub trait WindForce {
@@ -150,6 +150,140 @@ impl WindForce for ScanlanBand {
     }
 }
 
+/// One draw of splitmix64 as a uniform number in [0, 1): a fixed, documented generator, so a seed
+/// means the same start forever. Used by `initial.kind = "random"` and the wake's initial q.
+pub fn splitmix64_unit(state: &mut u64) -> f64 {
+    *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    let mut z = *state;
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^= z >> 31;
+    (z >> 11) as f64 / (1u64 << 53) as f64
+}
+
+/// Coefficients of the wake oscillator (physics.md §3.2) on one particle of tributary length ℓ:
+/// force `F = lift·q − damp·ẏ` with lift = ¼ρU²D·C_L0·ℓ and damp = c_f·ℓ = γΩ_fρD²·ℓ; the wake
+/// `q̈ + εΩ_f(q² − 1)q̇ + Ω_f²q = (A/D)ÿ` advanced by eq. 20 (mass 1, rate μ_q = εΩ_f(q² − 1)).
+#[derive(Clone, Copy, Debug)]
+struct WakeCoef {
+    lift_n: f64,
+    damp_n_s_per_m: f64,
+    /// εΩ_f, 1/s.
+    eps_omega: f64,
+    /// Ω_f², 1/s².
+    omega2: f64,
+    /// A/D, 1/m.
+    a_over_d: f64,
+    dt_s: f64,
+    inv_dt: f64,
+    inv_dt2: f64,
+}
+
+impl WakeCoef {
+    fn new(p: &WakeParams, diameter_m: f64, tributary_m: f64, dt_s: f64) -> Self {
+        let omega = p.omega_f_rad_s(diameter_m);
+        let rho = p.air_density_kg_m3;
+        WakeCoef {
+            lift_n: 0.25
+                * rho
+                * p.speed_mps
+                * p.speed_mps
+                * diameter_m
+                * p.lift_coefficient
+                * tributary_m,
+            damp_n_s_per_m: p.gamma * omega * rho * diameter_m * diameter_m * tributary_m,
+            eps_omega: p.wake_epsilon * omega,
+            omega2: omega * omega,
+            a_over_d: p.coupling_a / diameter_m,
+            dt_s,
+            inv_dt: 1.0 / dt_s,
+            inv_dt2: 1.0 / (dt_s * dt_s),
+        }
+    }
+
+    /// One central-difference step of the wake (eq. 20 with unit mass and the state-dependent
+    /// rate μ_q = εΩ_f(q² − 1) at level n−1): q_n from q_{n−1}, q_{n−2} and ÿ_{n−1}.
+    #[inline(always)]
+    fn wake_step(&self, q1: f64, q2: f64, acc: f64) -> f64 {
+        let mu_dt = self.eps_omega * (q1 * q1 - 1.0) * self.dt_s;
+        let f = self.a_over_d * acc - self.omega2 * q1;
+        let dt2 = self.dt_s * self.dt_s;
+        (2.0 * dt2 * f + 4.0 * q1 - (2.0 - mu_dt) * q2) / (2.0 + mu_dt)
+    }
+}
+
+/// The wake-oscillator wind (Facchinetti, de Langre & Biolley 2004; physics.md §3.2): per
+/// particle a van der Pol wake variable q, driven by the particle's acceleration, whose lift
+/// ¼ρU²D·C_L0·q acts on the conductor together with the fluid added damping −c_f ẏ (so the
+/// power bookkeeping counts the net input). Lock-in to the mode nearest f_st comes out of the
+/// coupling itself, with no band-pass.
+///
+/// The step at level n knows y_n and y_{n−1}; with y_{n−2} kept here, ÿ_{n−1} =
+/// (y_n − 2y_{n−1} + y_{n−2})/Δt² advances q from level n−1 to n by the central difference, and
+/// the force at n uses q_n: the wake equation itself is integrated without lag.
+pub struct WakeOscillator {
+    k: WakeCoef,
+    /// q at steps n−1 and n−2, y at n−2, per interior particle.
+    q1: Vec<f64>,
+    q2: Vec<f64>,
+    ym2: Vec<f64>,
+}
+
+impl WakeOscillator {
+    /// `y_init` is the initial interior displacement (the chain starts at rest on it); q starts
+    /// at rest, uniform in ±`wake_q_amplitude`, from splitmix64 seeded with `wake_seed`.
+    pub fn new(
+        p: &WakeParams,
+        diameter_m: f64,
+        tributary_m: f64,
+        dt_s: f64,
+        y_init: &[f64],
+    ) -> Self {
+        let mut state = p.wake_seed;
+        let q: Vec<f64> = y_init
+            .iter()
+            .map(|_| p.wake_q_amplitude * (2.0 * splitmix64_unit(&mut state) - 1.0))
+            .collect();
+        WakeOscillator {
+            k: WakeCoef::new(p, diameter_m, tributary_m, dt_s),
+            q2: q.clone(),
+            q1: q,
+            ym2: y_init.to_vec(),
+        }
+    }
+
+    /// The wake variable q at the last step, per interior particle.
+    pub fn wake_variable(&self) -> &[f64] {
+        &self.q1
+    }
+
+    /// Sets every particle's wake variable to `q`, at rest (for tests and analyses).
+    pub fn set_wake_variable(&mut self, q: f64) {
+        self.q1.iter_mut().for_each(|v| *v = q);
+        self.q2.iter_mut().for_each(|v| *v = q);
+    }
+}
+
+impl WindForce for WakeOscillator {
+    const ACTIVE: bool = true;
+    #[inline(always)]
+    fn forces(&mut self, _t_s: f64, y: &[f64], yp: &[f64], out: &mut [f64]) {
+        let k = self.k;
+        let n = out.len();
+        let (y, yp) = (&y[..n], &yp[..n]);
+        let (q1, q2, ym2) = (&mut self.q1[..n], &mut self.q2[..n], &mut self.ym2[..n]);
+        for i in 0..n {
+            let acc = (y[i] - 2.0 * yp[i] + ym2[i]) * k.inv_dt2;
+            let q = k.wake_step(q1[i], q2[i], acc);
+            let v = (y[i] - yp[i]) * k.inv_dt;
+            out[i] = k.lift_n * q - k.damp_n_s_per_m * v;
+            q2[i] = q1[i];
+            q1[i] = q;
+            ym2[i] = yp[i];
+        }
+    }
+}
+
 /// Something to run with a concrete wind model (the time loop is generic over it).
 pub trait WindVisitor {
     type Output;
@@ -173,5 +307,12 @@ pub fn with_model<V: WindVisitor>(
             v.visit(ScanlanLiteral::new(p, diameter_m, tributary_m, dt_s))
         }
         Wind::Scanlan(p) => v.visit(ScanlanBand::new(p, diameter_m, tributary_m, dt_s, y_init)),
+        Wind::WakeOscillator(p) => v.visit(WakeOscillator::new(
+            p,
+            diameter_m,
+            tributary_m,
+            dt_s,
+            y_init,
+        )),
     }
 }

@@ -1,7 +1,6 @@
 //! One row of the runs table, made from a planned run and its outcome.
 
 use crate::plan::{AxisColumn, Planned};
-use aeolian_solver::scene::Wind;
 use aeolian_solver::simulate::ProbeHistory;
 use aeolian_solver::{Outcome, Scene, Status};
 
@@ -131,10 +130,7 @@ fn base_row(p: &Planned, axes: &[AxisColumn], grid_label: Option<&str>) -> RunRo
 }
 
 fn scene_columns(r: &mut RunRow, s: &Scene) {
-    r.wind_speed_mps = match &s.wind {
-        Wind::Scanlan(w) => Some(w.speed_mps),
-        _ => None,
-    };
+    r.wind_speed_mps = s.wind.speed_mps();
     r.strouhal_frequency_hz = s.strouhal_frequency_hz();
     r.span_length_m = Some(s.span.length_m);
     r.tension_pct_rts = Some(s.span.tension_pct_rts);
