@@ -160,7 +160,11 @@ fn rigid_cylinder_amplitude_at_perfect_tuning_matches_the_harmonic_balance() {
         r.amp_over_d,
         100.0 * rel
     );
-    assert!((r.freq_over_fs - 1.0).abs() < 2e-3, "f/f_s = {}", r.freq_over_fs);
+    assert!(
+        (r.freq_over_fs - 1.0).abs() < 2e-3,
+        "f/f_s = {}",
+        r.freq_over_fs
+    );
 }
 
 #[test]
@@ -168,7 +172,10 @@ fn rigid_cylinder_locks_in_over_the_coupled_mode_flutter_band() {
     let (lo, hi) = flutter_band(MU);
     // Hand check: AM = 12·1.8998e-4 = 2.2797e-3, √(AM) = 0.04775: U_r from 5/1.04775 = 4.772 to
     // 5/0.95225 = 5.251 (the issue quotes ≈ 4.8–5.4 for this case).
-    assert!((lo - 4.772).abs() < 1e-3 && (hi - 5.251).abs() < 1e-3, "band {lo}–{hi}");
+    assert!(
+        (lo - 4.772).abs() < 1e-3 && (hi - 5.251).abs() < 1e-3,
+        "band {lo}–{hi}"
+    );
     let mut peak = (0.0f64, 0.0f64);
     let mut locked_urs = Vec::new();
     for i in 0..=22 {
