@@ -1,6 +1,11 @@
 //! Wind force models. Each variant of [`crate::scene::Wind`] maps to one [`WindForce`] type that
 //! owns its per-particle state; the time loop is generic over it, so a new model touches this
 //! module and the enum only.
+//!
+//! Models (`wind.model`): `none`; `scanlan`, the paper's eq. 1 (band-limited by default, or
+//! literal with `band_q = 0`, physics.md §3.1); `wake-oscillator`, a van der Pol wake per
+//! particle coupled by the conductor's acceleration (Facchinetti et al. 2004, physics.md §3.2),
+//! with the `literature` or `cigre-calibrated` coefficient set.
 
 use crate::scene::{ScanlanParams, WakeParams};
 
