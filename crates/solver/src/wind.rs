@@ -262,10 +262,17 @@ impl WakeOscillator {
         &self.q1
     }
 
-    /// Sets every particle's wake variable to `q`, at rest (for tests and analyses).
-    pub fn set_wake_variable(&mut self, q: f64) {
-        self.q1.iter_mut().for_each(|v| *v = q);
-        self.q2.iter_mut().for_each(|v| *v = q);
+    /// The wake state (q at the last step, q one step earlier), per interior particle: with
+    /// [`WakeOscillator::set_wake_state`], a continuation study carries it from one wind speed to
+    /// the next at the same time step.
+    pub fn wake_state(&self) -> (&[f64], &[f64]) {
+        (&self.q1, &self.q2)
+    }
+
+    /// Replaces the wake state (see [`WakeOscillator::wake_state`]); slices of the particle count.
+    pub fn set_wake_state(&mut self, q_last: &[f64], q_before: &[f64]) {
+        self.q1.copy_from_slice(q_last);
+        self.q2.copy_from_slice(q_before);
     }
 }
 

@@ -230,6 +230,55 @@ fn rigid_cylinder_locks_in_over_the_coupled_mode_flutter_band() {
     );
 }
 
+#[test]
+fn rigid_cylinder_with_rising_wind_stays_locked_up_to_the_upper_edge_of_the_issue() {
+    // The issue quotes lock-in at U_r ≈ 4.8–5.4 for this case. From rest the band ends at 5.25
+    // (test above); lock-in is hysteretic, and with the wind rising in steps of 0.02 from U_r = 5,
+    // each step starting from the last one's state (y, ẏ and the wake state, one fixed Δt), the
+    // locked branch persists further. Measured: locked up to 5.42, unlocked from 5.44. The
+    // harmonic balance's locked branch ends earlier (≈ 5.35): near its fold the first-harmonic
+    // balance is least exact. Tolerance ±0.05 on 5.4: half the last digit the issue gives.
+    let m = MU * RHO * D * D;
+    let ws = 2.0 * PI * F_S;
+    let k = m * ws * ws;
+    let dt = 0.01 / (1.2 * ws);
+    let co = Coef::new(dt, 2.0 * XI * ws, m);
+    let (mut y, mut yp) = (0.0f64, 0.0f64);
+    let mut state: Option<(Vec<f64>, Vec<f64>)> = None;
+    let mut last_locked = 0.0;
+    for i in 0..=30 {
+        let ur = 5.0 + 0.02 * i as f64;
+        let p = WakeParams::from_set(WakeSet::Literature, ur * F_S * D);
+        let mut w = WakeOscillator::new(&p, D, 1.0, dt, &[y]);
+        if let Some((q1, q2)) = &state {
+            w.set_wake_state(q1, q2);
+        }
+        let n = (TAU / (p.omega_f_rad_s(D) * dt)) as usize;
+        let mut f = [0.0];
+        let mut ymax = 0.0f64;
+        for s in 0..n {
+            w.forces(s as f64 * dt, &[y], &[yp], &mut f);
+            let yn = co.a * (f[0] - k * y) + co.b * y - co.c * yp;
+            if s > n * 9 / 10 {
+                ymax = ymax.max(yn.abs());
+            }
+            yp = y;
+            y = yn;
+        }
+        let (q1, q2) = w.wake_state();
+        state = Some((q1.to_vec(), q2.to_vec()));
+        if ymax / D > 0.02 {
+            last_locked = ur;
+        } else {
+            break;
+        }
+    }
+    assert!(
+        (last_locked - 5.4f64).abs() <= 0.05,
+        "rising wind: last locked at U_r = {last_locked:.2}, the issue's upper edge ≈ 5.4"
+    );
+}
+
 const C_MPS: f64 = 116.880_7; // √(T/m) at 18 % RTS: √(23 058 / 1.688)
 const SPAN_M: f64 = 20.0;
 const DX_M: f64 = 0.25;
