@@ -8,8 +8,8 @@
 //! μ = m/(ρD²) ≈ 250 (their M = C_L0/(16π²St²μ) ≈ 0.05/μ = 2e-4). These values were read from a
 //! public reproduction of the paper's figures (a MATLAB script, "Parameters from the paper
 //! (Section 4.2)"), not from the paper itself; the paper's own peak amplitude and lock-in band
-//! could not be found in the stored sources, so the assertions below are against the analysis
-//! only.
+//! could not be found in the stored sources, so the assertions below are against the analysis,
+//! and against the lock-in band the issue quotes for this case (U_r ≈ 4.8–5.4).
 
 use aeolian_solver::integrator::Coef;
 use aeolian_solver::scene::{WakeParams, WakeSet};
