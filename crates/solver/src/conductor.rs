@@ -1,9 +1,9 @@
 //! Conductor properties and the preset catalogue (physics.md §1).
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// A stranded conductor's section properties, all SI.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Conductor {
     /// Preset the values came from, if any (explicit fields may override it).
     pub preset: Option<String>,

@@ -19,7 +19,7 @@ pub struct RawDamper {
 }
 
 /// How a damper's force reaches the conductor.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Coupling {
     /// Each side's two DOFs integrated in time, base-excited by the clamp (physics.md §6 [D]).
@@ -29,7 +29,7 @@ pub enum Coupling {
 }
 
 /// One damper on the span, resolved.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct DamperSpec {
     /// Catalogue name or "custom".
     #[serde(rename = "type")]

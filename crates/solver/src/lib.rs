@@ -7,6 +7,7 @@ pub mod coupling;
 pub mod damper;
 pub mod damper_spec;
 pub mod damping;
+pub mod ebm;
 pub mod element;
 pub mod fatigue;
 pub mod integrator;

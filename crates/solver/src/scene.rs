@@ -4,6 +4,7 @@
 
 use crate::conductor::{self, Conductor};
 use crate::damper_spec::{self, DamperSpec, RawDamper};
+use crate::ebm::{DamperPowerForm, EbmSettings, WindPowerSource};
 use serde::{Deserialize, Serialize};
 use std::fmt;
 
@@ -46,6 +47,8 @@ struct RawScene {
     output: RawOutput,
     #[serde(default)]
     dampers: Vec<RawDamper>,
+    #[serde(default)]
+    ebm: RawEbm,
 }
 
 #[derive(Deserialize, Default)]
@@ -116,6 +119,17 @@ struct RawSelfDamping {
     l: Option<f64>,
     m: Option<f64>,
     n: Option<f64>,
+    x0_per_m: Option<f64>,
+    ei_max_n_m2: Option<f64>,
+}
+
+#[derive(Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+struct RawEbm {
+    wind_power: Option<String>,
+    damper_power: Option<String>,
+    turbulence_intensity: Option<f64>,
+    frequency_hz: Option<f64>,
 }
 
 #[derive(Deserialize, Default)]
@@ -142,7 +156,7 @@ struct RawOutput {
 
 /// A fully resolved, validated scene: every default filled in. Its JSON form is canonical
 /// (fixed field order), so a hash of it identifies a run.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Scene {
     pub conductor: Conductor,
     pub span: Span,
@@ -153,10 +167,14 @@ pub struct Scene {
     pub initial: Initial,
     pub output: Output,
     pub dampers: Vec<DamperSpec>,
+    /// Settings of the energy balance method (`aeolian ebm`, physics.md §5); the time-domain run
+    /// ignores them. Left out of the canonical JSON when all default, so run ids do not change.
+    #[serde(default, skip_serializing_if = "EbmSettings::is_default")]
+    pub ebm: EbmSettings,
 }
 
 /// The span between two pinned clamps at equal height.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Span {
     /// Span length L, m.
     pub length_m: f64,
@@ -167,14 +185,14 @@ pub struct Span {
 }
 
 /// The particle chain: `elements` equal bars of `element_length_m` (= L / elements).
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Mesh {
     pub element_length_m: f64,
     pub elements: usize,
 }
 
 /// Time integration.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Time {
     /// Simulated time, s.
     pub duration_s: f64,
@@ -189,7 +207,7 @@ pub struct Time {
 }
 
 /// Wind force model (an enum: one variant per model, each in `wind.rs`).
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "model", rename_all = "kebab-case")]
 pub enum Wind {
     /// No wind: no wind code runs.
@@ -221,7 +239,7 @@ impl Wind {
 }
 
 /// Named coefficient sets of the wake oscillator (physics.md §3.2).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum WakeSet {
     /// Facchinetti et al. (2004): St = 0.2, ε = 0.3, A = 12, γ = 0.8, C_L0 = 0.3 (fitted mostly on
@@ -256,7 +274,7 @@ pub const CIGRE_LIFT_COEFFICIENT: f64 = 0.84;
 /// Parameters of the wake oscillator, physics.md §3.2:
 /// structure `m ÿ + (c_s + c_f) ẏ − T y'' = ¼ρU²D·C_L0·q`, c_f = γΩ_fρD²;
 /// wake `q̈ + ε Ω_f (q² − 1) q̇ + Ω_f² q = (A/D) ÿ`, Ω_f = 2π St U/D.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct WakeParams {
     /// Mean wind speed U, m/s.
     pub speed_mps: f64,
@@ -308,7 +326,7 @@ impl WakeParams {
 }
 
 /// Parameters of the Scanlan-type force (½ρU²D convention), physics.md §3.1.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ScanlanParams {
     /// Mean wind speed U, m/s.
     pub speed_mps: f64,
@@ -338,7 +356,7 @@ impl ScanlanParams {
 }
 
 /// Conductor self-damping law (physics.md §4).
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "law", rename_all = "kebab-case")]
 pub enum SelfDamping {
     None,
@@ -353,10 +371,13 @@ pub enum SelfDamping {
         m: f64,
         n: f64,
     },
+    /// Foti & Martinelli 2018, micro- and gross-slip (§4.3): `x0_per_m` the slip-onset curvature
+    /// (1/m), `ei_max_n_m2` the full-stick bending stiffness EImax (N·m²).
+    Foti { x0_per_m: f64, ei_max_n_m2: f64 },
 }
 
 /// How the chain is set in motion.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "kebab-case")]
 pub enum Initial {
     /// The paper's: `force_n` on every particle for `duration_s` (physics.md §2).
@@ -374,7 +395,7 @@ pub enum Initial {
 }
 
 /// What is recorded.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Output {
     /// Positions along the span of the recorded histories, m.
     pub probes_m: Vec<f64>,
@@ -460,6 +481,12 @@ impl Scene {
     /// The canonical JSON of the resolved scene (fixed key order): what a run id hashes.
     pub fn canonical_json(&self) -> String {
         serde_json::to_string(self).expect("a scene always serialises")
+    }
+
+    /// Reads back a resolved scene from its canonical JSON (a dataset's `scene_json` column). It is
+    /// not validated again: it was validated when it was resolved.
+    pub fn from_canonical_json(json: &str) -> Result<Scene, serde_json::Error> {
+        serde_json::from_str(json)
     }
 }
 
@@ -749,7 +776,8 @@ fn resolve(raw: RawScene, file: &str) -> Result<Scene, SceneError> {
         }
     }
 
-    let self_damping = resolve_damping(&ck, raw.self_damping)?;
+    let self_damping = resolve_damping(&ck, raw.self_damping, tension_n, rts)?;
+    let ebm = resolve_ebm(&ck, raw.ebm)?;
 
     // Output.
     let probes_m = raw.output.probes_m.unwrap_or_else(|| vec![length_m / 2.0]);
@@ -826,6 +854,7 @@ fn resolve(raw: RawScene, file: &str) -> Result<Scene, SceneError> {
             history_rate_hz,
         },
         dampers,
+        ebm,
     })
 }
 
@@ -996,8 +1025,26 @@ fn resolve_wind(ck: &Check, w: RawWind, cond: &Conductor) -> Result<Wind, SceneE
     }
 }
 
-fn resolve_damping(ck: &Check, d: RawSelfDamping) -> Result<SelfDamping, SceneError> {
-    match d.law.as_deref().unwrap_or("paper") {
+fn resolve_damping(
+    ck: &Check,
+    d: RawSelfDamping,
+    tension_n: f64,
+    rated_strength_n: f64,
+) -> Result<SelfDamping, SceneError> {
+    let law = d.law.as_deref().unwrap_or("paper");
+    // The Foti law's keys under another law are an error, not silently ignored.
+    for (key, given) in [
+        ("self_damping.x0_per_m", d.x0_per_m.is_some()),
+        ("self_damping.ei_max_n_m2", d.ei_max_n_m2.is_some()),
+    ] {
+        if given && law != "foti" {
+            return Err(ck.err(
+                key,
+                format!("belongs to law = \"foti\", not \"{law}\""),
+            ));
+        }
+    }
+    match law {
         "none" => Ok(SelfDamping::None),
         "paper" => Ok(SelfDamping::Paper {
             h_c: ck.non_negative("self_damping.h_c", d.h_c.unwrap_or(1000.0))?,
@@ -1037,11 +1084,64 @@ fn resolve_damping(ck: &Check, d: RawSelfDamping) -> Result<SelfDamping, SceneEr
                 )?,
             })
         }
+        "foti" => Ok(SelfDamping::Foti {
+            x0_per_m: ck.positive(
+                "self_damping.x0_per_m",
+                d.x0_per_m.unwrap_or_else(|| {
+                    crate::damping::foti_default_x0_per_m(tension_n, rated_strength_n)
+                }),
+            )?,
+            ei_max_n_m2: ck.positive(
+                "self_damping.ei_max_n_m2",
+                d.ei_max_n_m2
+                    .unwrap_or(crate::damping::FOTI_DEFAULT_EI_MAX_N_M2),
+            )?,
+        }),
         other => Err(ck.err(
             "self_damping.law",
-            format!("unknown law \"{other}\"; known: paper, power, none"),
+            format!("unknown law \"{other}\"; known: paper, power, foti, none"),
         )),
     }
+}
+
+fn resolve_ebm(ck: &Check, r: RawEbm) -> Result<EbmSettings, SceneError> {
+    let wind_power = match r.wind_power.as_deref().unwrap_or("cigre") {
+        "cigre" => WindPowerSource::Cigre,
+        "scene" => WindPowerSource::Scene,
+        other => {
+            return Err(ck.err(
+                "ebm.wind_power",
+                format!("unknown source \"{other}\"; known: cigre, scene"),
+            ))
+        }
+    };
+    let damper_power = match r.damper_power.as_deref().unwrap_or("wave") {
+        "wave" => DamperPowerForm::Wave,
+        "simple" => DamperPowerForm::Simple,
+        other => {
+            return Err(ck.err(
+                "ebm.damper_power",
+                format!("unknown form \"{other}\"; known: wave, simple"),
+            ))
+        }
+    };
+    let turbulence_intensity = r.turbulence_intensity.unwrap_or(0.0);
+    if !(turbulence_intensity.is_finite() && (0.0..=1.0).contains(&turbulence_intensity)) {
+        return Err(ck.err(
+            "ebm.turbulence_intensity",
+            format!("{turbulence_intensity} is out of range: allowed 0 ≤ turbulence_intensity ≤ 1"),
+        ));
+    }
+    let frequency_hz = match r.frequency_hz {
+        Some(f) => Some(ck.positive("ebm.frequency_hz", f)?),
+        None => None,
+    };
+    Ok(EbmSettings {
+        wind_power,
+        damper_power,
+        turbulence_intensity,
+        frequency_hz,
+    })
 }
 
 fn resolve_initial(ck: &Check, r: RawInitial, length_m: f64) -> Result<Initial, SceneError> {

@@ -7,7 +7,7 @@ use crate::fatigue::{self, Fatigue};
 use crate::integrator::{advance, Coef, Isa, PowerSums};
 use crate::mesh::Chain;
 use crate::probe::{dominant_frequency, Envelope, Ring};
-use crate::scene::{Initial, Scene, SelfDamping, WakeSet, Wind};
+use crate::scene::{Initial, Scene, WakeSet, Wind};
 use crate::wind::{with_model, WindForce, WindVisitor};
 use serde::Serialize;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -415,7 +415,7 @@ fn run_loop<W: WindForce, P: PointLoads>(
             steady_since = None;
         }
         if damping::amplitude_dependent(&scene.self_damping) {
-            // Slow update of the amplitude-dependent law from the running antinode amplitude (§4.2).
+            // Slow update of the amplitude-dependent law from the running antinode amplitude (§4.2, §4.3).
             mu = damping::mass_proportional_rate(
                 &scene.self_damping,
                 amp.max(1e-3 * d),
@@ -451,11 +451,11 @@ fn run_loop<W: WindForce, P: PointLoads>(
     let (pin, pout) = last_powers;
     let particles = ch.particles();
     let mut stand_ins = Vec::new();
-    if let SelfDamping::Paper { .. } = scene.self_damping {
-        stand_ins.push(
-            "self_damping.h_c: no published value for this conductor (physics.md §4.1)".to_string(),
-        );
-    }
+    stand_ins.extend(damping::stand_ins(
+        &scene.self_damping,
+        t_n,
+        scene.conductor.rated_strength_n,
+    ));
     if let Some(p) = scene
         .conductor
         .preset

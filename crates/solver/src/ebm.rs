@@ -1,0 +1,438 @@
+//! The energy balance method (EBM, physics.md §5): the industry baseline against which the
+//! time-domain FPM is checked. One standing wave `y = y_max sin kx cos ωt` over the span at one
+//! frequency; the steady antinode amplitude balances the wind input against self-damping and the
+//! dampers, `L·P_w(y, f) = L·P_c(y, f, T) + Σ P_d(y, f)`, solved by bisection on (0, 5D].
+//!
+//! Everything here is a pure function of the resolved [`Scene`]: the self-damping laws are
+//! `damping.rs`'s, the damper impedance is `damper.rs`'s, and the dampers are the scene's own
+//! (positions and mirrors as `damper_spec.rs` resolved them for the time-domain solver).
+
+use crate::damper::Complex;
+use crate::damping;
+use crate::scene::{ScanlanParams, Scene, SelfDamping, Wind};
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+
+/// Where the EBM's wind power comes from (scene key `ebm.wind_power`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum WindPowerSource {
+    /// The CIGRE curve with the turbulence reduction (physics.md §5): the industry baseline.
+    #[default]
+    Cigre,
+    /// The scene's own wind model, as its standing-wave energy input (physics.md §3.1): the same
+    /// wind power as the time-domain solver's, for comparing the two methods.
+    Scene,
+}
+
+/// Which damper power formula the EBM uses (scene key `ebm.damper_power`, physics.md §5).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum DamperPowerForm {
+    /// Semi-infinite string with a point impedance: the absorbed fraction E of the incident wave.
+    #[default]
+    Wave,
+    /// `½ Re Z ω² y_max² sin²(k x_d)`: the damper does not disturb the standing wave.
+    Simple,
+}
+
+/// The `[ebm]` table of a scene: settings of `aeolian ebm`, ignored by `aeolian run`.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct EbmSettings {
+    pub wind_power: WindPowerSource,
+    pub damper_power: DamperPowerForm,
+    /// Longitudinal turbulence intensity I_v (0–1) of the CIGRE wind power's reduction
+    /// 1/√(1 + (I_v/0.09)²) (physics.md §5, Foti & Martinelli). Not used with `wind_power = scene`.
+    pub turbulence_intensity: f64,
+    /// Frequency at which to balance, Hz; default the Strouhal frequency f_st.
+    pub frequency_hz: Option<f64>,
+}
+
+impl EbmSettings {
+    /// True when every setting is its default (then the scene's canonical JSON leaves them out).
+    pub fn is_default(&self) -> bool {
+        *self == EbmSettings::default()
+    }
+}
+
+/// Why the EBM cannot run on a scene: the key to change and what is wrong.
+#[derive(Clone, Debug, PartialEq)]
+pub struct EbmError {
+    pub key: String,
+    pub message: String,
+}
+
+impl std::fmt::Display for EbmError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "`{}`: {}", self.key, self.message)
+    }
+}
+impl std::error::Error for EbmError {}
+
+/// How the bisection ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Balance {
+    /// A steady amplitude in (0, 5D]: the lowest amplitude at which the net power turns negative.
+    Found,
+    /// The dissipation exceeds the wind input at every amplitude: no vibration (amplitude 0).
+    NoVibration,
+    /// The wind input still exceeds the dissipation at 5D: reported as 5D, a bound, not a balance.
+    AboveBound,
+}
+
+/// One damper's share of the balance.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct EbmDamper {
+    #[serde(rename = "type")]
+    pub kind: String,
+    /// Distance from the left clamp, m.
+    pub position_m: f64,
+    /// Distance from its nearer clamp, the x_d of the formulas, m.
+    pub clamp_distance_m: f64,
+    /// Impedance Z = F/u̇ at the balance frequency (damper.rs), N·s/m.
+    pub impedance_re_n_s_per_m: f64,
+    pub impedance_im_n_s_per_m: f64,
+    /// Fraction of the incident wave power absorbed, E (the wave form; also given for `simple`).
+    pub absorbed_fraction: f64,
+    /// Mean power the damper takes at the balance, W.
+    pub power_w: f64,
+    pub surrogate: bool,
+}
+
+/// The EBM's answer for one scene.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct EbmResult {
+    /// Steady antinode amplitude (zero-to-peak), m.
+    pub amplitude_max_m: f64,
+    /// The same over the diameter, a = y_max/D.
+    pub amplitude_over_diameter: f64,
+    pub balance: Balance,
+    /// The balance frequency, Hz (f_st unless `ebm.frequency_hz` is given).
+    pub frequency_hz: f64,
+    pub strouhal_frequency_hz: Option<f64>,
+    /// Wavelength c/f of the standing wave, m (bending stiffness neglected).
+    pub wavelength_m: f64,
+    /// Span-total wind input at the balance, W.
+    pub wind_power_w: f64,
+    /// Span-total self-damping at the balance, W.
+    pub self_damping_power_w: f64,
+    /// All dampers together at the balance, W.
+    pub damper_power_w: f64,
+    pub dampers: Vec<EbmDamper>,
+    /// `cigre` or `scene`.
+    pub wind_power_source: WindPowerSource,
+    /// The turbulence reduction applied to the CIGRE power (1 with the scene's model).
+    pub turbulence_factor: f64,
+    pub damper_power_form: DamperPowerForm,
+    /// The self-damping law's name.
+    pub self_damping_law: String,
+    /// The method's assumptions, in one line.
+    pub assumptions: String,
+    /// Inputs that rest on a stand-in or a guessed coefficient.
+    pub stand_ins: Vec<String>,
+}
+
+/// The CIGRE reduced wind power P_w/(f³D⁴) at a = y_max/D, W/(m·Hz³·m⁴) (physics.md §5):
+/// `−99.73 a³ + 101.62 a² + 0.1627 a + 0.2256` (peak 15.97 at a = 0.68, zero at a = 1.023).
+pub fn cigre_reduced_power(a: f64) -> f64 {
+    ((-99.73 * a + 101.62) * a + 0.1627) * a + 0.2256
+}
+
+/// Turbulence reduction of the CIGRE wind power, 1/√(1 + (I_v/0.09)²) (physics.md §5).
+pub fn turbulence_factor(turbulence_intensity: f64) -> f64 {
+    1.0 / (1.0 + (turbulence_intensity / 0.09).powi(2)).sqrt()
+}
+
+/// CIGRE wind power per unit length, W/m: `f³ D⁴ · cigre_reduced_power(y/D)` times the turbulence
+/// factor (physics.md §5).
+pub fn cigre_power_w_per_m(y_m: f64, f_hz: f64, diameter_m: f64, turbulence_intensity: f64) -> f64 {
+    f_hz.powi(3)
+        * diameter_m.powi(4)
+        * cigre_reduced_power(y_m / diameter_m)
+        * turbulence_factor(turbulence_intensity)
+}
+
+/// Frequency response H(f) of the band-pass the Scanlan Y1 term acts on (physics.md §3.1 [D]):
+/// `H = (i f f_st/Q)/(f_st² − f² + i f f_st/Q)`, unit gain and zero phase at f_st; 1 for the
+/// literal form (`band_q = 0`). The continuous-time form of the solver's bilinear resonator.
+pub fn scanlan_band_response(p: &ScanlanParams, diameter_m: f64, f_hz: f64) -> Complex {
+    if p.band_q == 0.0 {
+        return Complex::new(1.0, 0.0);
+    }
+    let f0 = p.strouhal_frequency_hz(diameter_m);
+    let num = Complex::new(0.0, f_hz * f0 / p.band_q);
+    num / Complex::new(f0 * f0 - f_hz * f_hz, f_hz * f0 / p.band_q)
+}
+
+/// Span-averaged energy input per unit length of the Scanlan force (physics.md §3.1) into the
+/// standing wave `y = y0 sin kx cos ωt` at `f_hz`, W/m. With `c1 = ½ρU D Y1` and the band-pass H
+/// (so y_f = H y): `P = c1 ω² y0²/4 · Re H · (1 − 3ε|H|² a²/16)`, a = y0/D (time average of
+/// `(1 − ε y_f²/D²) ẏ_f ẏ` with ⟨sin²kx⟩ = ½, ⟨sin⁴kx⟩ = 3/8). At f = f_st, H = 1 and this is
+/// physics.md's `P/(f³D⁴) = (π²ρY1/(2St)) a² (1 − 3εa²/16)`. The Y2 term is conservative and the
+/// forced C_L term is not a standing-wave self-excitation: neither enters.
+pub fn scanlan_power_w_per_m(p: &ScanlanParams, diameter_m: f64, y_m: f64, f_hz: f64) -> f64 {
+    let h = scanlan_band_response(p, diameter_m, f_hz);
+    let g2 = h.re * h.re + h.im * h.im;
+    let a = y_m / diameter_m;
+    let c1 = 0.5 * p.air_density_kg_m3 * p.speed_mps * diameter_m * p.y1;
+    let w = 2.0 * PI * f_hz;
+    c1 * w * w * y_m * y_m / 4.0 * h.re * (1.0 - 3.0 * p.epsilon * g2 * a * a / 16.0)
+}
+
+/// Damper power, simple form (physics.md §5): `½ Re Z ω² y_max² sin²(k x_d)`, W.
+pub fn damper_power_simple_w(z: Complex, f_hz: f64, y_max_m: f64, k_per_m: f64, x_d_m: f64) -> f64 {
+    let w = 2.0 * PI * f_hz;
+    0.5 * z.re * w * w * y_max_m * y_max_m * (k_per_m * x_d_m).sin().powi(2)
+}
+
+/// Absorbed fraction of the incident wave power by a point impedance Z at distance `x_d_m` from a
+/// clamp on a semi-infinite string (physics.md §5): with z = Z/Z_c, θ = k x_d,
+/// `E = 4 Re z sin²θ / [(1 + Re z)² sin²θ + (Im z sin θ − cos θ)²]`.
+pub fn absorbed_fraction(z: Complex, z_c_n_s_per_m: f64, k_per_m: f64, x_d_m: f64) -> f64 {
+    let (zr, zi) = (z.re / z_c_n_s_per_m, z.im / z_c_n_s_per_m);
+    let (s, c) = (k_per_m * x_d_m).sin_cos();
+    let den = (1.0 + zr).powi(2) * s * s + (zi * s - c).powi(2);
+    if den <= 0.0 {
+        return 0.0;
+    }
+    4.0 * zr * s * s / den
+}
+
+/// Damper power, wave form (physics.md §5): `a_inc = y_max/(1 + √(1 − E))`,
+/// `P_d = E · ½ Z_c ω² a_inc²`, W.
+pub fn damper_power_wave_w(
+    z: Complex,
+    z_c_n_s_per_m: f64,
+    f_hz: f64,
+    y_max_m: f64,
+    k_per_m: f64,
+    x_d_m: f64,
+) -> f64 {
+    let e = absorbed_fraction(z, z_c_n_s_per_m, k_per_m, x_d_m).clamp(0.0, 1.0);
+    let a_inc = y_max_m / (1.0 + (1.0 - e).sqrt());
+    let w = 2.0 * PI * f_hz;
+    e * 0.5 * z_c_n_s_per_m * w * w * a_inc * a_inc
+}
+
+/// The lowest root of `net(y)` in (0, `y_hi`] where the net power turns from positive to
+/// non-positive, by a scan of 400 points and bisection to ≈1e-12 relative; `net` is evaluated
+/// as a power per y² so the trivial root y = 0 does not count.
+pub fn lowest_balance(net: impl Fn(f64) -> f64, y_hi: f64) -> (f64, Balance) {
+    const SCAN: usize = 400;
+    let h = |y: f64| net(y) / (y * y);
+    let mut lo = 1e-9 * y_hi;
+    if h(lo) <= 0.0 {
+        return (0.0, Balance::NoVibration);
+    }
+    for j in 1..=SCAN {
+        let hi = y_hi * j as f64 / SCAN as f64;
+        if h(hi) <= 0.0 {
+            let (mut a, mut b) = (lo, hi);
+            for _ in 0..200 {
+                let mid = 0.5 * (a + b);
+                if h(mid) > 0.0 {
+                    a = mid;
+                } else {
+                    b = mid;
+                }
+                if b - a <= 1e-12 * b {
+                    break;
+                }
+            }
+            return (0.5 * (a + b), Balance::Found);
+        }
+        lo = hi;
+    }
+    (y_hi, Balance::AboveBound)
+}
+
+/// Solves the energy balance for `scene` with its own `[ebm]` settings.
+pub fn solve_scene(scene: &Scene) -> Result<EbmResult, EbmError> {
+    solve(scene, &scene.ebm)
+}
+
+/// Solves the energy balance (physics.md §5) for `scene` with `opts`: the steady antinode
+/// amplitude, its frequency, the three powers at the balance and the assumptions.
+pub fn solve(scene: &Scene, opts: &EbmSettings) -> Result<EbmResult, EbmError> {
+    let d = scene.conductor.diameter_m;
+    let m = scene.conductor.mass_kg_per_m;
+    let t_n = scene.span.tension_n;
+    let l = scene.span.length_m;
+    let f_st = scene.strouhal_frequency_hz();
+    let f = match (opts.frequency_hz, f_st) {
+        (Some(f), _) => f,
+        (None, Some(f)) => f,
+        (None, None) => {
+            return Err(EbmError {
+                key: "wind.speed_mps".into(),
+                message: "the energy balance needs a wind (its Strouhal frequency) or `ebm.frequency_hz`".into(),
+            })
+        }
+    };
+    let c = scene.wave_speed_mps();
+    let z_c = (t_n * m).sqrt();
+    let k = 2.0 * PI * f / c;
+
+    // Wind power per unit length, W/m, as a function of the antinode amplitude.
+    let scanlan: Option<&ScanlanParams> = if let Wind::Scanlan(p) = &scene.wind {
+        Some(p)
+    } else {
+        None
+    };
+    let (wind_desc, turb) = match opts.wind_power {
+        WindPowerSource::Cigre => {
+            if f_st.is_none() {
+                return Err(EbmError {
+                    key: "ebm.wind_power".into(),
+                    message: "\"cigre\" needs a wind speed (give `wind.speed_mps`)".into(),
+                });
+            }
+            (
+                format!(
+                    "CIGRE curve, turbulence I_v = {} (factor {:.4})",
+                    opts.turbulence_intensity,
+                    turbulence_factor(opts.turbulence_intensity)
+                ),
+                turbulence_factor(opts.turbulence_intensity),
+            )
+        }
+        WindPowerSource::Scene => match (&scene.wind, scanlan) {
+            (_, Some(p)) => (
+                format!(
+                    "the scene's Scanlan model as a standing-wave input (Y1 = {}, ε = {}, band Q = {}){}",
+                    p.y1,
+                    p.epsilon,
+                    p.band_q,
+                    if p.lift_coefficient != 0.0 {
+                        "; its forced C_L term is left out"
+                    } else {
+                        ""
+                    }
+                ),
+                1.0,
+            ),
+            (Wind::None, None) => ("no wind (the scene has none)".into(), 1.0),
+            _ => {
+                return Err(EbmError {
+                    key: "ebm.wind_power".into(),
+                    message: "\"scene\" needs a wind model with a standing-wave power formula (scanlan or none); use \"cigre\"".into(),
+                })
+            }
+        },
+    };
+    let wind_w_per_m = |y: f64| match opts.wind_power {
+        WindPowerSource::Cigre => cigre_power_w_per_m(y, f, d, opts.turbulence_intensity),
+        WindPowerSource::Scene => scanlan.map_or(0.0, |p| scanlan_power_w_per_m(p, d, y, f)),
+    };
+    let law = &scene.self_damping;
+    let damping_w_per_m = |y: f64| damping::power_w_per_m(law, y, f, t_n, m);
+
+    // The dampers as the time-domain solver places them (mirrors included), each measured from
+    // its nearer clamp.
+    let dampers: Vec<(f64, Complex)> = scene
+        .dampers
+        .iter()
+        .map(|s| (s.position_m.min(l - s.position_m), s.params.impedance(f)))
+        .collect();
+    let damper_w = |y: f64, x_d: f64, z: Complex| match opts.damper_power {
+        DamperPowerForm::Wave => damper_power_wave_w(z, z_c, f, y, k, x_d),
+        DamperPowerForm::Simple => damper_power_simple_w(z, f, y, k, x_d),
+    };
+    let net = |y: f64| {
+        l * (wind_w_per_m(y) - damping_w_per_m(y))
+            - dampers.iter().map(|&(x, z)| damper_w(y, x, z)).sum::<f64>()
+    };
+    let (y, balance) = lowest_balance(net, 5.0 * d);
+
+    let report: Vec<EbmDamper> = scene
+        .dampers
+        .iter()
+        .zip(&dampers)
+        .map(|(s, &(x, z))| EbmDamper {
+            kind: s.kind.clone(),
+            position_m: s.position_m,
+            clamp_distance_m: x,
+            impedance_re_n_s_per_m: z.re,
+            impedance_im_n_s_per_m: z.im,
+            absorbed_fraction: absorbed_fraction(z, z_c, k, x),
+            power_w: damper_w(y, x, z),
+            surrogate: s.params.surrogate,
+        })
+        .collect();
+    let law_name = match law {
+        SelfDamping::None => "none",
+        SelfDamping::Paper { .. } => "paper",
+        SelfDamping::Power { .. } => "power",
+        SelfDamping::Foti { .. } => "foti",
+    };
+    let form = match opts.damper_power {
+        DamperPowerForm::Wave => "wave form (semi-infinite string, each damper on its own)",
+        DamperPowerForm::Simple => "simple form ½ReZ ω² y² sin²(kx_d) (the wave undisturbed)",
+    };
+    let f_desc = if opts.frequency_hz.is_some() {
+        "the given ebm.frequency_hz"
+    } else {
+        "f_st"
+    };
+    let assumptions = format!(
+        "one standing wave at f = {f:.4} Hz ({f_desc}) with antinode y_max over the whole span, no bending stiffness (λ = c/f); wind power: {wind_desc}; self-damping: {law_name} law at y_max{}",
+        if dampers.is_empty() {
+            String::new()
+        } else {
+            format!("; dampers: {form}, Z from damper.rs at f")
+        }
+    );
+    let mut stand_ins = damping::stand_ins(law, t_n, scene.conductor.rated_strength_n);
+    for s in scene.dampers.iter().filter(|s| s.params.surrogate && !s.mirrored) {
+        stand_ins.push(format!(
+            "dampers {}: surrogate parameter set, not the manufacturer's data (physics.md §6)",
+            s.kind
+        ));
+    }
+    if let (WindPowerSource::Scene, Some(p)) = (opts.wind_power, scanlan) {
+        if p.y1 == 2.26 && p.epsilon == 5.45 {
+            stand_ins.push("wind.y1, wind.epsilon: fitted to the CIGRE wind-power curve, not measured (physics.md §3.1)".to_string());
+        }
+    }
+    Ok(EbmResult {
+        amplitude_max_m: y,
+        amplitude_over_diameter: y / d,
+        balance,
+        frequency_hz: f,
+        strouhal_frequency_hz: f_st,
+        wavelength_m: c / f,
+        wind_power_w: l * wind_w_per_m(y),
+        self_damping_power_w: l * damping_w_per_m(y),
+        damper_power_w: report.iter().map(|r| r.power_w).sum(),
+        dampers: report,
+        wind_power_source: opts.wind_power,
+        turbulence_factor: turb,
+        damper_power_form: opts.damper_power,
+        self_damping_law: law_name.into(),
+        assumptions,
+        stand_ins,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cigre_curve_has_its_published_peak_and_zero() {
+        // physics.md §5: peak 15.97 at a = 0.68, zero at a = 1.023.
+        assert!((cigre_reduced_power(0.68) - 15.97).abs() < 0.01);
+        assert!(cigre_reduced_power(1.023).abs() < 0.05);
+    }
+
+    #[test]
+    fn wave_form_reduces_to_the_simple_form_for_a_weak_damper() {
+        // |z| ≪ 1: E → 4 Re z sin²θ, a_inc → y/2, so P_d → ½ Re Z ω² y² sin²θ.
+        let z = Complex::new(0.2, 0.0);
+        let (zc, f, y, k, x) = (197.3, 16.0, 0.01, 0.86, 0.5);
+        let pw = damper_power_wave_w(z, zc, f, y, k, x);
+        let ps = damper_power_simple_w(z, f, y, k, x);
+        assert!((pw - ps).abs() < 2e-3 * ps, "{pw} vs {ps}");
+    }
+}
