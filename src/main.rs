@@ -36,6 +36,21 @@ enum Cmd {
         #[arg(long)]
         out: Option<PathBuf>,
     },
+    /// The energy balance method (physics.md §5) on a scene file: the steady antinode amplitude
+    /// of one standing wave at f_st, with the wind power, self-damping and damper powers at the
+    /// balance. The `[ebm]` table (or `--set ebm.…`) picks the wind power (`cigre`, default, or
+    /// `scene`), the damper formula (`wave`, default, or `simple`), `turbulence_intensity` and
+    /// `frequency_hz`.
+    Ebm {
+        /// The scene (TOML), as for `aeolian run`.
+        scene: PathBuf,
+        /// Override a scene key by dotted path, e.g. `--set ebm.wind_power=scene`.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        sets: Vec<String>,
+        /// Print the result as one JSON object.
+        #[arg(long)]
+        json: bool,
+    },
     /// Run a sweep: a grid of scenes in parallel into a Parquet dataset (resumable, shardable).
     Sweep {
         /// The sweep file (TOML).
@@ -101,6 +116,7 @@ fn main() -> ExitCode {
             json,
             out,
         } => cmd_run(&scene, &sets, json, out.as_deref()),
+        Cmd::Ebm { scene, sets, json } => cmd_ebm(&scene, &sets, json),
         Cmd::Sweep {
             sweep,
             out,
@@ -192,6 +208,78 @@ fn cmd_run(path: &Path, sets: &[String], json: bool, out: Option<&Path>) -> Resu
     } else {
         ExitCode::from(1)
     })
+}
+
+fn cmd_ebm(path: &Path, sets: &[String], json: bool) -> Result<ExitCode> {
+    let scene = load_scene(path, sets)?;
+    let from = if sets.is_empty() {
+        path.display().to_string()
+    } else {
+        format!("{} (with --set)", path.display())
+    };
+    let r = aeolian_solver::ebm::solve_scene(&scene).map_err(|e| anyhow::anyhow!("{from}: {e}"))?;
+    if json {
+        println!("{}", serde_json::to_string_pretty(&r)?);
+        return Ok(ExitCode::SUCCESS);
+    }
+    let balance = match r.balance {
+        aeolian_solver::ebm::Balance::Found => String::new(),
+        aeolian_solver::ebm::Balance::NoVibration => {
+            " (no vibration: dissipation exceeds the wind input at every amplitude)".into()
+        }
+        aeolian_solver::ebm::Balance::AboveBound => {
+            " (wind input still exceeds dissipation at 5 D: a bound, not a balance)".into()
+        }
+    };
+    println!("method            energy balance (physics.md §5)");
+    println!(
+        "amplitude max     {} (zero-to-peak antinode, y/D = {:.4}){balance}",
+        mm(r.amplitude_max_m),
+        r.amplitude_over_diameter
+    );
+    println!(
+        "frequency         {:.3} Hz (λ = {:.3} m)",
+        r.frequency_hz, r.wavelength_m
+    );
+    let source = match r.wind_power_source {
+        aeolian_solver::ebm::WindPowerSource::Cigre => "cigre",
+        aeolian_solver::ebm::WindPowerSource::Scene => "scene",
+    };
+    println!(
+        "wind power        {:.4e} W (ebm.wind_power = {source})",
+        r.wind_power_w
+    );
+    println!(
+        "self-damping      {:.4e} W ({} law)",
+        r.self_damping_power_w, r.self_damping_law
+    );
+    if !r.dampers.is_empty() {
+        let form = match r.damper_power_form {
+            aeolian_solver::ebm::DamperPowerForm::Wave => "wave",
+            aeolian_solver::ebm::DamperPowerForm::Simple => "simple",
+        };
+        println!(
+            "dampers           {:.4e} W (ebm.damper_power = {form})",
+            r.damper_power_w
+        );
+        for d in &r.dampers {
+            println!(
+                "  {:<6} {:>7.2} m  {:.4e} W  Z = {:.1}{:+.1}i N·s/m  E = {:.4}{}",
+                d.kind,
+                d.position_m,
+                d.power_w,
+                d.impedance_re_n_s_per_m,
+                d.impedance_im_n_s_per_m,
+                d.absorbed_fraction,
+                if d.surrogate { "  (surrogate)" } else { "" }
+            );
+        }
+    }
+    println!("assumptions       {}", r.assumptions);
+    for s in &r.stand_ins {
+        println!("stand-in          {s}");
+    }
+    Ok(ExitCode::SUCCESS)
 }
 
 /// Writes `summary.json`, `scene.json` and `history.csv` into `dir`, each through a temporary
