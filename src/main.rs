@@ -408,6 +408,24 @@ fn cmd_tables(dir: &Path) -> Result<ExitCode> {
         (Some(true), Some(t)) => format!("{t:.0}"),
         _ => "no".into(),
     };
+    // The energy balance method on each run's own scene (CIGRE wind power, the scene's damping
+    // law and dampers, the wave form), physics.md §5.
+    let ebm_mm = |r: &serde_json::Map<String, serde_json::Value>| -> String {
+        let scene = r
+            .get("scene_json")
+            .and_then(|v| v.as_str())
+            .and_then(|j| Scene::from_canonical_json(j).ok());
+        let Some(scene) = scene else {
+            return "-".into();
+        };
+        let opts = aeolian_solver::ebm::EbmSettings {
+            wind_power: aeolian_solver::ebm::WindPowerSource::Cigre,
+            ..scene.ebm.clone()
+        };
+        aeolian_solver::ebm::solve(&scene, &opts)
+            .map(|e| format!("{:.2}", e.amplitude_max_m * 1e3))
+            .unwrap_or_else(|_| "-".into())
+    };
     // Bending strain at the clamp (peak-to-peak, µε) and its verdict against 150 µε (physics.md §7).
     let strain = |r: &serde_json::Map<String, serde_json::Value>| match (
         num(r, "bending_strain_pp"),
@@ -419,8 +437,9 @@ fn cmd_tables(dir: &Path) -> Result<ExitCode> {
     println!(
         "Table III (no damper): zero-to-peak amplitudes in mm; ours the span maximum (antinode)."
     );
+    println!("EBM: the energy balance method (physics.md §5) on the same scene, CIGRE wind power.");
     println!(
-        "{:>6} {:>8} {:>9} {:>9} {:>8} {:>9} {:>7} {:>6} {:>10}",
+        "{:>6} {:>8} {:>9} {:>9} {:>8} {:>9} {:>7} {:>6} {:>6} {:>10}",
         "U m/s",
         "f_st Hz",
         "span max",
@@ -428,6 +447,7 @@ fn cmd_tables(dir: &Path) -> Result<ExitCode> {
         "f Hz",
         "steady s",
         "wall s",
+        "EBM",
         "paper",
         "clamp µε"
     );
@@ -438,7 +458,7 @@ fn cmd_tables(dir: &Path) -> Result<ExitCode> {
         });
         match r {
             Some(r) => println!(
-                "{u:>6.1} {:>8.2} {:>9} {:>9} {:>8} {:>9} {:>7.1} {paper:>6.1} {:>10}",
+                "{u:>6.1} {:>8.2} {:>9} {:>9} {:>8} {:>9} {:>7.1} {:>6} {paper:>6.1} {:>10}",
                 num(r, "strouhal_frequency_hz").unwrap_or(f64::NAN),
                 mm(num(r, "amplitude_max_m")),
                 mm(num(r, "amplitude_midspan_m")),
@@ -447,6 +467,7 @@ fn cmd_tables(dir: &Path) -> Result<ExitCode> {
                     .unwrap_or_else(|| "-".into()),
                 steady(r),
                 num(r, "wall_s").unwrap_or(f64::NAN),
+                ebm_mm(r),
                 strain(r),
             ),
             None => println!("{u:>6.1} (not in the dataset)"),
@@ -455,8 +476,16 @@ fn cmd_tables(dir: &Path) -> Result<ExitCode> {
     println!();
     println!("Table IV (U = 2 m/s, one damper x_d from each clamp). FR-3/FR-4 are SURROGATE parameter sets (physics.md §6).");
     println!(
-        "{:>6} {:>6} {:>9} {:>9} {:>11} {:>9} {:>6} {:>10}",
-        "damper", "x_d m", "span max", "at damper", "damper W", "steady s", "paper", "clamp µε"
+        "{:>6} {:>6} {:>9} {:>9} {:>11} {:>9} {:>6} {:>6} {:>10}",
+        "damper",
+        "x_d m",
+        "span max",
+        "at damper",
+        "damper W",
+        "steady s",
+        "EBM",
+        "paper",
+        "clamp µε"
     );
     for (kind, x, paper) in PAPER_TABLE_IV {
         let r = runs.iter().find(|r| {
@@ -465,7 +494,7 @@ fn cmd_tables(dir: &Path) -> Result<ExitCode> {
         });
         match r {
             Some(r) => println!(
-                "{kind:>6} {x:>6.1} {:>9} {:>9} {:>11.3e} {:>9} {paper:>6.1} {:>10}",
+                "{kind:>6} {x:>6.1} {:>9} {:>9} {:>11.3e} {:>9} {:>6} {paper:>6.1} {:>10}",
                 mm(num(r, "amplitude_max_m")),
                 r.get("amplitude_at_dampers_m")
                     .and_then(|v| v.as_array())
@@ -475,6 +504,7 @@ fn cmd_tables(dir: &Path) -> Result<ExitCode> {
                     .unwrap_or_else(|| "-".into()),
                 num(r, "damper_power_w").unwrap_or(f64::NAN),
                 steady(r),
+                ebm_mm(r),
                 strain(r),
             ),
             None => println!("{kind:>6} {x:>6.1} (not in the dataset)"),

@@ -69,8 +69,8 @@ pub fn foti_power_w_per_m(
     let m = mass_kg_per_m;
     let p_ms = 128.0 * PI.powi(5) * m.powi(3) * ei_max_n_m2 * y_m.powi(3) * f_hz.powi(7)
         / (x0_per_m * tension_n.powi(3));
-    let p_gs = 4.0 * PI.powi(3) * m * m * ei_max_n_m2 * y_m * y_m * f_hz.powi(5)
-        / (tension_n * tension_n);
+    let p_gs =
+        4.0 * PI.powi(3) * m * m * ei_max_n_m2 * y_m * y_m * f_hz.powi(5) / (tension_n * tension_n);
     let g1 = 1.0 / 3.0 - 0.375 * (2.0 * PI * k_n).cos() + (6.0 * PI * k_n).cos() / 24.0;
     let g2 = PI - 4.0 * PI * k_n + (4.0 * PI * k_n).sin();
     g1 * p_ms + g2 * p_gs

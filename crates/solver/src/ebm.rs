@@ -260,16 +260,17 @@ pub fn solve(scene: &Scene, opts: &EbmSettings) -> Result<EbmResult, EbmError> {
     let t_n = scene.span.tension_n;
     let l = scene.span.length_m;
     let f_st = scene.strouhal_frequency_hz();
-    let f = match (opts.frequency_hz, f_st) {
-        (Some(f), _) => f,
-        (None, Some(f)) => f,
-        (None, None) => {
-            return Err(EbmError {
+    let f =
+        match (opts.frequency_hz, f_st) {
+            (Some(f), _) => f,
+            (None, Some(f)) => f,
+            (None, None) => return Err(EbmError {
                 key: "wind.speed_mps".into(),
-                message: "the energy balance needs a wind (its Strouhal frequency) or `ebm.frequency_hz`".into(),
-            })
-        }
-    };
+                message:
+                    "the energy balance needs a wind (its Strouhal frequency) or `ebm.frequency_hz`"
+                        .into(),
+            }),
+        };
     let c = scene.wave_speed_mps();
     let z_c = (t_n * m).sqrt();
     let k = 2.0 * PI * f / c;
@@ -384,7 +385,11 @@ pub fn solve(scene: &Scene, opts: &EbmSettings) -> Result<EbmResult, EbmError> {
         }
     );
     let mut stand_ins = damping::stand_ins(law, t_n, scene.conductor.rated_strength_n);
-    for s in scene.dampers.iter().filter(|s| s.params.surrogate && !s.mirrored) {
+    for s in scene
+        .dampers
+        .iter()
+        .filter(|s| s.params.surrogate && !s.mirrored)
+    {
         stand_ins.push(format!(
             "dampers {}: surrogate parameter set, not the manufacturer's data (physics.md §6)",
             s.kind

@@ -373,7 +373,10 @@ pub enum SelfDamping {
     },
     /// Foti & Martinelli 2018, micro- and gross-slip (§4.3): `x0_per_m` the slip-onset curvature
     /// (1/m), `ei_max_n_m2` the full-stick bending stiffness EImax (N·m²).
-    Foti { x0_per_m: f64, ei_max_n_m2: f64 },
+    Foti {
+        x0_per_m: f64,
+        ei_max_n_m2: f64,
+    },
 }
 
 /// How the chain is set in motion.
@@ -1038,10 +1041,7 @@ fn resolve_damping(
         ("self_damping.ei_max_n_m2", d.ei_max_n_m2.is_some()),
     ] {
         if given && law != "foti" {
-            return Err(ck.err(
-                key,
-                format!("belongs to law = \"foti\", not \"{law}\""),
-            ));
+            return Err(ck.err(key, format!("belongs to law = \"foti\", not \"{law}\"")));
         }
     }
     match law {

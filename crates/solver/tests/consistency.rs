@@ -57,7 +57,8 @@ fn run(n: usize, ne: usize, wind: &str, extra: &str, y0_m: f64) -> Case {
          [ebm]\nwind_power = \"scene\"\n{extra}",
         dx = l / ne as f64
     );
-    let scene = Scene::from_toml_str(&text, "consistency.toml", &[]).unwrap_or_else(|e| panic!("{e}"));
+    let scene =
+        Scene::from_toml_str(&text, "consistency.toml", &[]).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(scene.mesh.elements, ne);
     let ebm = ebm::solve_scene(&scene).unwrap();
     let fpm = simulate(&scene);

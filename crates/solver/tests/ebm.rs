@@ -66,7 +66,10 @@ fn ebm_amplitude_matches_a_bisection_written_out() {
     let turb = 1.0 / (1.0 + (0.05f64 / 0.09).powi(2)).sqrt();
     let wind = |y: f64| {
         let a = y / d;
-        l * f.powi(3) * d.powi(4) * (-99.73 * a.powi(3) + 101.62 * a * a + 0.1627 * a + 0.2256) * turb
+        l * f.powi(3)
+            * d.powi(4)
+            * (-99.73 * a.powi(3) + 101.62 * a * a + 0.1627 * a + 0.2256)
+            * turb
     };
     let selfd = |y: f64| l * 0.5 * PI * 1000.0 * y * y * f.powi(4) * t.powf(-1.5) * m.powf(1.5);
     let damper = |y: f64| {
