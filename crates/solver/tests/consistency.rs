@@ -131,6 +131,10 @@ fn one_damper_at_each_end_fpm_agrees_with_the_ebm_within_25_percent() {
     // times stronger (Y1 = 22.6, the same in both methods) and the damper sits 0.2 m from each
     // clamp (sin²kx_d = 0.026 at λ = 7.5 m), where it takes most of the power but leaves about
     // 0.65 D: a case that can fail. Δx = λ/50 (the damper bookkeeping converges there).
+    // Measured: FPM 16.72 mm against EBM 16.11 mm (+3.8 %; +2.0 % at λ/100, +1.0 % at λ/200);
+    // the simple form gives 18.60 mm (FPM −10 % from it). Nearer the threshold the amplitude is
+    // ill-conditioned: at x_d = 0.25 m the FPM gives 8.6–10.0 mm (λ/200–λ/50) against 5.7–6.0
+    // mm, although the damper power per y² differs by only 7 % (see NOTES-ebm.md).
     let wind = "y1 = 22.6\n";
     let damped = "[self_damping]\nlaw = \"paper\"\nh_c = 1000.0\n\
                   [[dampers]]\ntype = \"FR-3\"\nposition_m = 0.2\nmirror = true\n";

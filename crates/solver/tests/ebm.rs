@@ -140,3 +140,22 @@ fn no_vibration_when_the_dampers_take_more_than_the_wind_gives() {
     assert_eq!(r.balance, Balance::NoVibration);
     assert_eq!(r.amplitude_max_m, 0.0);
 }
+
+#[test]
+fn a_scene_reads_back_from_its_canonical_json_and_default_ebm_settings_leave_it_unchanged() {
+    let base = "[span]\nlength_m = 60.0\ntension_pct_rts = 20.0\n[time]\nduration_s = 1.0\n[wind]\nspeed_mps = 3.0\n\
+                [self_damping]\nlaw = \"foti\"\n[[dampers]]\ntype = \"FR-4\"\nposition_m = 1.5\nmirror = true\ncoupling = \"impedance\"\n";
+    let s = Scene::from_toml_str(base, "j.toml", &[]).unwrap();
+    // No [ebm] table: no `ebm` key, so run ids hashed from this JSON are what they were.
+    assert!(!s.canonical_json().contains("\"ebm\""));
+    assert_eq!(Scene::from_canonical_json(&s.canonical_json()).unwrap(), s);
+    let e = Scene::from_toml_str(
+        &format!("{base}[ebm]\nwind_power = \"scene\"\ndamper_power = \"simple\"\nturbulence_intensity = 0.1\nfrequency_hz = 20.0\n"),
+        "j.toml",
+        &[],
+    )
+    .unwrap();
+    assert!(e.canonical_json().contains("\"ebm\""));
+    assert_eq!(Scene::from_canonical_json(&e.canonical_json()).unwrap(), e);
+    assert_eq!(e.ebm.frequency_hz, Some(20.0));
+}
