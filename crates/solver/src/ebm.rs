@@ -39,7 +39,9 @@ pub enum DamperPowerForm {
 /// The `[ebm]` table of a scene: settings of `aeolian ebm`, ignored by `aeolian run`.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct EbmSettings {
+    /// `ebm.wind_power`: CIGRE (default) or the scene's model.
     pub wind_power: WindPowerSource,
+    /// `ebm.damper_power`: the wave form (default) or the simple form.
     pub damper_power: DamperPowerForm,
     /// Longitudinal turbulence intensity I_v (0–1) of the CIGRE wind power's reduction
     /// 1/√(1 + (I_v/0.09)²) (physics.md §5, Foti & Martinelli). Not used with `wind_power = scene`.
@@ -58,7 +60,9 @@ impl EbmSettings {
 /// Why the EBM cannot run on a scene: the key to change and what is wrong.
 #[derive(Clone, Debug, PartialEq)]
 pub struct EbmError {
+    /// Dotted scene key to change, e.g. `ebm.wind_power`.
     pub key: String,
+    /// What is wrong and what is allowed.
     pub message: String,
 }
 
@@ -84,6 +88,7 @@ pub enum Balance {
 /// One damper's share of the balance.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct EbmDamper {
+    /// Catalogue name or "custom".
     #[serde(rename = "type")]
     pub kind: String,
     /// Distance from the left clamp, m.
@@ -92,11 +97,13 @@ pub struct EbmDamper {
     pub clamp_distance_m: f64,
     /// Impedance Z = F/u̇ at the balance frequency (damper.rs), N·s/m.
     pub impedance_re_n_s_per_m: f64,
+    /// Imaginary part of Z (positive for a mass-like damper), N·s/m.
     pub impedance_im_n_s_per_m: f64,
     /// Fraction of the incident wave power absorbed, E (the wave form; also given for `simple`).
     pub absorbed_fraction: f64,
     /// Mean power the damper takes at the balance, W.
     pub power_w: f64,
+    /// True for a stand-in parameter set (FR-3, FR-4: physics.md §6).
     pub surrogate: bool,
 }
 
@@ -107,9 +114,11 @@ pub struct EbmResult {
     pub amplitude_max_m: f64,
     /// The same over the diameter, a = y_max/D.
     pub amplitude_over_diameter: f64,
+    /// Whether the bisection found a balance (see [`Balance`]).
     pub balance: Balance,
     /// The balance frequency, Hz (f_st unless `ebm.frequency_hz` is given).
     pub frequency_hz: f64,
+    /// f_st = St·U/D if the scene has wind, Hz.
     pub strouhal_frequency_hz: Option<f64>,
     /// Wavelength c/f of the standing wave, m (bending stiffness neglected).
     pub wavelength_m: f64,
@@ -124,6 +133,7 @@ pub struct EbmResult {
     pub wind_power_source: WindPowerSource,
     /// The turbulence reduction applied to the CIGRE power (1 with the scene's model).
     pub turbulence_factor: f64,
+    /// `wave` or `simple`.
     pub damper_power_form: DamperPowerForm,
     /// The self-damping law's name.
     pub self_damping_law: String,
