@@ -12,13 +12,14 @@
 //!   and runs until the solver's own steady test passes (`stop_when_steady`).
 //! * The EBM uses the scene's wind model (`ebm.wind_power = "scene"`): the standing-wave input of
 //!   the band-limited Scanlan force, physics.md §3.1.
-//! * The axial modulus is E/100 (c_ax = 445 m/s, still 3.8× the transverse wave speed). With the
-//!   real EA the sag-free chain hardens geometrically (the vibration stretches it: at 20 mm on
-//!   these wavelengths the tension rises ≈ 5 % and the frequency ≈ 4 %), which moves the response
-//!   off the centre of the Q = 7 wind band; the EBM's linear string has no such effect. Measured
-//!   with the real EA (same cases): +2.5 %, −4.7 %, −18.8 % at modes 8, 10, 13, the FPM at
-//!   f_st + 3.8–4.1 %. E/100 removes that (the FPM's frequency is then within 0.1 % of f_st) and
-//!   changes nothing else the EBM sees.
+//! * The axial modulus is the sagged span's effective one, E/(1 + λ²/12) = 9.52e9 Pa, with
+//!   Irvine's λ² = (mgL/H)²·EA/H = 67.4 for the paper's 300 m span at 18 % RTS. The 2-D chain has
+//!   no sag, so with the real EA the vibration's stretch raises its tension as if the span were
+//!   a taut bar (at 20 mm on these wavelengths ≈ 5 %, the frequency ≈ 4 %), moving the response
+//!   off the centre of the Q = 7 wind band; a real span's sag takes up most of that stretch. The
+//!   EBM's linear string has neither. Measured with the real EA (same cases): +2.5 %, −4.7 %,
+//!   −18.8 % at modes 8, 10, 13, the FPM at f_st + 3.8–4.1 %; with the sagged span's EA the FPM
+//!   is at f_st + 0.55–0.92 % (hence the 2 % frequency check) and the amplitudes agree to ≈ 2 %.
 
 use aeolian_solver::ebm::{self, Balance};
 use aeolian_solver::{simulate, Scene, Status};
@@ -43,13 +44,13 @@ struct Case {
     ebm: ebm::EbmResult,
 }
 
-/// Mode `n` of a 30 m span of `ne` elements with f_st on it, E/100; `wind` and `extra` are more
+/// Mode `n` of a 30 m span of `ne` elements with f_st on it, the sagged span's effective E; `wind` and `extra` are more
 /// scene text (in `[wind]`, and after `[ebm]`). The FPM starts on the mode at `y0_m`.
 fn run(n: usize, ne: usize, wind: &str, extra: &str, y0_m: f64) -> Case {
     let l = 30.0;
     let u = speed_on_mode(n, ne, l);
     let text = format!(
-        "[conductor]\nelastic_modulus_pa = 6.3e8\n\
+        "[conductor]\nelastic_modulus_pa = 9.52e9\n\
          [span]\nlength_m = {l}\ntension_pct_rts = 18.0\n[mesh]\nelement_length_m = {dx}\n\
          [time]\nduration_s = 400.0\nstop_when_steady = true\n\
          [wind]\nspeed_mps = {u}\n{wind}\
@@ -93,7 +94,7 @@ fn check(name: &str, c: &Case, tol: f64) {
     assert_eq!(c.ebm.balance, Balance::Found, "{name}");
     let f = o.frequency_hz.unwrap();
     assert!(
-        (f - c.ebm.frequency_hz).abs() < 0.005 * c.ebm.frequency_hz,
+        (f - c.ebm.frequency_hz).abs() < 0.02 * c.ebm.frequency_hz,
         "{name}: FPM at {f} Hz, EBM at {} Hz",
         c.ebm.frequency_hz
     );
@@ -131,10 +132,10 @@ fn one_damper_at_each_end_fpm_agrees_with_the_ebm_within_25_percent() {
     // times stronger (Y1 = 22.6, the same in both methods) and the damper sits 0.2 m from each
     // clamp (sin²kx_d = 0.026 at λ = 7.5 m), where it takes most of the power but leaves about
     // 0.65 D: a case that can fail. Δx = λ/50 (the damper bookkeeping converges there).
-    // Measured: FPM 16.72 mm against EBM 16.11 mm (+3.8 %; +2.0 % at λ/100, +1.0 % at λ/200);
-    // the simple form gives 18.60 mm (FPM −10 % from it). Nearer the threshold the amplitude is
+    // Measured: FPM 16.49 mm against EBM 16.11 mm (+2.3 %; it was +3.8 % at E/100, +2.0 % and
+    // +1.0 % at λ/100 and λ/200 there); the simple form gives 18.60 mm (FPM −11 % from it). Nearer the threshold the amplitude is
     // ill-conditioned: at x_d = 0.25 m the FPM gives 8.6–10.0 mm (λ/200–λ/50) against 5.7–6.0
-    // mm, although the damper power per y² differs by only 7 % (see NOTES-ebm.md).
+    // mm, although the damper power per y² differs by only 7 % (README, "What is left of the difference").
     let wind = "y1 = 22.6\n";
     let damped = "[self_damping]\nlaw = \"paper\"\nh_c = 1000.0\n\
                   [[dampers]]\ntype = \"FR-3\"\nposition_m = 0.2\nmirror = true\n";
