@@ -2,6 +2,7 @@
 //! (Xie et al. 2017; equations as corrected in `shared/docs/physics.md`). Pure physics: no files,
 //! threads or progress bars.
 
+pub mod chain3;
 pub mod conductor;
 pub mod coupling;
 pub mod damper;
@@ -14,6 +15,7 @@ pub mod integrator;
 pub mod mesh;
 pub mod probe;
 pub mod reference;
+pub mod relax;
 pub mod scene;
 pub mod simulate;
 pub mod wind;

@@ -49,6 +49,15 @@ struct RawScene {
     dampers: Vec<RawDamper>,
     #[serde(default)]
     ebm: RawEbm,
+    #[serde(default)]
+    relaxation: RawRelaxation,
+}
+
+#[derive(Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+struct RawRelaxation {
+    tolerance: Option<f64>,
+    max_steps: Option<i64>,
 }
 
 #[derive(Deserialize, Default)]
@@ -71,6 +80,8 @@ struct RawSpan {
     length_m: Option<f64>,
     tension_pct_rts: Option<f64>,
     tension_n: Option<f64>,
+    gravity: Option<bool>,
+    dimensions: Option<i64>,
 }
 
 #[derive(Deserialize, Default)]
@@ -108,6 +119,8 @@ struct RawWind {
     gamma: Option<f64>,
     wake_q_amplitude: Option<f64>,
     wake_seed: Option<i64>,
+    drag_coefficient: Option<f64>,
+    drag_start: Option<String>,
 }
 
 #[derive(Deserialize, Default)]
@@ -171,6 +184,65 @@ pub struct Scene {
     /// ignores them. Left out of the canonical JSON when all default, so run ids do not change.
     #[serde(default, skip_serializing_if = "EbmSettings::is_default")]
     pub ebm: EbmSettings,
+    /// The 3-D model's settings; `None` for a plane (2-D) scene, which runs the 2-D path and
+    /// whose canonical JSON (and so its run id) is what it was before the 3-D path existed.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub three_d: Option<ThreeD>,
+}
+
+/// Settings of the 3-D path (x along the span, y vertical with gravity along −y, z lateral
+/// along the wind). Chosen when `span.gravity = true` or `span.dimensions = 3`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ThreeD {
+    /// Self-weight on (`span.gravity`). With it `span.tension_*` is the horizontal tension H of
+    /// the static equilibrium (the everyday-stress convention).
+    pub gravity: bool,
+    /// Standard gravity g, m/s².
+    pub gravity_mps2: f64,
+    /// Drag coefficient C_D of the lateral drag F_z = ½ρU²D·C_D per length (paper eq. 21,
+    /// physics.md §3.3); 0 without wind.
+    pub drag_coefficient: f64,
+    /// Whether the drag is in the static equilibrium the run starts from (`static`) or applied
+    /// suddenly at t = 0 to the span at rest under its weight (`step`, the paper's start).
+    pub drag_start: DragStart,
+    /// Dynamic relaxation stops when the largest residual force on a particle is below this
+    /// fraction of the largest static load on a particle.
+    pub relaxation_tolerance: f64,
+    /// Dynamic relaxation gives up (a failed run) after this many steps, all solves together.
+    pub relaxation_max_steps: u64,
+}
+
+/// When the lateral drag starts acting (physics.md §3.3).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum DragStart {
+    /// Part of the static equilibrium: the run starts blown out, at rest.
+    Static,
+    /// A step at t = 0 on the span at rest under gravity only (what the paper's Example 3 does).
+    Step,
+}
+
+impl ThreeD {
+    /// Lateral drag per unit length of conductor, ½ρU²D·C_D (paper eq. 21), N/m.
+    pub fn drag_n_per_m(&self, wind: &Wind, diameter_m: f64) -> f64 {
+        match wind {
+            Wind::Scanlan(p) => {
+                0.5 * p.air_density_kg_m3
+                    * p.speed_mps
+                    * p.speed_mps
+                    * diameter_m
+                    * self.drag_coefficient
+            }
+            Wind::WakeOscillator(p) => {
+                0.5 * p.air_density_kg_m3
+                    * p.speed_mps
+                    * p.speed_mps
+                    * diameter_m
+                    * self.drag_coefficient
+            }
+            Wind::None => 0.0,
+        }
+    }
 }
 
 /// The span between two pinned clamps at equal height.
@@ -693,6 +765,30 @@ fn resolve(raw: RawScene, file: &str) -> Result<Scene, SceneError> {
         }
     };
 
+    let gravity = rs.gravity.unwrap_or(false);
+    let dimensions = match rs.dimensions {
+        None => {
+            if gravity {
+                3
+            } else {
+                2
+            }
+        }
+        Some(d @ (2 | 3)) => d,
+        Some(d) => {
+            return Err(ck.err(
+                "span.dimensions",
+                format!("{d} is not allowed: 2 (the plane problem) or 3"),
+            ))
+        }
+    };
+    if gravity && dimensions == 2 {
+        return Err(ck.err(
+            "span.dimensions",
+            "2 is not allowed with `span.gravity = true`: gravity needs the 3-D path (dimensions = 3)",
+        ));
+    }
+
     // Time (the step needs the mesh, the mesh needs the wind; parse in that order).
     let rt = ck.required("time", raw.time, "a [time] table with duration_s")?;
     let duration_s = ck.positive(
@@ -700,7 +796,69 @@ fn resolve(raw: RawScene, file: &str) -> Result<Scene, SceneError> {
         ck.required("time.duration_s", rt.duration_s, "s, > 0")?,
     )?;
 
+    let (drag_coefficient, drag_start) = (raw.wind.drag_coefficient, raw.wind.drag_start.clone());
     let wind = resolve_wind(&ck, raw.wind, &cond)?;
+    let three_d = if dimensions == 3 {
+        let drag_coefficient =
+            ck.non_negative("wind.drag_coefficient", drag_coefficient.unwrap_or(1.0))?;
+        if drag_coefficient > 10.0 {
+            return Err(ck.err(
+                "wind.drag_coefficient",
+                format!("{drag_coefficient} is out of range: allowed 0 ≤ drag_coefficient ≤ 10"),
+            ));
+        }
+        let drag_start = match drag_start.as_deref().unwrap_or("static") {
+            "static" => DragStart::Static,
+            "step" => DragStart::Step,
+            other => {
+                return Err(ck.err(
+                    "wind.drag_start",
+                    format!("unknown value \"{other}\"; known: static, step"),
+                ))
+            }
+        };
+        let tol = raw.relaxation.tolerance.unwrap_or(1e-6);
+        if !(tol.is_finite() && tol > 0.0 && tol < 1.0) {
+            return Err(ck.err(
+                "relaxation.tolerance",
+                format!("{tol} is out of range: allowed 0 < tolerance < 1"),
+            ));
+        }
+        let max_steps = raw.relaxation.max_steps.unwrap_or(5_000_000);
+        if !(1..=1_000_000_000).contains(&max_steps) {
+            return Err(ck.err(
+                "relaxation.max_steps",
+                format!("{max_steps} is out of range: allowed 1 ≤ max_steps ≤ 1e9"),
+            ));
+        }
+        Some(ThreeD {
+            gravity,
+            gravity_mps2: 9.80665,
+            drag_coefficient: if matches!(wind, Wind::None) {
+                0.0
+            } else {
+                drag_coefficient
+            },
+            drag_start,
+            relaxation_tolerance: tol,
+            relaxation_max_steps: max_steps as u64,
+        })
+    } else {
+        for (key, given) in [
+            ("wind.drag_coefficient", drag_coefficient.is_some()),
+            ("wind.drag_start", drag_start.is_some()),
+            ("relaxation.tolerance", raw.relaxation.tolerance.is_some()),
+            ("relaxation.max_steps", raw.relaxation.max_steps.is_some()),
+        ] {
+            if given {
+                return Err(ck.err(
+                    key,
+                    "has no effect on a plane (2-D) scene: set `span.dimensions = 3` (or `span.gravity = true`) for the 3-D path",
+                ));
+            }
+        }
+        None
+    };
     let initial = resolve_initial(&ck, raw.initial, length_m)?;
 
     // Mesh: default Δx ≤ λ(f_ref)/20 (physics.md §2).
@@ -858,6 +1016,7 @@ fn resolve(raw: RawScene, file: &str) -> Result<Scene, SceneError> {
         },
         dampers,
         ebm,
+        three_d,
     })
 }
 

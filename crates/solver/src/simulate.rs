@@ -1,12 +1,15 @@
 //! Scene → Outcome: builds the model (only the parts the scene needs), runs the time loop,
 //! measures the steady amplitude and frequency, and detects divergence.
 
+use crate::chain3::{advance3, Chain3};
 use crate::coupling::{Dampers, NoLoads, PointLoads};
 use crate::damping;
 use crate::fatigue::{self, Fatigue};
 use crate::integrator::{advance, Coef, Isa, PowerSums};
 use crate::mesh::Chain;
 use crate::probe::{dominant_frequency, Envelope, Ring};
+use crate::relax::{relax, StaticLoad};
+use crate::scene::DragStart;
 use crate::scene::{Initial, Scene, WakeSet, Wind};
 use crate::wind::{with_model, WindForce, WindVisitor};
 use serde::Serialize;
@@ -20,6 +23,9 @@ pub enum Status {
     Ok,
     Diverged,
     Cancelled,
+    /// The run could not start: the static equilibrium (dynamic relaxation) was not found, or
+    /// the sagged chain's step limit is below the scene's step.
+    Failed,
 }
 
 /// A decimated displacement history at one probe.
@@ -28,6 +34,8 @@ pub struct ProbeHistory {
     pub position_m: f64,
     pub t_s: Vec<f64>,
     pub y_m: Vec<f64>,
+    /// Lateral displacement from the static state (3-D runs; empty for a plane run), m.
+    pub z_m: Vec<f64>,
 }
 
 /// Everything a run reports. Amplitudes are zero-to-peak over the last envelope window; the
@@ -98,6 +106,22 @@ pub struct Outcome {
     pub isa: &'static str,
     /// Inputs that rest on a stand-in or a guessed coefficient.
     pub stand_ins: Vec<String>,
+    /// 3-D runs: span maximum of the zero-to-peak lateral (z) envelope over the last window,
+    /// broadband (the lateral motion is a low-frequency swing), m. Null for a plane run.
+    pub amplitude_lateral_m: Option<f64>,
+    /// 3-D runs: static mid-span sag below the clamps' chord (vertical), m. Null for a plane run.
+    pub sag_m: Option<f64>,
+    /// 3-D runs: static lateral mid-span displacement under the drag, m. Null for a plane run.
+    pub blowout_m: Option<f64>,
+    /// 3-D runs: the larger static support tension (clamp reaction), N. Null for a plane run.
+    pub support_tension_n: Option<f64>,
+    /// 3-D runs: horizontal tension H of the static state (= `span.tension_n` within the
+    /// relaxation tolerance), N. Null for a plane run.
+    pub horizontal_tension_n: Option<f64>,
+    /// 3-D runs with a static load: dynamic relaxation steps and final residual (largest net
+    /// force on a particle / its static load). Null otherwise.
+    pub relaxation_steps: Option<u64>,
+    pub relaxation_residual: Option<f64>,
     #[serde(skip)]
     pub histories: Vec<ProbeHistory>,
 }
@@ -127,6 +151,9 @@ pub fn simulate(scene: &Scene) -> Outcome {
 
 /// Runs one scene with options.
 pub fn simulate_with(scene: &Scene, opts: RunOptions) -> Outcome {
+    if scene.three_d.is_some() {
+        return simulate_3d(scene, opts);
+    }
     let chain = initial_chain(scene);
     let dt = scene.time.step_s;
     let y_init: Vec<f64> = chain.y[1..chain.elements()].to_vec();
@@ -136,8 +163,256 @@ pub fn simulate_with(scene: &Scene, opts: RunOptions) -> Outcome {
         chain.l0_m,
         dt,
         &y_init,
-        Runner { scene, chain, opts },
+        Runner {
+            scene,
+            chain,
+            opts,
+            info: StaticInfo::default(),
+        },
     )
+}
+
+/// The static state a 3-D run started from (all `None` for a plane run).
+#[derive(Clone, Copy, Debug, Default)]
+struct StaticInfo {
+    three_d: bool,
+    sag_m: f64,
+    blowout_m: f64,
+    support_tension_n: f64,
+    horizontal_tension_n: f64,
+    relaxation: Option<(u64, f64)>,
+}
+
+/// The 3-D path: the static equilibrium by dynamic relaxation when there is a static load
+/// (gravity, or drag with `drag_start = "static"`), then the same time loop on [`Chain3`].
+fn simulate_3d(scene: &Scene, opts: RunOptions) -> Outcome {
+    let td = scene.three_d.as_ref().expect("3-D scene");
+    let c = &scene.conductor;
+    let drag = td.drag_n_per_m(&scene.wind, c.diameter_m);
+    let weight = if td.gravity {
+        c.mass_kg_per_m * td.gravity_mps2
+    } else {
+        0.0
+    };
+    let static_drag = if td.drag_start == DragStart::Static {
+        drag
+    } else {
+        0.0
+    };
+    let start = initial_chain(scene);
+    let mut body = Chain3::from_chain(Chain::new(
+        scene.span.length_m,
+        scene.mesh.elements,
+        scene.span.tension_n,
+        c.axial_stiffness_n(),
+        c.mass_kg_per_m,
+    ));
+    let l = scene.span.length_m;
+    let mut info = StaticInfo {
+        three_d: true,
+        horizontal_tension_n: scene.span.tension_n,
+        support_tension_n: scene.span.tension_n,
+        ..Default::default()
+    };
+    let mut trib = body.c.l0_m;
+    if weight > 0.0 || static_drag > 0.0 {
+        let p = StaticLoad {
+            weight_n_per_m: weight,
+            drag_n_per_m: static_drag,
+            mass_kg_per_m: c.mass_kg_per_m,
+            ea_n: c.axial_stiffness_n(),
+            horizontal_tension_n: scene.span.tension_n,
+            tolerance: td.relaxation_tolerance,
+            max_steps: td.relaxation_max_steps,
+        };
+        match relax(&mut body, &p) {
+            Ok(r) => {
+                let (ys, zs) = body.static_at(l / 2.0);
+                info.sag_m = -ys;
+                info.blowout_m = zs;
+                info.support_tension_n = r.support_tension_n;
+                info.horizontal_tension_n = r.horizontal_tension_n;
+                info.relaxation = Some((r.steps, r.residual));
+                trib = r.arc_length_m / scene.mesh.elements as f64;
+            }
+            Err(e) => return failed_outcome(scene, e),
+        }
+        let limit = body.step_limit_s();
+        if scene.time.step_s > limit {
+            return failed_outcome(
+                scene,
+                format!(
+                    "time.step_s = {:e} s is above the sagged chain's stability limit {limit:e} s: allowed 0 < step_s ≤ {limit:e}",
+                    scene.time.step_s
+                ),
+            );
+        }
+    }
+    // The drag acts in the run whether it was in the static state or starts now.
+    body.load_z_n = drag * trib;
+    // The scene's initial disturbance, as a displacement from the static state.
+    body.c.y.copy_from_slice(&start.y);
+    body.c.yp.copy_from_slice(&start.yp);
+    let ne = body.c.elements();
+    let y_init: Vec<f64> = body.c.y[1..ne].to_vec();
+    with_model(
+        &scene.wind,
+        c.diameter_m,
+        trib,
+        scene.time.step_s,
+        &y_init,
+        Runner {
+            scene,
+            chain: body,
+            opts,
+            info,
+        },
+    )
+}
+
+/// The outcome of a run that could not start.
+fn failed_outcome(scene: &Scene, error: String) -> Outcome {
+    Outcome {
+        status: Status::Failed,
+        error: Some(error),
+        time_s: 0.0,
+        amplitude_max_m: f64::NAN,
+        amplitude_max_position_m: f64::NAN,
+        amplitude_midspan_m: f64::NAN,
+        amplitude_probes_m: vec![],
+        amplitude_at_dampers_m: vec![],
+        // No motion was computed: every indicator is NaN (null in JSON).
+        fatigue: crate::fatigue::indicators(
+            &scene.conductor,
+            scene.span.tension_n,
+            scene.reference_frequency_hz(),
+            f64::NAN,
+            f64::NAN,
+        ),
+        amplitude_max_broadband_m: f64::NAN,
+        frequency_hz: None,
+        frequency_broadband_hz: None,
+        frequency_resolution_hz: None,
+        band_low_hz: scene.reference_frequency_hz() / 10.0,
+        strouhal_frequency_hz: scene.strouhal_frequency_hz(),
+        mode_spacing_hz: scene.wave_speed_mps() / (2.0 * scene.span.length_m),
+        steady: false,
+        steady_time_s: None,
+        window_s: 0.0,
+        dt_s: scene.time.step_s,
+        step_limit_s: scene.time.step_limit_s,
+        element_length_m: scene.mesh.element_length_m,
+        particles: scene.mesh.elements + 1,
+        steps: 0,
+        wall_s: 0.0,
+        particle_steps_per_s: 0.0,
+        wind_power_w: 0.0,
+        self_damping_power_w: 0.0,
+        damper_power_w: 0.0,
+        dampers: vec![],
+        energy_balance_error: 0.0,
+        self_damping_mu_per_s: 0.0,
+        isa: "",
+        stand_ins: vec![],
+        amplitude_lateral_m: None,
+        sag_m: None,
+        blowout_m: None,
+        support_tension_n: None,
+        horizontal_tension_n: None,
+        relaxation_steps: None,
+        relaxation_residual: None,
+        histories: vec![],
+    }
+}
+
+/// What the time loop needs from a chain: the 2-D [`Chain`] or the 3-D [`Chain3`]. Chosen
+/// before the loop; the loop is generic over it (no dynamic dispatch inside).
+pub trait Body {
+    /// Whether the body has a lateral coordinate (z).
+    const LATERAL: bool;
+    /// The x–y chain (positions, mass, stations) the recorders and dampers use.
+    fn chain(&self) -> &Chain;
+    fn chain_mut(&mut self) -> &mut Chain;
+    /// Lateral displacement of every particle (empty in 2-D), m.
+    fn lateral(&self) -> &[f64];
+    /// Lateral displacement at a station (0 in 2-D), m.
+    fn z_at(&self, s_m: f64) -> f64;
+    /// `steps` steps of the body's kernel (eq. 20).
+    #[allow(clippy::too_many_arguments)]
+    fn advance<W: WindForce, P: PointLoads>(
+        &mut self,
+        isa: Isa,
+        wind: &mut W,
+        loads: &mut P,
+        fw: &mut [f64],
+        co: &Coef,
+        t0_s: f64,
+        steps: usize,
+        measure: bool,
+        sums: &mut PowerSums,
+    );
+}
+
+impl Body for Chain {
+    const LATERAL: bool = false;
+    fn chain(&self) -> &Chain {
+        self
+    }
+    fn chain_mut(&mut self) -> &mut Chain {
+        self
+    }
+    fn lateral(&self) -> &[f64] {
+        &[]
+    }
+    fn z_at(&self, _s_m: f64) -> f64 {
+        0.0
+    }
+    #[inline(always)]
+    fn advance<W: WindForce, P: PointLoads>(
+        &mut self,
+        isa: Isa,
+        wind: &mut W,
+        loads: &mut P,
+        fw: &mut [f64],
+        co: &Coef,
+        t0_s: f64,
+        steps: usize,
+        measure: bool,
+        sums: &mut PowerSums,
+    ) {
+        advance(isa, self, wind, loads, fw, co, t0_s, steps, measure, sums)
+    }
+}
+
+impl Body for Chain3 {
+    const LATERAL: bool = true;
+    fn chain(&self) -> &Chain {
+        &self.c
+    }
+    fn chain_mut(&mut self) -> &mut Chain {
+        &mut self.c
+    }
+    fn lateral(&self) -> &[f64] {
+        &self.z
+    }
+    fn z_at(&self, s_m: f64) -> f64 {
+        Chain3::z_at(self, s_m)
+    }
+    #[inline(always)]
+    fn advance<W: WindForce, P: PointLoads>(
+        &mut self,
+        isa: Isa,
+        wind: &mut W,
+        loads: &mut P,
+        fw: &mut [f64],
+        co: &Coef,
+        t0_s: f64,
+        steps: usize,
+        measure: bool,
+        sums: &mut PowerSums,
+    ) {
+        advance3(isa, self, wind, loads, fw, co, t0_s, steps, measure, sums)
+    }
 }
 
 /// The straight chain with the scene's initial disturbance applied (at rest, or for a pulse
@@ -190,26 +465,27 @@ pub fn initial_chain(scene: &Scene) -> Chain {
     ch
 }
 
-struct Runner<'a> {
+struct Runner<'a, B: Body> {
     scene: &'a Scene,
-    chain: Chain,
+    chain: B,
     opts: RunOptions<'a>,
+    info: StaticInfo,
 }
 
-impl WindVisitor for Runner<'_> {
+impl<B: Body> WindVisitor for Runner<'_, B> {
     type Output = Outcome;
     fn visit<W: WindForce>(self, wind: W) -> Outcome {
         let s = self.scene;
         if s.dampers.is_empty() {
-            run_loop(s, self.chain, wind, NoLoads, self.opts)
+            run_loop(s, self.chain, wind, NoLoads, self.opts, self.info)
         } else {
             let dampers = Dampers::new(
                 &s.dampers,
-                &self.chain,
+                self.chain.chain(),
                 s.time.step_s,
                 s.reference_frequency_hz(),
             );
-            run_loop(s, self.chain, wind, dampers, self.opts)
+            run_loop(s, self.chain, wind, dampers, self.opts, self.info)
         }
     }
 }
@@ -218,12 +494,13 @@ impl WindVisitor for Runner<'_> {
 /// irrational-looking, so no standing wave has a node at all of them.
 const FREQ_STATIONS: [f64; 7] = [0.0731, 0.1597, 0.2711, 0.3833, 0.5279, 0.6561, 0.8123];
 
-fn run_loop<W: WindForce, P: PointLoads>(
+fn run_loop<B: Body, W: WindForce, P: PointLoads>(
     scene: &Scene,
-    mut ch: Chain,
+    mut body: B,
     mut wind: W,
     mut loads: P,
     opts: RunOptions,
+    info: StaticInfo,
 ) -> Outcome {
     let isa = opts
         .isa
@@ -237,7 +514,7 @@ fn run_loop<W: WindForce, P: PointLoads>(
     let c = scene.wave_speed_mps();
     let f_ref = scene.reference_frequency_hz();
     let n_total = (scene.time.duration_s / dt).round().max(1.0) as u64;
-    let ne = ch.elements();
+    let ne = body.chain().elements();
     let interior = ne - 1;
 
     // Sampling plan: envelope ≥ 64 samples per period of f_ref; windows of ≥ 20 periods and at
@@ -257,7 +534,7 @@ fn run_loop<W: WindForce, P: PointLoads>(
     let stride_h = ((1.0 / (scene.output.history_rate_hz * dt)).round() as u64).max(1);
 
     let mut mu = initial_mu(scene, f_ref);
-    let mut coef = Coef::new(dt, mu, ch.mass_kg);
+    let mut coef = Coef::new(dt, mu, body.chain().mass_kg);
     loads.set_coef(&coef);
     let mut fw = vec![0.0; interior];
     let mut sums = PowerSums::default();
@@ -271,7 +548,7 @@ fn run_loop<W: WindForce, P: PointLoads>(
         .copied()
         .chain(std::iter::once(l / 2.0))
         .chain(scene.dampers.iter().map(|d| d.position_m))
-        .chain([ch.station_m(1), ch.station_m(ne - 1)])
+        .chain([body.chain().station_m(1), body.chain().station_m(ne - 1)])
         .collect();
     let freq_stations: Vec<f64> = probes
         .iter()
@@ -285,8 +562,14 @@ fn run_loop<W: WindForce, P: PointLoads>(
             *o = ch.y_at(s);
         }
     };
-    sample_at(&ch, &point_stations, &mut point_buf);
-    let mut env = Envelope::new(&ch.y[1..ne], band_low_hz, fs_e);
+    sample_at(body.chain(), &point_stations, &mut point_buf);
+    let mut env = Envelope::new(&body.chain().y[1..ne], band_low_hz, fs_e);
+    let lateral_init: &[f64] = if B::LATERAL {
+        &body.lateral()[1..ne]
+    } else {
+        &[]
+    };
+    let mut env_z = Envelope::new(lateral_init, band_low_hz, fs_e);
     let mut env_pts = Envelope::new(&point_buf, band_low_hz, fs_e);
     let mut ring = Ring::new(freq_stations.len(), ring_cap, ring_rate);
     let hist_len = (n_total / stride_h + 2) as usize;
@@ -296,15 +579,19 @@ fn run_loop<W: WindForce, P: PointLoads>(
             position_m: p,
             t_s: Vec::with_capacity(hist_len),
             y_m: Vec::with_capacity(hist_len),
+            z_m: Vec::with_capacity(if B::LATERAL { hist_len } else { 0 }),
         })
         .collect();
-    let record = |ch: &Chain, t: f64, h: &mut Vec<ProbeHistory>| {
+    let record = |b: &B, t: f64, h: &mut Vec<ProbeHistory>| {
         for p in h.iter_mut() {
             p.t_s.push(t);
-            p.y_m.push(ch.y_at(p.position_m));
+            p.y_m.push(b.chain().y_at(p.position_m));
+            if B::LATERAL {
+                p.z_m.push(b.z_at(p.position_m));
+            }
         }
     };
-    record(&ch, 0.0, &mut histories);
+    record(&body, 0.0, &mut histories);
 
     let (n_imp, imp_force) = match scene.initial {
         Initial::Impulse {
@@ -335,9 +622,8 @@ fn run_loop<W: WindForce, P: PointLoads>(
         }
         let k = (next - step) as usize;
         let measure = next == next_e;
-        advance(
+        body.advance(
             isa,
-            &mut ch,
             &mut wind,
             &mut loads,
             &mut fw,
@@ -351,11 +637,11 @@ fn run_loop<W: WindForce, P: PointLoads>(
         if step <= n_imp {
             // The start-up impulse is a point load on every particle: added as a·F (eq. 20 is linear in F).
             let dy = coef.a * imp_force;
-            ch.y[1..ne].iter_mut().for_each(|y| *y += dy);
+            body.chain_mut().y[1..ne].iter_mut().for_each(|y| *y += dy);
         }
         let t = step as f64 * dt;
         if step == next_h {
-            record(&ch, t, &mut histories);
+            record(&body, t, &mut histories);
             next_h += stride_h;
         }
         if step != next_e {
@@ -363,11 +649,19 @@ fn run_loop<W: WindForce, P: PointLoads>(
         }
         next_e += stride_e;
         env_count += 1;
-        let peak = env.sample(&ch.y[1..ne]);
-        sample_at(&ch, &point_stations, &mut point_buf);
+        let mut peak = env.sample(&body.chain().y[1..ne]);
+        if B::LATERAL {
+            let pz = env_z.sample(&body.lateral()[1..ne]);
+            peak = if peak.is_finite() && pz.is_finite() {
+                peak.max(pz)
+            } else {
+                f64::NAN
+            };
+        }
+        sample_at(body.chain(), &point_stations, &mut point_buf);
         env_pts.sample(&point_buf);
         if env_count % freq_every == 0 {
-            sample_at(&ch, &freq_stations, &mut freq_buf);
+            sample_at(body.chain(), &freq_stations, &mut freq_buf);
             ring.push(&freq_buf);
         }
         if !peak.is_finite() {
@@ -393,6 +687,7 @@ fn run_loop<W: WindForce, P: PointLoads>(
         in_window = 0;
         env.close_window();
         env_pts.close_window();
+        env_z.close_window();
         closed_any = true;
         let amp = env.band_peak().0;
         windows.push(amp);
@@ -423,7 +718,7 @@ fn run_loop<W: WindForce, P: PointLoads>(
                 t_n,
                 m,
             );
-            coef = Coef::new(dt, mu, ch.mass_kg);
+            coef = Coef::new(dt, mu, body.chain().mass_kg);
             loads.set_coef(&coef);
         }
         if opts.cancel.is_some_and(|f| f.load(Ordering::Relaxed)) {
@@ -439,6 +734,7 @@ fn run_loop<W: WindForce, P: PointLoads>(
     if !closed_any {
         env.close_window();
         env_pts.close_window();
+        env_z.close_window();
         let s = sums.samples.max(1) as f64;
         last_powers = (sums.wind_w / s, (sums.self_damping_w + sums.damper_w) / s);
         last_damper_w = sums.damper_w / s;
@@ -449,6 +745,7 @@ fn run_loop<W: WindForce, P: PointLoads>(
     let freq = dominant_frequency(&ring, ring_cap, band_low_hz);
     let freq_bb = dominant_frequency(&ring, ring_cap, 0.0);
     let (pin, pout) = last_powers;
+    let ch = body.chain();
     let particles = ch.particles();
     let mut stand_ins = Vec::new();
     stand_ins.extend(damping::stand_ins(
@@ -488,6 +785,11 @@ fn run_loop<W: WindForce, P: PointLoads>(
             && p.lift_coefficient == crate::scene::CIGRE_LIFT_COEFFICIENT
         {
             stand_ins.push(format!("wind.lift_coefficient = {} (wind.parameters = \"cigre-calibrated\"): fitted to the CIGRE wind-power curve, not measured (physics.md §3.2)", p.lift_coefficient));
+        }
+    }
+    if let Some(td) = &scene.three_d {
+        if td.drag_coefficient > 0.0 && !matches!(scene.wind, Wind::None) {
+            stand_ins.push(format!("wind.drag_coefficient = {}: a typical value for a stranded conductor (1.0–1.2), not measured for this one (physics.md §3.3)", td.drag_coefficient));
         }
     }
     Outcome {
@@ -542,6 +844,13 @@ fn run_loop<W: WindForce, P: PointLoads>(
         self_damping_mu_per_s: mu,
         isa: isa.name(),
         stand_ins,
+        amplitude_lateral_m: info.three_d.then(|| env_z.raw_peak()),
+        sag_m: info.three_d.then_some(info.sag_m),
+        blowout_m: info.three_d.then_some(info.blowout_m),
+        support_tension_n: info.three_d.then_some(info.support_tension_n),
+        horizontal_tension_n: info.three_d.then_some(info.horizontal_tension_n),
+        relaxation_steps: info.relaxation.map(|r| r.0),
+        relaxation_residual: info.relaxation.map(|r| r.1),
         histories,
     }
 }

@@ -206,6 +206,7 @@ pub fn outcome_row(
         Status::Ok => "ok",
         Status::Diverged => "diverged",
         Status::Cancelled => "cancelled",
+        Status::Failed => "failed",
     }
     .into();
     r.error = o.error.clone();

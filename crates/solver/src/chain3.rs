@@ -1,0 +1,299 @@
+//! The 3-D particle chain and its step: x along the span, y vertical (gravity along −y), z lateral
+//! (along the wind). Used only when a scene needs it (`span.gravity` or `span.dimensions = 3`);
+//! a plane scene runs the 2-D kernel of `integrator.rs`.
+//!
+//! Structure-of-arrays. The vertical and lateral coordinates are stored as displacements from
+//! the static equilibrium (found by `relax.rs`), with the static bar offsets kept per bar, so the
+//! wind models, the dampers, the probes and the envelope see the dynamic displacement exactly as
+//! in 2-D. With no static load the offsets are zero and the arithmetic is the 2-D kernel's,
+//! operation for operation (a test checks the two paths agree).
+
+use crate::coupling::PointLoads;
+use crate::integrator::{Coef, Isa, PowerSums};
+use crate::mesh::Chain;
+use crate::wind::WindForce;
+
+/// The 3-D chain.
+#[derive(Clone, Debug)]
+pub struct Chain3 {
+    /// x, y (displacements from the static state: x − x_s, y − y_s; with no static load x is the
+    /// absolute position and y from the static state), their previous step, the
+    /// x and y bar-force scratch, the station spacing and the particle mass: a 2-D [`Chain`], so
+    /// dampers (which act vertically), probes and envelopes use it unchanged.
+    pub c: Chain,
+    /// Lateral displacement from the static state at steps n and n−1, m.
+    pub z: Vec<f64>,
+    pub zp: Vec<f64>,
+    /// z components of the bar forces N·e (scratch of pass 1).
+    pub fz: Vec<f64>,
+    /// Static bar vectors: x_s[j+1] − x_s[j] (0 when x holds absolute positions), ys[j+1] −
+    /// ys[j], zs[j+1] − zs[j], m. Keeping x, y, z as small displacements from them keeps the
+    /// round-off of the coordinates far below the bar forces' scale.
+    pub dxs: Vec<f64>,
+    pub dys: Vec<f64>,
+    pub dzs: Vec<f64>,
+    /// Static vertical and lateral positions of every particle, m.
+    pub ys: Vec<f64>,
+    pub zs: Vec<f64>,
+    /// Bar law `N = max(0, t_r + k (l − l_r))` (paper eq. 18 in total form, physics.md §2; a
+    /// slack bar carries nothing): reference tension, N.
+    pub t_r_n: f64,
+    /// Bar stiffness k, N/m.
+    pub k_n_per_m: f64,
+    /// Reference length l_r, m.
+    pub l_r_m: f64,
+    /// Constant load on every interior particle along y (gravity, −M g), N.
+    pub load_y_n: f64,
+    /// Constant load on every interior particle along z (the drag of eq. 21 × tributary length), N.
+    pub load_z_n: f64,
+}
+
+impl Chain3 {
+    /// The 3-D chain of a straight 2-D chain (z = 0, no static offsets, no loads): its bar law
+    /// is the 2-D one, N = T0 + (EA/Δx)(l − Δx).
+    pub fn from_chain(c: Chain) -> Chain3 {
+        let np = c.particles();
+        let ne = c.elements();
+        Chain3 {
+            t_r_n: c.tension_n,
+            k_n_per_m: c.k_n_per_m,
+            l_r_m: c.l0_m,
+            z: vec![0.0; np],
+            zp: vec![0.0; np],
+            fz: vec![0.0; ne],
+            dxs: vec![0.0; ne],
+            dys: vec![0.0; ne],
+            dzs: vec![0.0; ne],
+            ys: vec![0.0; np],
+            zs: vec![0.0; np],
+            load_y_n: 0.0,
+            load_z_n: 0.0,
+            c,
+        }
+    }
+
+    /// Lateral displacement at station `s_m`, linear between particles, m.
+    pub fn z_at(&self, s_m: f64) -> f64 {
+        let (i, w) = self.c.locate(s_m);
+        self.z[i] * (1.0 - w) + self.z[i + 1] * w
+    }
+
+    /// Static vertical and lateral position at station `s_m`, m.
+    pub fn static_at(&self, s_m: f64) -> (f64, f64) {
+        let (i, w) = self.c.locate(s_m);
+        (
+            self.ys[i] * (1.0 - w) + self.ys[i + 1] * w,
+            self.zs[i] * (1.0 - w) + self.zs[i + 1] * w,
+        )
+    }
+
+    /// Axial force of bar j at the current state, and its components (N, N·e).
+    pub fn bar(&self, j: usize) -> (f64, [f64; 3]) {
+        let (x, y, z) = (&self.c.x, &self.c.y, &self.z);
+        let dx = (x[j + 1] - x[j]) + self.dxs[j];
+        let dy = (y[j + 1] - y[j]) + self.dys[j];
+        let dz = (z[j + 1] - z[j]) + self.dzs[j];
+        let l = (dx * dx + dy * dy + dz * dz).sqrt();
+        let n = (self.t_r_n + self.k_n_per_m * (l - self.l_r_m)).max(0.0);
+        (n, [n * dx / l, n * dy / l, n * dz / l])
+    }
+
+    /// Largest net static force (bars + constant loads) on an interior particle, N: the
+    /// dynamic relaxation's residual.
+    pub fn residual_n(&self) -> f64 {
+        let ne = self.c.elements();
+        let mut prev = self.bar(0).1;
+        let mut r: f64 = 0.0;
+        for j in 1..ne {
+            let next = self.bar(j).1;
+            let f = [
+                next[0] - prev[0],
+                next[1] - prev[1] + self.load_y_n,
+                next[2] - prev[2] + self.load_z_n,
+            ];
+            r = r.max((f[0] * f[0] + f[1] * f[1] + f[2] * f[2]).sqrt());
+            prev = next;
+        }
+        r
+    }
+
+    /// Bar-law stability limit of the central difference, s: √(M/(k + N_max/l)) (axial plus
+    /// geometric stiffness of a bar; the 2-D limit Δx/√(EA/m) when N/l ≪ k).
+    pub fn step_limit_s(&self) -> f64 {
+        let ne = self.c.elements();
+        let mut kg: f64 = 0.0;
+        for j in 0..ne {
+            let (n, _) = self.bar(j);
+            kg = kg.max(n / self.l_r_m.max(1e-12));
+        }
+        (self.c.mass_kg / (self.k_n_per_m + kg)).sqrt()
+    }
+}
+
+/// One time step of the 3-D chain (paper eq. 20 on x, y and z): bar forces (pass 1), the wind's
+/// vertical force from the vertical displacement history, the constant loads, and the update of
+/// every interior particle (pass 2). Point loads (dampers, the impulse) are added by the caller
+/// on `b.c`, as in 2-D. Nothing allocates.
+#[inline(always)]
+pub fn step3<W: WindForce, const MEASURE: bool>(
+    b: &mut Chain3,
+    wind: &mut W,
+    fw: &mut [f64],
+    co: &Coef,
+    t_s: f64,
+    sums: &mut PowerSums,
+) {
+    let ne = b.c.elements();
+    let n = ne - 1;
+    {
+        let (t_r, k, l_r) = (b.t_r_n, b.k_n_per_m, b.l_r_m);
+        let (xa, xb) = (&b.c.x[..ne], &b.c.x[1..ne + 1]);
+        let (ya, yb) = (&b.c.y[..ne], &b.c.y[1..ne + 1]);
+        let (za, zb) = (&b.z[..ne], &b.z[1..ne + 1]);
+        let (dxs, dys, dzs) = (&b.dxs[..ne], &b.dys[..ne], &b.dzs[..ne]);
+        let (fx, fy, fz) = (&mut b.c.fx[..ne], &mut b.c.fy[..ne], &mut b.fz[..ne]);
+        for j in 0..ne {
+            let dx = (xb[j] - xa[j]) + dxs[j];
+            let dy = (yb[j] - ya[j]) + dys[j];
+            let dz = (zb[j] - za[j]) + dzs[j];
+            let l = (dx * dx + dy * dy + dz * dz).sqrt();
+            let s = (t_r + k * (l - l_r)).max(0.0) / l;
+            fx[j] = s * dx;
+            fy[j] = s * dy;
+            fz[j] = s * dz;
+        }
+    }
+    if W::ACTIVE {
+        wind.forces(t_s, &b.c.y[1..ne], &b.c.yp[1..ne], &mut fw[..n]);
+    }
+    let (a, bb, c) = (co.a, co.b, co.c);
+    let (ly, lz) = (b.load_y_n, b.load_z_n);
+    let ch = &mut b.c;
+    let (fxl, fxr, fyl, fyr) = (&ch.fx[..n], &ch.fx[1..ne], &ch.fy[..n], &ch.fy[1..ne]);
+    let (fzl, fzr) = (&b.fz[..n], &b.fz[1..ne]);
+    let (x, y, z) = (&ch.x[1..ne], &ch.y[1..ne], &b.z[1..ne]);
+    let (xp, yp, zp) = (&mut ch.xp[1..ne], &mut ch.yp[1..ne], &mut b.zp[1..ne]);
+    let fw = &fw[..n];
+    let half_inv_dt = 0.5 / co.dt_s;
+    let (mut pw, mut pd) = (0.0, 0.0);
+    for i in 0..n {
+        let fx = fxr[i] - fxl[i];
+        let mut fy = (fyr[i] - fyl[i]) + ly;
+        if W::ACTIVE {
+            fy += fw[i];
+        }
+        let fz = (fzr[i] - fzl[i]) + lz;
+        let xn = a * fx + bb * x[i] - c * xp[i];
+        let yn = a * fy + bb * y[i] - c * yp[i];
+        let zn = a * fz + bb * z[i] - c * zp[i];
+        if MEASURE {
+            let vx = (xn - xp[i]) * half_inv_dt;
+            let vy = (yn - yp[i]) * half_inv_dt;
+            let vz = (zn - zp[i]) * half_inv_dt;
+            if W::ACTIVE {
+                pw += fw[i] * vy;
+            }
+            pd += vx * vx + vy * vy + vz * vz;
+        }
+        xp[i] = xn;
+        yp[i] = yn;
+        zp[i] = zn;
+    }
+    if MEASURE {
+        sums.wind_w += pw;
+        sums.self_damping_w += pd * co.mu_per_s * co.mass_kg;
+        sums.samples += 1;
+    }
+    std::mem::swap(&mut ch.x, &mut ch.xp);
+    std::mem::swap(&mut ch.y, &mut ch.yp);
+    std::mem::swap(&mut b.z, &mut b.zp);
+}
+
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn advance3_body<W: WindForce, P: PointLoads>(
+    b: &mut Chain3,
+    wind: &mut W,
+    loads: &mut P,
+    fw: &mut [f64],
+    co: &Coef,
+    t0_s: f64,
+    steps: usize,
+    measure: bool,
+    sums: &mut PowerSums,
+) {
+    let plain = if measure { steps - 1 } else { steps };
+    for k in 0..plain {
+        step3::<W, false>(b, wind, fw, co, t0_s + k as f64 * co.dt_s, sums);
+        loads.apply::<false>(&mut b.c, co, sums);
+    }
+    if measure {
+        step3::<W, true>(b, wind, fw, co, t0_s + plain as f64 * co.dt_s, sums);
+        loads.apply::<true>(&mut b.c, co, sums);
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx512dq,avx2,avx")]
+#[allow(clippy::too_many_arguments)]
+unsafe fn advance3_avx512<W: WindForce, P: PointLoads>(
+    b: &mut Chain3,
+    wind: &mut W,
+    loads: &mut P,
+    fw: &mut [f64],
+    co: &Coef,
+    t0_s: f64,
+    steps: usize,
+    measure: bool,
+    sums: &mut PowerSums,
+) {
+    advance3_body(b, wind, loads, fw, co, t0_s, steps, measure, sums)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,avx")]
+#[allow(clippy::too_many_arguments)]
+unsafe fn advance3_avx2<W: WindForce, P: PointLoads>(
+    b: &mut Chain3,
+    wind: &mut W,
+    loads: &mut P,
+    fw: &mut [f64],
+    co: &Coef,
+    t0_s: f64,
+    steps: usize,
+    measure: bool,
+    sums: &mut PowerSums,
+) {
+    advance3_body(b, wind, loads, fw, co, t0_s, steps, measure, sums)
+}
+
+/// Advances the 3-D chain `steps ≥ 1` steps from `t0_s` with the chosen instruction set (the
+/// 3-D counterpart of [`crate::integrator::advance`]); the last step accumulates power sums if
+/// `measure`.
+#[allow(clippy::too_many_arguments)]
+pub fn advance3<W: WindForce, P: PointLoads>(
+    isa: Isa,
+    b: &mut Chain3,
+    wind: &mut W,
+    loads: &mut P,
+    fw: &mut [f64],
+    co: &Coef,
+    t0_s: f64,
+    steps: usize,
+    measure: bool,
+    sums: &mut PowerSums,
+) {
+    if steps == 0 {
+        return;
+    }
+    match isa {
+        // SAFETY: `Isa::detect`/`available` checked the CPU has these features.
+        #[cfg(target_arch = "x86_64")]
+        Isa::Avx512 => unsafe {
+            advance3_avx512(b, wind, loads, fw, co, t0_s, steps, measure, sums)
+        },
+        #[cfg(target_arch = "x86_64")]
+        Isa::Avx2 => unsafe { advance3_avx2(b, wind, loads, fw, co, t0_s, steps, measure, sums) },
+        _ => advance3_body(b, wind, loads, fw, co, t0_s, steps, measure, sums),
+    }
+}
