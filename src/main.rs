@@ -286,13 +286,53 @@ fn cmd_ebm(path: &Path, sets: &[String], json: bool) -> Result<ExitCode> {
 /// name and a rename, so a reader never sees a half-written file.
 fn write_run_dir(dir: &Path, scene: &Scene, o: &Outcome, summary: &str) -> Result<()> {
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
-    let mut csv = String::from("probe,position_m,t_s,y_m\n");
+    let three_d = scene.three_d.is_some();
+    let mut csv = String::from(if three_d {
+        "probe,position_m,t_s,y_m,z_m\n"
+    } else {
+        "probe,position_m,t_s,y_m\n"
+    });
     for (k, h) in o.histories.iter().enumerate() {
-        for (t, y) in h.t_s.iter().zip(&h.y_m) {
-            csv.push_str(&format!("{k},{},{t},{y:e}\n", h.position_m));
+        for (i, (t, y)) in h.t_s.iter().zip(&h.y_m).enumerate() {
+            if three_d {
+                let z = h.z_m.get(i).copied().unwrap_or(f64::NAN);
+                csv.push_str(&format!("{k},{},{t},{y:e},{z:e}\n", h.position_m));
+            } else {
+                csv.push_str(&format!("{k},{},{t},{y:e}\n", h.position_m));
+            }
         }
     }
     write_atomic(&dir.join("history.csv"), &csv)?;
+    if three_d && o.status == Status::Ok {
+        // The trajectory of each probe in the cross-section: vertical against lateral
+        // displacement from the static state, mm (the paper's Figs. 16–17).
+        let series: Vec<(String, Vec<(f64, f64)>)> = o
+            .histories
+            .iter()
+            .map(|h| {
+                (
+                    format!("x = {:.2} m", h.position_m),
+                    h.z_m
+                        .iter()
+                        .zip(&h.y_m)
+                        .map(|(z, y)| (z * 1e3, y * 1e3))
+                        .collect(),
+                )
+            })
+            .collect();
+        aeolian_sweep::plot::orbit_plot(
+            &dir.join("trajectory.png"),
+            &format!(
+                "Trajectory in the cross-section, {:.0} s (static sag {:.3} m, blow-out {:.3} m removed)",
+                o.time_s,
+                o.sag_m.unwrap_or(0.0),
+                o.blowout_m.unwrap_or(0.0)
+            ),
+            "lateral displacement z (mm, along the wind)",
+            "vertical displacement y (mm)",
+            &series,
+        )?;
+    }
     write_atomic(
         &dir.join("scene.json"),
         &serde_json::to_string_pretty(scene)?,
@@ -356,6 +396,23 @@ fn print_human(scene: &Scene, o: &Outcome) {
     );
     if let (Some(n), Some(h)) = (fa.safe_border_line_cycles, fa.safe_border_line_hours) {
         println!("CIGRE safe border {n:.3e} cycles = {h:.3e} h of this vibration");
+    }
+    if scene.three_d.is_some() {
+        println!(
+            "3-D               lateral amplitude {} (broadband, span max)",
+            mm(o.amplitude_lateral_m.unwrap_or(f64::NAN))
+        );
+        println!(
+            "static            sag {:.4} m, blow-out {:.4} m, H {:.1} N, support tension {:.1} N{}",
+            o.sag_m.unwrap_or(f64::NAN),
+            o.blowout_m.unwrap_or(f64::NAN),
+            o.horizontal_tension_n.unwrap_or(f64::NAN),
+            o.support_tension_n.unwrap_or(f64::NAN),
+            match (o.relaxation_steps, o.relaxation_residual) {
+                (Some(n), Some(r)) => format!(" (dynamic relaxation: {n} steps, residual {r:.1e})"),
+                _ => " (straight: no static load)".into(),
+            }
+        );
     }
     println!(
         "mesh              {} particles, dx = {:.4} m, dt = {:.3e} s ({:.2} of the limit)",

@@ -219,7 +219,9 @@ fn without_gravity_3d_chain_frequencies_equal_the_2d_ones() {
         // A station that is not a node of mode 7 (mid-span is an antinode of odd modes).
         let (z, _) = free_run(&mut b, dt, (20.0 / exact / dt) as usize);
         let fz = crossing_frequency(&z, dt);
-        eprintln!("mode {mode}: 2-D {f2} Hz, 3-D vertical {f3} Hz, 3-D lateral {fz} Hz, exact {exact} Hz");
+        eprintln!(
+            "mode {mode}: 2-D {f2} Hz, 3-D vertical {f3} Hz, 3-D lateral {fz} Hz, exact {exact} Hz"
+        );
         assert!((fz / exact - 1.0).abs() < 1e-3, "lateral {fz} vs {exact}");
     }
 }
@@ -252,7 +254,10 @@ fn the_3d_path_with_no_lateral_load_matches_the_2d_path() {
     let three = simulate(&scene(&format!(
         "{}",
         base.replace("[wind]\n", "[wind]\ndrag_coefficient = 0.0\n")
-            .replace("tension_pct_rts = 18.0\n", "tension_pct_rts = 18.0\ndimensions = 3\n")
+            .replace(
+                "tension_pct_rts = 18.0\n",
+                "tension_pct_rts = 18.0\ndimensions = 3\n"
+            )
     )));
     assert!(two.sag_m.is_none() && three.sag_m == Some(0.0));
     assert_eq!(three.amplitude_lateral_m, Some(0.0));

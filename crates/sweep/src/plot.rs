@@ -418,3 +418,91 @@ pub fn line_plot(
     crate::store::write_atomic(&out_png.with_extension("txt"), &txt)?;
     Ok(())
 }
+
+/// A trajectory plot with linear axes (e.g. a particle's vertical against its lateral
+/// displacement, the paper's Figs. 16–17), written atomically with a `.txt` sidecar of the same
+/// numbers; used by `aeolian run --out` for 3-D runs.
+pub fn orbit_plot(
+    out_png: &Path,
+    title: &str,
+    x_desc: &str,
+    y_desc: &str,
+    series: &[(String, Vec<(f64, f64)>)],
+) -> Result<()> {
+    ensure_font()?;
+    let pts = || {
+        series
+            .iter()
+            .flat_map(|(_, p)| p.iter().copied())
+            .filter(|(x, y)| x.is_finite() && y.is_finite())
+    };
+    let fold = |f: fn(&(f64, f64)) -> f64| {
+        pts().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
+            (a.min(f(&p)), b.max(f(&p)))
+        })
+    };
+    let (x0, x1) = fold(|p| p.0);
+    let (y0, y1) = fold(|p| p.1);
+    if !(x0.is_finite() && y0.is_finite()) {
+        bail!("nothing to plot");
+    }
+    let pad = |a: f64, b: f64| {
+        let d = if b > a {
+            0.05 * (b - a)
+        } else {
+            1e-6_f64.max(a.abs() * 0.05)
+        };
+        (a - d, b + d)
+    };
+    let ((x0, x1), (y0, y1)) = (pad(x0, x1), pad(y0, y1));
+    let tmp_png = out_png.with_file_name(format!(
+        ".{}.tmp.png",
+        out_png
+            .file_name()
+            .map(|f| f.to_string_lossy())
+            .unwrap_or_default()
+    ));
+    {
+        let root = BitMapBackend::new(&tmp_png, (900, 700)).into_drawing_area();
+        root.fill(&WHITE).map_err(pe)?;
+        let mut b = ChartBuilder::on(&root);
+        b.caption(title, (FONT, 18))
+            .margin(15)
+            .x_label_area_size(45)
+            .y_label_area_size(80);
+        let mut c = b.build_cartesian_2d(x0..x1, y0..y1).map_err(pe)?;
+        c.configure_mesh()
+            .x_desc(x_desc)
+            .y_desc(y_desc)
+            .label_style((FONT, 14))
+            .draw()
+            .map_err(pe)?;
+        for (i, (label, p)) in series.iter().enumerate() {
+            let color = Palette99::pick(i).mix(0.8);
+            c.draw_series(LineSeries::new(p.clone(), color.stroke_width(1)))
+                .map_err(pe)?
+                .label(label.clone())
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+                });
+        }
+        c.configure_series_labels()
+            .label_font((FONT, 13))
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .draw()
+            .map_err(pe)?;
+        root.present().map_err(pe)?;
+    }
+    std::fs::rename(&tmp_png, out_png)
+        .map_err(|e| anyhow!("cannot write {}: {e}", out_png.display()))?;
+    let mut txt = format!("{title}\nx: {x_desc}\ny: {y_desc}\n");
+    for (label, p) in series {
+        let _ = writeln!(txt, "\n[{label}]");
+        for (x, y) in p {
+            let _ = writeln!(txt, "{x}\t{y}");
+        }
+    }
+    crate::store::write_atomic(&out_png.with_extension("txt"), &txt)?;
+    Ok(())
+}

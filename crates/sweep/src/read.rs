@@ -73,6 +73,8 @@ pub struct History {
     pub position_m: f64,
     pub t_s: Vec<f64>,
     pub y_m: Vec<f64>,
+    /// Lateral displacement (3-D runs; empty for a plane run).
+    pub z_m: Vec<f64>,
 }
 
 /// Reads a run's histories from its histories part (the part of the same name as the runs part
@@ -98,6 +100,10 @@ pub fn read_histories(dir: &Path, run_id: &str) -> Result<Vec<History>> {
             col("t_s")?.as_primitive::<Float64Type>(),
             col("y_m")?.as_primitive::<Float64Type>(),
         );
+        // Datasets written before the 3-D path have no `z_m`.
+        let z = b
+            .column_by_name("z_m")
+            .map(|c| c.as_primitive::<Float64Type>());
         for i in 0..b.num_rows() {
             if ids.value(i) != run_id {
                 continue;
@@ -111,12 +117,18 @@ pub fn read_histories(dir: &Path, run_id: &str) -> Result<Vec<History>> {
                         position_m: pos.value(i),
                         t_s: vec![],
                         y_m: vec![],
+                        z_m: vec![],
                     });
                     out.last_mut().unwrap()
                 }
             };
             h.t_s.push(t.value(i));
             h.y_m.push(y.value(i));
+            if let Some(z) = z {
+                if z.is_valid(i) {
+                    h.z_m.push(z.value(i));
+                }
+            }
         }
     }
     out.sort_by_key(|h| h.probe);

@@ -44,6 +44,10 @@ pub const STANDARD_COLUMNS: &[&str] = &[
     "bending_strain_pp",
     "bending_stress_pa",
     "within_endurance_limit",
+    "amplitude_lateral_m",
+    "sag_m",
+    "blowout_m",
+    "support_tension_n",
     "stand_ins",
     "wall_s",
 ];
@@ -100,6 +104,12 @@ pub struct RunRow {
     pub bending_strain_pp: Option<f64>,
     pub bending_stress_pa: Option<f64>,
     pub within_endurance_limit: Option<bool>,
+    /// 3-D runs only (null for a plane run): lateral amplitude, static mid-span sag and
+    /// blow-out, static support tension.
+    pub amplitude_lateral_m: Option<f64>,
+    pub sag_m: Option<f64>,
+    pub blowout_m: Option<f64>,
+    pub support_tension_n: Option<f64>,
     pub stand_ins: Option<Vec<String>>,
     pub wall_s: f64,
     /// One per axis column, in the plan's order.
@@ -231,6 +241,10 @@ pub fn outcome_row(
     r.bending_strain_pp = Some(o.fatigue.bending_strain_pp);
     r.bending_stress_pa = Some(o.fatigue.bending_stress_pa);
     r.within_endurance_limit = Some(o.fatigue.within_endurance_limit);
+    r.amplitude_lateral_m = o.amplitude_lateral_m;
+    r.sag_m = o.sag_m;
+    r.blowout_m = o.blowout_m;
+    r.support_tension_n = o.support_tension_n;
     r.stand_ins = Some(o.stand_ins.clone());
     r.wall_s = o.wall_s;
     let mut json = serde_json::to_value(o).unwrap_or(serde_json::Value::Null);

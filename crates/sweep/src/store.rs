@@ -82,6 +82,8 @@ pub fn histories_schema() -> SchemaRef {
         Field::new("position_m", DataType::Float64, false),
         Field::new("t_s", DataType::Float64, false),
         Field::new("y_m", DataType::Float64, false),
+        // Lateral displacement: 3-D runs only, null for a plane run.
+        Field::new("z_m", DataType::Float64, true),
     ]))
 }
 
@@ -198,6 +200,10 @@ pub fn runs_batch(
             "bending_strain_pp" => f64_col(rows, |r| r.bending_strain_pp),
             "bending_stress_pa" => f64_col(rows, |r| r.bending_stress_pa),
             "within_endurance_limit" => bool_col(rows, |r| r.within_endurance_limit),
+            "amplitude_lateral_m" => f64_col(rows, |r| r.amplitude_lateral_m),
+            "sag_m" => f64_col(rows, |r| r.sag_m),
+            "blowout_m" => f64_col(rows, |r| r.blowout_m),
+            "support_tension_n" => f64_col(rows, |r| r.support_tension_n),
             "stand_ins" => str_list_col(rows, |r| r.stand_ins.as_ref()),
             "wall_s" => f64_col(rows, |r| Some(r.wall_s)),
             other => bail!("internal: no builder for runs column `{other}`"),
@@ -221,11 +227,15 @@ pub fn histories_batch(schema: &SchemaRef, r: &RunResult) -> Result<RecordBatch>
         Vec::with_capacity(n),
         Vec::with_capacity(n),
     );
+    let mut z: Vec<Option<f64>> = Vec::with_capacity(n);
     for (k, h) in r.histories.iter().enumerate() {
         probe.extend(std::iter::repeat_n(k as i32, h.t_s.len()));
         pos.extend(std::iter::repeat_n(h.position_m, h.t_s.len()));
         t.extend_from_slice(&h.t_s);
         y.extend_from_slice(&h.y_m[..h.t_s.len().min(h.y_m.len())]);
+        let k = h.t_s.len().min(h.z_m.len());
+        z.extend(h.z_m[..k].iter().map(|&v| Some(v)));
+        z.extend(std::iter::repeat_n(None, h.t_s.len() - k));
     }
     y.resize(n, f64::NAN);
     let ids = StringArray::from_iter_values(std::iter::repeat_n(r.row.run_id.as_str(), n));
@@ -237,6 +247,7 @@ pub fn histories_batch(schema: &SchemaRef, r: &RunResult) -> Result<RecordBatch>
             Arc::new(Float64Array::from(pos)),
             Arc::new(Float64Array::from(t)),
             Arc::new(Float64Array::from(y)),
+            Arc::new(Float64Array::from(z)),
         ],
     )?)
 }
@@ -553,7 +564,7 @@ impl Store {
             .set_compression(Compression::ZSTD(ZstdLevel::try_new(1)?))
             .set_key_value_metadata(Some(meta))
             .set_statistics_enabled(EnabledStatistics::Chunk);
-        for c in ["t_s", "y_m"] {
+        for c in ["t_s", "y_m", "z_m"] {
             hb = hb
                 .set_column_dictionary_enabled(ColumnPath::from(c), false)
                 .set_column_encoding(ColumnPath::from(c), Encoding::BYTE_STREAM_SPLIT);
