@@ -3,9 +3,11 @@
 //! straightforward implementation of the same step, measured in the same run. Best of several
 //! repetitions, since these machines are shared and noisy: quote the ratios.
 
+use aeolian_solver::chain3::{advance3, Chain3};
 use aeolian_solver::coupling::NoLoads;
 use aeolian_solver::integrator::{advance, Coef, Isa, PowerSums};
 use aeolian_solver::reference::ReferenceChain;
+use aeolian_solver::relax::{relax, StaticLoad};
 use aeolian_solver::simulate::initial_chain;
 use aeolian_solver::wind::ScanlanBand;
 use aeolian_solver::{damping, Scene};
@@ -135,6 +137,67 @@ fn main() {
         );
     }
     println!("(detected: {})", Isa::detect().name());
+
+    // The 3-D kernel on the same case, hanging at its sag (gravity, dynamic relaxation first)
+    // with the lateral drag on, against the 2-D kernel, interleaved and best of five each.
+    let mut sagged = Chain3::from_chain(initial_chain(&scene));
+    let c = &scene.conductor;
+    relax(
+        &mut sagged,
+        &StaticLoad {
+            weight_n_per_m: c.mass_kg_per_m * 9.80665,
+            drag_n_per_m: 0.0,
+            mass_kg_per_m: c.mass_kg_per_m,
+            ea_n: c.axial_stiffness_n(),
+            horizontal_tension_n: scene.span.tension_n,
+            tolerance: 1e-6,
+            max_steps: 5_000_000,
+        },
+    )
+    .expect("relaxation");
+    sagged.load_z_n = 0.5 * wp.air_density_kg_m3 * wp.speed_mps * wp.speed_mps * d * sagged.c.l0_m;
+    let kernel3 = |isa: Isa| {
+        let mut b = sagged.clone();
+        let ne = b.c.elements();
+        let mut wind = ScanlanBand::new(&wp, d, b.c.l0_m, dt, &b.c.y[1..ne]);
+        let mut fw = vec![0.0; ne - 1];
+        let co = Coef::new(dt, mu, b.c.mass_kg);
+        let mut sums = PowerSums::default();
+        let t = Instant::now();
+        let mut done = 0;
+        while done < steps {
+            let k = 9.min(steps - done);
+            advance3(
+                isa,
+                &mut b,
+                &mut wind,
+                &mut NoLoads,
+                &mut fw,
+                &co,
+                done as f64 * dt,
+                k,
+                true,
+                &mut sums,
+            );
+            done += k;
+        }
+        let s = t.elapsed().as_secs_f64();
+        std::hint::black_box(&b.z);
+        s
+    };
+    let isa = Isa::detect();
+    let (mut t2, mut t3) = (f64::INFINITY, f64::INFINITY);
+    for _ in 0..5 {
+        t2 = t2.min(kernel(isa));
+        t3 = t3.min(kernel3(isa));
+    }
+    println!(
+        "3-D path ({}, sagged, drag on): 2-D kernel {:.3e}, 3-D kernel {:.3e} particle-steps/s: ratio 3-D/2-D {:.3}",
+        isa.name(),
+        work / t2,
+        work / t3,
+        t2 / t3
+    );
     dampers_ratio();
 }
 
