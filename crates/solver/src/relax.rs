@@ -186,7 +186,7 @@ pub fn relax(b: &mut Chain3, p: &StaticLoad) -> Result<Relaxed, String> {
             steps += n;
             k += 1;
             // Mass and loads follow the arc length now and then (a few % change at most).
-            if k % 64 == 0 {
+            if k.is_multiple_of(64) {
                 let s = arc_length(b) / ne as f64;
                 if (s * p.mass_kg_per_m / b.c.mass_kg - 1.0).abs() > 1e-4 {
                     break;

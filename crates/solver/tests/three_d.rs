@@ -216,7 +216,6 @@ fn without_gravity_3d_chain_frequencies_equal_the_2d_ones() {
         }
         b.zp.copy_from_slice(&b.z);
         let dt = 0.8 * dx / (EA / M).sqrt();
-        // A station that is not a node of mode 7 (mid-span is an antinode of odd modes).
         let (z, _) = free_run(&mut b, dt, (20.0 / exact / dt) as usize);
         let fz = crossing_frequency(&z, dt);
         eprintln!(
@@ -310,4 +309,38 @@ fn scene_keys_of_the_3d_path_are_checked() {
     // A plane scene's canonical JSON has no 3-D part (its run id is unchanged).
     let s = scene("[span]\nlength_m = 300.0\ntension_pct_rts = 18.0\n[time]\nduration_s = 1.0\n");
     assert!(!s.canonical_json().contains("three_d"));
+}
+
+#[test]
+fn dampers_on_the_3d_path_act_as_on_the_2d_path() {
+    // Two FR-3 dampers (mirrored at 1 m, dynamic coupling) on the paper's case, 1 s: the 3-D path
+    // with no lateral load gives the 2-D result to 1e-9, dampers' power included.
+    let base = "[span]\nlength_m = 300.0\ntension_pct_rts = 18.0\n[mesh]\nelement_length_m = 1.0\n[time]\nduration_s = 1.0\nstep_s = 1e-4\n[wind]\nspeed_mps = 2.0\n[[dampers]]\ntype = \"FR-3\"\nposition_m = 1.0\nmirror = true\n";
+    let two = simulate(&scene(base));
+    let three = simulate(&scene(
+        &base
+            .replace(
+                "tension_pct_rts = 18.0\n",
+                "tension_pct_rts = 18.0\ndimensions = 3\n",
+            )
+            .replace("[wind]\n", "[wind]\ndrag_coefficient = 0.0\n"),
+    ));
+    assert_eq!(three.status, Status::Ok);
+    let rel = |a: f64, b: f64| (a - b).abs() / a.abs().max(b.abs()).max(1e-300);
+    assert!(rel(two.amplitude_max_m, three.amplitude_max_m) <= 1e-9);
+    assert!(rel(two.damper_power_w, three.damper_power_w) <= 1e-9);
+    for (a, b) in two
+        .amplitude_at_dampers_m
+        .iter()
+        .zip(&three.amplitude_at_dampers_m)
+    {
+        assert!(rel(*a, *b) <= 1e-9);
+    }
+    // With gravity and the blown-out static state the dampers still run and stay bounded.
+    let sag = simulate(&scene(&base.replace(
+        "tension_pct_rts = 18.0\n",
+        "tension_pct_rts = 18.0\ngravity = true\n",
+    )));
+    assert_eq!(sag.status, Status::Ok, "{:?}", sag.error);
+    assert!(sag.amplitude_max_broadband_m < 0.1 && sag.blowout_m.unwrap() > 0.0);
 }
