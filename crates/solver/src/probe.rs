@@ -94,8 +94,12 @@ impl Envelope {
             &mut self.raw_max[..n],
             &mut self.raw_min[..n],
         );
-        let mut peak = 0.0f64;
-        let mut finite = true;
+        // The largest |x| as the largest magnitude bit pattern: an integer max, which vectorises
+        // where a float max or a finiteness flag would keep the loop scalar; ±∞ and NaN have
+        // the largest patterns, so one reduction also detects them.
+        const ABS: u64 = !(1u64 << 63);
+        const INF: u64 = 0x7FF0_0000_0000_0000;
+        let mut max_bits = 0u64;
         for i in 0..n {
             let x = v[i];
             let m = h.b0 * x + h.b1 * x1[i] + h.b2 * x2[i] - h.a1 * m1[i] - h.a2 * m2[i];
@@ -110,13 +114,12 @@ impl Envelope {
             bmin[i] = bmin[i].min(o);
             rmax[i] = rmax[i].max(x);
             rmin[i] = rmin[i].min(x);
-            finite &= x.is_finite();
-            peak = peak.max(x.abs());
+            max_bits = max_bits.max(x.to_bits() & ABS);
         }
-        if finite {
-            peak
-        } else {
+        if max_bits >= INF {
             f64::NAN
+        } else {
+            f64::from_bits(max_bits)
         }
     }
 
@@ -276,4 +279,24 @@ pub fn dominant_frequency(ring: &Ring, n: usize, f_low_hz: f64) -> Option<(f64, 
         }
     }
     Some((0.5 * (a + b), fs / n as f64))
+}
+
+#[cfg(test)]
+mod envelope_tests {
+    use super::Envelope;
+
+    /// `sample`'s peak is the largest |value| of this sample (the bit-pattern max), and any
+    /// non-finite value, of either sign, makes it NaN.
+    #[test]
+    fn sample_peak_and_non_finite_detection() {
+        let mut e = Envelope::new(&[0.0; 11], 1.0, 100.0);
+        let mut v = [
+            0.5, -3.25, 2.0, 0.0, -0.0, 1e-300, 3.0, -1.0, 0.25, 0.125, 2.5,
+        ];
+        assert_eq!(e.sample(&v), 3.25);
+        for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            v[9] = bad;
+            assert!(e.sample(&v).is_nan(), "{bad}");
+        }
+    }
 }

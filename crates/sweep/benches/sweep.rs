@@ -3,7 +3,8 @@
 //! with two free cores), and the store's share of the wall time (< 2 % wanted): the writer's
 //! busy time (an upper bound: it overlaps the runs on its own thread, and stretches when every
 //! core is running runs), its CPU time, and the final commit after the last run (what the store
-//! surely adds to the wall time).
+//! surely adds to the wall time); and from these the store's cost in wall time: the final commit
+//! plus, when the runs occupy every core, the writer's CPU time divided over the cores.
 
 use aeolian_sweep::{run_sweep, SweepOptions, SweepReport};
 use std::path::Path;
@@ -74,4 +75,19 @@ fn main() {
     let cpu = pct(r1.store_cpu_s.unwrap_or(f64::NAN), &r1)
         .max(pct(r2.store_cpu_s.unwrap_or(f64::NAN), &r2));
     println!("sweep/store share, worst: busy {busy:.2} %, writer CPU {cpu:.2} %, final commit {tail:.2} % (want < 2 %)");
+    // What the store costs the wall time: the final commit, plus, when every core is running runs,
+    // the writer's CPU shared out over the cores (below that, the writer has an idle core).
+    let cost = |r: &SweepReport, jobs: usize| {
+        let shared = if jobs >= cores {
+            r.store_cpu_s.unwrap_or(f64::NAN) / cores as f64
+        } else {
+            0.0
+        };
+        pct(r.store_tail_s + shared, r)
+    };
+    println!(
+        "sweep/store wall-time cost: jobs 1 {:.2} %, jobs 2 {:.2} % (final commit + writer CPU / cores when all cores run runs; want < 2 %)",
+        cost(&r1, 1),
+        cost(&r2, 2)
+    );
 }
