@@ -3,7 +3,7 @@
 //! straightforward implementation of the same step, measured in the same run. Best of several
 //! repetitions, since these machines are shared and noisy: quote the ratios.
 
-use aeolian_solver::chain3::{advance3, Chain3};
+use aeolian_solver::chain3::Chain3;
 use aeolian_solver::coupling::NoLoads;
 use aeolian_solver::integrator::{advance, Coef, Isa, PowerSums};
 use aeolian_solver::reference::ReferenceChain;
@@ -167,7 +167,7 @@ fn main() {
         let mut done = 0;
         while done < steps {
             let k = 9.min(steps - done);
-            advance3(
+            advance(
                 isa,
                 &mut b,
                 &mut wind,

@@ -8,8 +8,7 @@
 //! in 2-D. With no static load the offsets are zero and the arithmetic is the 2-D kernel's,
 //! operation for operation (a test checks the two paths agree).
 
-use crate::coupling::PointLoads;
-use crate::integrator::{Coef, Isa, PowerSums};
+use crate::integrator::{Coef, PowerSums, Stepped};
 use crate::mesh::Chain;
 use crate::wind::WindForce;
 
@@ -209,91 +208,20 @@ pub fn step3<W: WindForce, const MEASURE: bool>(
     std::mem::swap(&mut b.z, &mut b.zp);
 }
 
-#[inline(always)]
-#[allow(clippy::too_many_arguments)]
-fn advance3_body<W: WindForce, P: PointLoads>(
-    b: &mut Chain3,
-    wind: &mut W,
-    loads: &mut P,
-    fw: &mut [f64],
-    co: &Coef,
-    t0_s: f64,
-    steps: usize,
-    measure: bool,
-    sums: &mut PowerSums,
-) {
-    let plain = if measure { steps - 1 } else { steps };
-    for k in 0..plain {
-        step3::<W, false>(b, wind, fw, co, t0_s + k as f64 * co.dt_s, sums);
-        loads.apply::<false>(&mut b.c, co, sums);
+impl Stepped for Chain3 {
+    #[inline(always)]
+    fn step<W: WindForce, const MEASURE: bool>(
+        &mut self,
+        wind: &mut W,
+        fw: &mut [f64],
+        co: &Coef,
+        t_s: f64,
+        sums: &mut PowerSums,
+    ) {
+        step3::<W, MEASURE>(self, wind, fw, co, t_s, sums)
     }
-    if measure {
-        step3::<W, true>(b, wind, fw, co, t0_s + plain as f64 * co.dt_s, sums);
-        loads.apply::<true>(&mut b.c, co, sums);
-    }
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f,avx512dq,avx2,avx")]
-#[allow(clippy::too_many_arguments)]
-unsafe fn advance3_avx512<W: WindForce, P: PointLoads>(
-    b: &mut Chain3,
-    wind: &mut W,
-    loads: &mut P,
-    fw: &mut [f64],
-    co: &Coef,
-    t0_s: f64,
-    steps: usize,
-    measure: bool,
-    sums: &mut PowerSums,
-) {
-    advance3_body(b, wind, loads, fw, co, t0_s, steps, measure, sums)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,avx")]
-#[allow(clippy::too_many_arguments)]
-unsafe fn advance3_avx2<W: WindForce, P: PointLoads>(
-    b: &mut Chain3,
-    wind: &mut W,
-    loads: &mut P,
-    fw: &mut [f64],
-    co: &Coef,
-    t0_s: f64,
-    steps: usize,
-    measure: bool,
-    sums: &mut PowerSums,
-) {
-    advance3_body(b, wind, loads, fw, co, t0_s, steps, measure, sums)
-}
-
-/// Advances the 3-D chain `steps ≥ 1` steps from `t0_s` with the chosen instruction set (the
-/// 3-D counterpart of [`crate::integrator::advance`]); the last step accumulates power sums if
-/// `measure`.
-#[allow(clippy::too_many_arguments)]
-pub fn advance3<W: WindForce, P: PointLoads>(
-    isa: Isa,
-    b: &mut Chain3,
-    wind: &mut W,
-    loads: &mut P,
-    fw: &mut [f64],
-    co: &Coef,
-    t0_s: f64,
-    steps: usize,
-    measure: bool,
-    sums: &mut PowerSums,
-) {
-    if steps == 0 {
-        return;
-    }
-    match isa {
-        // SAFETY: `Isa::detect`/`available` checked the CPU has these features.
-        #[cfg(target_arch = "x86_64")]
-        Isa::Avx512 => unsafe {
-            advance3_avx512(b, wind, loads, fw, co, t0_s, steps, measure, sums)
-        },
-        #[cfg(target_arch = "x86_64")]
-        Isa::Avx2 => unsafe { advance3_avx2(b, wind, loads, fw, co, t0_s, steps, measure, sums) },
-        _ => advance3_body(b, wind, loads, fw, co, t0_s, steps, measure, sums),
+    #[inline(always)]
+    fn plane(&mut self) -> &mut Chain {
+        &mut self.c
     }
 }

@@ -114,12 +114,46 @@ pub fn step<W: WindForce, const MEASURE: bool>(
     std::mem::swap(&mut ch.y, &mut ch.yp);
 }
 
+/// A chain the damped central difference advances: the plane [`Chain`] or the 3-D
+/// [`crate::chain3::Chain3`]. One [`advance`] (and its instruction-set variants) serves both.
+pub trait Stepped {
+    /// One step of eq. 20 with the wind (point loads come after, from the caller).
+    fn step<W: WindForce, const MEASURE: bool>(
+        &mut self,
+        wind: &mut W,
+        fw: &mut [f64],
+        co: &Coef,
+        t_s: f64,
+        sums: &mut PowerSums,
+    );
+    /// The x–y chain the point loads (dampers) act on.
+    fn plane(&mut self) -> &mut Chain;
+}
+
+impl Stepped for Chain {
+    #[inline(always)]
+    fn step<W: WindForce, const MEASURE: bool>(
+        &mut self,
+        wind: &mut W,
+        fw: &mut [f64],
+        co: &Coef,
+        t_s: f64,
+        sums: &mut PowerSums,
+    ) {
+        step::<W, MEASURE>(self, wind, fw, co, t_s, sums)
+    }
+    #[inline(always)]
+    fn plane(&mut self) -> &mut Chain {
+        self
+    }
+}
+
 /// `steps` plain steps, then one measuring step if `measure` (the inner loop of a run); point
 /// loads are applied after every step.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn advance_body<W: WindForce, P: PointLoads>(
-    ch: &mut Chain,
+fn advance_body<S: Stepped, W: WindForce, P: PointLoads>(
+    ch: &mut S,
     wind: &mut W,
     loads: &mut P,
     fw: &mut [f64],
@@ -131,12 +165,12 @@ fn advance_body<W: WindForce, P: PointLoads>(
 ) {
     let plain = if measure { steps - 1 } else { steps };
     for k in 0..plain {
-        step::<W, false>(ch, wind, fw, co, t0_s + k as f64 * co.dt_s, sums);
-        loads.apply::<false>(ch, co, sums);
+        ch.step::<W, false>(wind, fw, co, t0_s + k as f64 * co.dt_s, sums);
+        loads.apply::<false>(ch.plane(), co, sums);
     }
     if measure {
-        step::<W, true>(ch, wind, fw, co, t0_s + plain as f64 * co.dt_s, sums);
-        loads.apply::<true>(ch, co, sums);
+        ch.step::<W, true>(wind, fw, co, t0_s + plain as f64 * co.dt_s, sums);
+        loads.apply::<true>(ch.plane(), co, sums);
     }
 }
 
@@ -192,8 +226,8 @@ impl Isa {
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f,avx512dq,avx2,avx")]
 #[allow(clippy::too_many_arguments)]
-unsafe fn advance_avx512<W: WindForce, P: PointLoads>(
-    ch: &mut Chain,
+unsafe fn advance_avx512<S: Stepped, W: WindForce, P: PointLoads>(
+    ch: &mut S,
     wind: &mut W,
     loads: &mut P,
     fw: &mut [f64],
@@ -209,8 +243,8 @@ unsafe fn advance_avx512<W: WindForce, P: PointLoads>(
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,avx")]
 #[allow(clippy::too_many_arguments)]
-unsafe fn advance_avx2<W: WindForce, P: PointLoads>(
-    ch: &mut Chain,
+unsafe fn advance_avx2<S: Stepped, W: WindForce, P: PointLoads>(
+    ch: &mut S,
     wind: &mut W,
     loads: &mut P,
     fw: &mut [f64],
@@ -223,12 +257,12 @@ unsafe fn advance_avx2<W: WindForce, P: PointLoads>(
     advance_body(ch, wind, loads, fw, co, t0_s, steps, measure, sums)
 }
 
-/// Advances `steps ≥ 1` steps from time `t0_s` with the chosen instruction set; the last one
-/// accumulates power sums if `measure`.
+/// Advances a plane or 3-D chain `steps ≥ 1` steps from time `t0_s` with the chosen instruction
+/// set; the last one accumulates power sums if `measure`.
 #[allow(clippy::too_many_arguments)]
-pub fn advance<W: WindForce, P: PointLoads>(
+pub fn advance<S: Stepped, W: WindForce, P: PointLoads>(
     isa: Isa,
-    ch: &mut Chain,
+    ch: &mut S,
     wind: &mut W,
     loads: &mut P,
     fw: &mut [f64],

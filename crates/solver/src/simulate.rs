@@ -1,11 +1,11 @@
 //! Scene → Outcome: builds the model (only the parts the scene needs), runs the time loop,
 //! measures the steady amplitude and frequency, and detects divergence.
 
-use crate::chain3::{advance3, Chain3};
+use crate::chain3::Chain3;
 use crate::coupling::{Dampers, NoLoads, PointLoads};
 use crate::damping;
 use crate::fatigue::{self, Fatigue};
-use crate::integrator::{advance, Coef, Isa, PowerSums};
+use crate::integrator::{advance, Coef, Isa, PowerSums, Stepped};
 use crate::mesh::Chain;
 use crate::probe::{dominant_frequency, Envelope, Ring};
 use crate::relax::{relax, StaticLoad};
@@ -327,7 +327,7 @@ fn failed_outcome(scene: &Scene, error: String) -> Outcome {
 
 /// What the time loop needs from a chain: the 2-D [`Chain`] or the 3-D [`Chain3`]. Chosen
 /// before the loop; the loop is generic over it (no dynamic dispatch inside).
-pub trait Body {
+pub trait Body: Stepped {
     /// Whether the body has a lateral coordinate (z).
     const LATERAL: bool;
     /// The x–y chain (positions, mass, stations) the recorders and dampers use.
@@ -339,6 +339,7 @@ pub trait Body {
     fn z_at(&self, s_m: f64) -> f64;
     /// `steps` steps of the body's kernel (eq. 20).
     #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
     fn advance<W: WindForce, P: PointLoads>(
         &mut self,
         isa: Isa,
@@ -350,7 +351,11 @@ pub trait Body {
         steps: usize,
         measure: bool,
         sums: &mut PowerSums,
-    );
+    ) where
+        Self: Sized,
+    {
+        advance(isa, self, wind, loads, fw, co, t0_s, steps, measure, sums)
+    }
 }
 
 impl Body for Chain {
@@ -367,21 +372,6 @@ impl Body for Chain {
     fn z_at(&self, _s_m: f64) -> f64 {
         0.0
     }
-    #[inline(always)]
-    fn advance<W: WindForce, P: PointLoads>(
-        &mut self,
-        isa: Isa,
-        wind: &mut W,
-        loads: &mut P,
-        fw: &mut [f64],
-        co: &Coef,
-        t0_s: f64,
-        steps: usize,
-        measure: bool,
-        sums: &mut PowerSums,
-    ) {
-        advance(isa, self, wind, loads, fw, co, t0_s, steps, measure, sums)
-    }
 }
 
 impl Body for Chain3 {
@@ -397,21 +387,6 @@ impl Body for Chain3 {
     }
     fn z_at(&self, s_m: f64) -> f64 {
         Chain3::z_at(self, s_m)
-    }
-    #[inline(always)]
-    fn advance<W: WindForce, P: PointLoads>(
-        &mut self,
-        isa: Isa,
-        wind: &mut W,
-        loads: &mut P,
-        fw: &mut [f64],
-        co: &Coef,
-        t0_s: f64,
-        steps: usize,
-        measure: bool,
-        sums: &mut PowerSums,
-    ) {
-        advance3(isa, self, wind, loads, fw, co, t0_s, steps, measure, sums)
     }
 }
 
