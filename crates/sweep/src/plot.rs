@@ -6,6 +6,7 @@
 use crate::read::{read_histories, read_runs};
 use crate::row::STANDARD_COLUMNS;
 use anyhow::{anyhow, bail, Result};
+use plotters::coord::ranged1d::ValueFormatter;
 use plotters::prelude::*;
 use plotters::style::{register_font, FontStyle};
 use serde_json::{Map, Value};
@@ -339,6 +340,76 @@ pub fn plot(dir: &Path, out_png: &Path, run_id: Option<&str>) -> Result<()> {
     Ok(())
 }
 
+/// Axes, one line per series (`alpha`, `width` px) and the legend, on either kind of x axis.
+fn draw_lines<'a, DB, X, Y>(
+    c: &mut ChartContext<'a, DB, Cartesian2d<X, Y>>,
+    x_desc: &str,
+    y_desc: &str,
+    series: &[(String, Vec<(f64, f64)>)],
+    alpha: f64,
+    width: u32,
+) -> Result<()>
+where
+    DB: DrawingBackend + 'a,
+    DB::ErrorType: 'static,
+    X: Ranged<ValueType = f64> + ValueFormatter<f64>,
+    Y: Ranged<ValueType = f64> + ValueFormatter<f64>,
+{
+    c.configure_mesh()
+        .x_desc(x_desc)
+        .y_desc(y_desc)
+        .label_style((FONT, 14))
+        .draw()
+        .map_err(pe)?;
+    for (i, (label, p)) in series.iter().enumerate() {
+        let color = Palette99::pick(i).mix(alpha);
+        c.draw_series(LineSeries::new(p.clone(), color.stroke_width(width)))
+            .map_err(pe)?
+            .label(label.clone())
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+            });
+    }
+    c.configure_series_labels()
+        .label_font((FONT, 13))
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .draw()
+        .map_err(pe)
+}
+
+/// The hidden temporary a PNG is drawn into before it is renamed into place.
+fn hidden_tmp(out_png: &Path) -> std::path::PathBuf {
+    out_png.with_file_name(format!(
+        ".{}.tmp.png",
+        out_png
+            .file_name()
+            .map(|f| f.to_string_lossy())
+            .unwrap_or_default()
+    ))
+}
+
+/// Renames the finished PNG into place and writes the `.txt` sidecar with the same numbers.
+fn publish_with_sidecar(
+    tmp_png: &Path,
+    out_png: &Path,
+    title: &str,
+    x_desc: &str,
+    y_desc: &str,
+    series: &[(String, Vec<(f64, f64)>)],
+) -> Result<()> {
+    std::fs::rename(tmp_png, out_png)
+        .map_err(|e| anyhow!("cannot write {}: {e}", out_png.display()))?;
+    let mut txt = format!("{title}\nx: {x_desc}\ny: {y_desc}\n");
+    for (label, p) in series {
+        let _ = writeln!(txt, "\n[{label}]");
+        for (x, y) in p {
+            let _ = writeln!(txt, "{x}\t{y}");
+        }
+    }
+    crate::store::write_atomic(&out_png.with_extension("txt"), &txt)
+}
+
 /// A single-panel line plot with x on a log scale, written atomically with a `.txt`
 /// sidecar of the same numbers; used by `aeolian damper` for the power characteristic.
 pub fn line_plot(
@@ -365,13 +436,7 @@ pub fn line_plot(
         bail!("nothing to plot");
     }
     let (y0, y1) = (y0.min(0.0), if y1 > y0 { y1 * 1.05 } else { y0 + 1.0 });
-    let tmp_png = out_png.with_file_name(format!(
-        ".{}.tmp.png",
-        out_png
-            .file_name()
-            .map(|f| f.to_string_lossy())
-            .unwrap_or_default()
-    ));
+    let tmp_png = hidden_tmp(out_png);
     {
         let root = BitMapBackend::new(&tmp_png, (1000, 600)).into_drawing_area();
         root.fill(&WHITE).map_err(pe)?;
@@ -383,40 +448,10 @@ pub fn line_plot(
         let mut c = b
             .build_cartesian_2d((x0..x1).log_scale(), y0..y1)
             .map_err(pe)?;
-        c.configure_mesh()
-            .x_desc(x_desc)
-            .y_desc(y_desc)
-            .label_style((FONT, 14))
-            .draw()
-            .map_err(pe)?;
-        for (i, (label, p)) in series.iter().enumerate() {
-            let color = Palette99::pick(i).mix(1.0);
-            c.draw_series(LineSeries::new(p.clone(), color.stroke_width(2)))
-                .map_err(pe)?
-                .label(label.clone())
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
-                });
-        }
-        c.configure_series_labels()
-            .label_font((FONT, 13))
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .draw()
-            .map_err(pe)?;
+        draw_lines(&mut c, x_desc, y_desc, series, 1.0, 2)?;
         root.present().map_err(pe)?;
     }
-    std::fs::rename(&tmp_png, out_png)
-        .map_err(|e| anyhow!("cannot write {}: {e}", out_png.display()))?;
-    let mut txt = format!("{title}\nx: {x_desc}\ny: {y_desc}\n");
-    for (label, p) in series {
-        let _ = writeln!(txt, "\n[{label}]");
-        for (x, y) in p {
-            let _ = writeln!(txt, "{x}\t{y}");
-        }
-    }
-    crate::store::write_atomic(&out_png.with_extension("txt"), &txt)?;
-    Ok(())
+    publish_with_sidecar(&tmp_png, out_png, title, x_desc, y_desc, series)
 }
 
 /// A trajectory plot with linear axes (e.g. a particle's vertical against its lateral
@@ -455,13 +490,7 @@ pub fn orbit_plot(
         (a - d, b + d)
     };
     let ((x0, x1), (y0, y1)) = (pad(x0, x1), pad(y0, y1));
-    let tmp_png = out_png.with_file_name(format!(
-        ".{}.tmp.png",
-        out_png
-            .file_name()
-            .map(|f| f.to_string_lossy())
-            .unwrap_or_default()
-    ));
+    let tmp_png = hidden_tmp(out_png);
     {
         let root = BitMapBackend::new(&tmp_png, (900, 700)).into_drawing_area();
         root.fill(&WHITE).map_err(pe)?;
@@ -471,38 +500,8 @@ pub fn orbit_plot(
             .x_label_area_size(45)
             .y_label_area_size(80);
         let mut c = b.build_cartesian_2d(x0..x1, y0..y1).map_err(pe)?;
-        c.configure_mesh()
-            .x_desc(x_desc)
-            .y_desc(y_desc)
-            .label_style((FONT, 14))
-            .draw()
-            .map_err(pe)?;
-        for (i, (label, p)) in series.iter().enumerate() {
-            let color = Palette99::pick(i).mix(0.8);
-            c.draw_series(LineSeries::new(p.clone(), color.stroke_width(1)))
-                .map_err(pe)?
-                .label(label.clone())
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
-                });
-        }
-        c.configure_series_labels()
-            .label_font((FONT, 13))
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .draw()
-            .map_err(pe)?;
+        draw_lines(&mut c, x_desc, y_desc, series, 0.8, 1)?;
         root.present().map_err(pe)?;
     }
-    std::fs::rename(&tmp_png, out_png)
-        .map_err(|e| anyhow!("cannot write {}: {e}", out_png.display()))?;
-    let mut txt = format!("{title}\nx: {x_desc}\ny: {y_desc}\n");
-    for (label, p) in series {
-        let _ = writeln!(txt, "\n[{label}]");
-        for (x, y) in p {
-            let _ = writeln!(txt, "{x}\t{y}");
-        }
-    }
-    crate::store::write_atomic(&out_png.with_extension("txt"), &txt)?;
-    Ok(())
+    publish_with_sidecar(&tmp_png, out_png, title, x_desc, y_desc, series)
 }
