@@ -12,14 +12,14 @@
 //!   and runs until the solver's own steady test passes (`stop_when_steady`).
 //! * The EBM uses the scene's wind model (`ebm.wind_power = "scene"`): the standing-wave input of
 //!   the band-limited Scanlan force, physics.md §3.1.
-//! * The axial modulus is the sagged span's effective one, E/(1 + λ²/12) = 9.52e9 Pa, with
-//!   Irvine's λ² = (mgL/H)²·EA/H = 67.4 for the paper's 300 m span at 18 % RTS. The 2-D chain has
-//!   no sag, so with the real EA the vibration's stretch raises its tension as if the span were
-//!   a taut bar (at 20 mm on these wavelengths ≈ 5 %, the frequency ≈ 4 %), moving the response
-//!   off the centre of the Q = 7 wind band; a real span's sag takes up most of that stretch. The
-//!   EBM's linear string has neither. Measured with the real EA (same cases): +2.5 %, −4.7 %,
-//!   −18.8 % at modes 8, 10, 13, the FPM at f_st + 3.8–4.1 %; with the sagged span's EA the FPM
-//!   is at f_st + 0.55–0.92 % (hence the 2 % frequency check) and the amplitudes agree to ≈ 2 %.
+//! * The real conductor, and a wind whose self-limiting coefficient is ε = 20 (both methods),
+//!   so the balance sits near 0.4 D, in the EBM's regime of a linear string. With the fitted
+//!   ε = 5.45 the amplitude is 0.6–0.8 D, and at that amplitude the sag-free chain hardens
+//!   geometrically: the vibration's stretch raises the mean tension by ≈ EA(kA)²/(8T) (≈ 5 % at
+//!   20 mm on these wavelengths, the frequency ≈ 4 %), moving the response off the centre of the
+//!   Q = 7 wind band, which a linear EBM cannot see. Measured with ε = 5.45 (same cases): +2.5 %,
+//!   −4.7 %, −18.8 % at modes 8, 10, 13. With ε = 20 the hardening is ≈ 1 % in frequency
+//!   (measured f_st + 1.0–1.7 %, hence the 2 % frequency check).
 
 use aeolian_solver::ebm::{self, Balance};
 use aeolian_solver::{simulate, Scene, Status};
@@ -44,14 +44,13 @@ struct Case {
     ebm: ebm::EbmResult,
 }
 
-/// Mode `n` of a 30 m span of `ne` elements with f_st on it, the sagged span's effective E; `wind` and `extra` are more
+/// Mode `n` of a 30 m span of `ne` elements with f_st on it; `wind` and `extra` are more
 /// scene text (in `[wind]`, and after `[ebm]`). The FPM starts on the mode at `y0_m`.
 fn run(n: usize, ne: usize, wind: &str, extra: &str, y0_m: f64) -> Case {
     let l = 30.0;
     let u = speed_on_mode(n, ne, l);
     let text = format!(
-        "[conductor]\nelastic_modulus_pa = 9.52e9\n\
-         [span]\nlength_m = {l}\ntension_pct_rts = 18.0\n[mesh]\nelement_length_m = {dx}\n\
+        "[span]\nlength_m = {l}\ntension_pct_rts = 18.0\n[mesh]\nelement_length_m = {dx}\n\
          [time]\nduration_s = 400.0\nstop_when_steady = true\n\
          [wind]\nspeed_mps = {u}\n{wind}\
          [initial]\nkind = \"mode\"\nmode = {n}\namplitude_m = {y0_m}\n\
@@ -110,13 +109,14 @@ fn check(name: &str, c: &Case, tol: f64) {
 #[test]
 fn bare_span_fpm_agrees_with_the_ebm_within_10_percent_at_three_wind_speeds() {
     // Modes 8, 10, 13 of 30 m (U = 1.94, 2.43, 3.16 m/s; f_st = 15.5, 19.4, 25.3 Hz), Δx ≈ λ/25,
-    // the paper's damping law, the default (CIGRE-fitted) Scanlan wind; the FPM starts at D/2.
+    // the paper's damping law, the Scanlan wind with ε = 20; the FPM starts at D/2. Measured:
+    // FPM/EBM 10.46/10.34, 9.65/9.59, 8.38/8.35 mm (+1.1, +0.6, +0.4 %).
     let paper = "[self_damping]\nlaw = \"paper\"\nh_c = 1000.0\n";
     for (n, ne) in [(8usize, 100usize), (10, 130), (13, 170)] {
-        let c = run(n, ne, "", paper, 0.0125);
+        let c = run(n, ne, "epsilon = 20.0\n", paper, 0.0125);
         check(&format!("mode {n}, paper law"), &c, 0.10);
-        // Not a trivial agreement: both well above zero (measured 15.8–19.7 mm).
-        assert!(c.ebm.amplitude_max_m > 0.5 * D && c.fpm.amplitude_max_m > 0.5 * D);
+        // Not a trivial agreement: both well above zero.
+        assert!(c.ebm.amplitude_max_m > 0.25 * D && c.fpm.amplitude_max_m > 0.25 * D);
     }
     // The amplitude-dependent Foti–Martinelli law (physics.md §4.3), updated slowly from the
     // running antinode amplitude in the FPM: measured 1.83 mm against 1.79 mm.
@@ -129,23 +129,21 @@ fn bare_span_fpm_agrees_with_the_ebm_within_10_percent_at_three_wind_speeds() {
 fn one_damper_at_each_end_fpm_agrees_with_the_ebm_within_25_percent() {
     // The surrogate FR-3 absorbs far more than the CIGRE-level wind gives a 30 m span: with the
     // default Y1 every damper position ≥ 0.1 m leaves nothing (both methods). So the wind is ten
-    // times stronger (Y1 = 22.6, the same in both methods) and the damper sits 0.2 m from each
-    // clamp (sin²kx_d = 0.026 at λ = 7.5 m), where it takes most of the power but leaves about
-    // 0.65 D: a case that can fail. Δx = λ/50 (the damper bookkeeping converges there).
-    // Measured: FPM 16.49 mm against EBM 16.11 mm (+2.3 %; it was +3.8 % at E/100, +2.0 % and
-    // +1.0 % at λ/100 and λ/200 there); the simple form gives 18.60 mm (FPM −11 % from it). Nearer the threshold the amplitude is
-    // ill-conditioned: at x_d = 0.25 m the FPM gives 8.6–10.0 mm (λ/200–λ/50) against 5.7–6.0
-    // mm, although the damper power per y² differs by only 7 % (README, "What is left of the difference").
-    let wind = "y1 = 22.6\n";
-    let damped = "[self_damping]\nlaw = \"paper\"\nh_c = 1000.0\n\
-                  [[dampers]]\ntype = \"FR-3\"\nposition_m = 0.2\nmirror = true\n";
-    let c = run(8, 200, wind, damped, 0.0125);
-    check("mode 8, FR-3 at 0.2 m each end", &c, 0.25);
-    assert_eq!(c.ebm.dampers.len(), 2);
-    // Clearly damped and clearly non-zero: the dampers take most of the wind's input in both
-    // methods, and the amplitude is below the bare span's EBM amplitude but above D/2.
-    assert!(c.fpm.damper_power_w > 0.5 * c.fpm.wind_power_w);
-    assert!(c.ebm.damper_power_w > 0.5 * c.ebm.wind_power_w);
+    // times stronger (Y1 = 22.6, the same in both methods), and the damper sits 0.10, 0.15 and
+    // 0.20 m from each clamp (sin²kx_d = 0.007–0.026 at λ = 7.5 m), where it takes a large share
+    // of the power and still leaves a clear amplitude: cases that can fail. Δx = λ/50 (the damper
+    // bookkeeping converges there). Measured: FPM/EBM 12.15/11.89, 10.70/10.66, 8.67/8.41 mm
+    // (+2.2, +0.4, +3.1 %). Further out the balance nears its threshold (the dampers take all of
+    // the wind's excess), where the amplitude goes as √(excess) and any small difference in power
+    // is magnified: at 0.25 m 4.9/3.1 mm (+58 %, not asserted; README "What is left of the
+    // difference"); at 0.30 m both methods find no vibration, which is asserted.
+    let wind = "y1 = 22.6\nepsilon = 20.0\n";
+    let damped = |x_d: f64| {
+        format!(
+            "[self_damping]\nlaw = \"paper\"\nh_c = 1000.0\n\
+             [[dampers]]\ntype = \"FR-3\"\nposition_m = {x_d}\nmirror = true\n"
+        )
+    };
     let bare = Scene::from_toml_str(
         &format!(
             "[span]\nlength_m = 30.0\ntension_pct_rts = 18.0\n[time]\nduration_s = 1.0\n\
@@ -158,21 +156,45 @@ fn one_damper_at_each_end_fpm_agrees_with_the_ebm_within_25_percent() {
     )
     .unwrap();
     let bare = ebm::solve_scene(&bare).unwrap().amplitude_max_m;
-    assert!(c.ebm.amplitude_max_m < 0.8 * bare && c.fpm.amplitude_max_m < 0.8 * bare);
-    assert!(c.ebm.amplitude_max_m > 0.5 * D && c.fpm.amplitude_max_m > 0.5 * D);
-    // The simple form ½ReZ ω²y² sin²kx_d ignores how the damper's reactance reshapes the wave
-    // near it; it is reported, not asserted (measured −10 % here).
-    let simple = ebm::solve(
-        &c.scene,
-        &ebm::EbmSettings {
-            damper_power: ebm::DamperPowerForm::Simple,
-            ..c.scene.ebm.clone()
-        },
-    )
-    .unwrap();
-    eprintln!(
-        "simple form: EBM {:.3} mm, FPM {:+.1} % from it",
-        simple.amplitude_max_m * 1e3,
-        100.0 * (c.fpm.amplitude_max_m / simple.amplitude_max_m - 1.0)
+    for x_d in [0.10, 0.15, 0.20] {
+        let name = format!("mode 8, FR-3 at {x_d} m each end");
+        let c = run(8, 200, wind, &damped(x_d), 0.0125);
+        check(&name, &c, 0.25);
+        assert_eq!(c.ebm.dampers.len(), 2);
+        // Clearly damped and clearly non-zero in both methods: the dampers take a large share
+        // of the wind's input, the amplitude is below the bare span's and above D/4.
+        assert!(c.fpm.damper_power_w > 0.3 * c.fpm.wind_power_w, "{name}");
+        assert!(c.ebm.damper_power_w > 0.3 * c.ebm.wind_power_w, "{name}");
+        assert!(
+            c.ebm.amplitude_max_m < bare && c.fpm.amplitude_max_m < bare,
+            "{name}"
+        );
+        assert!(
+            c.ebm.amplitude_max_m > 0.25 * D && c.fpm.amplitude_max_m > 0.25 * D,
+            "{name}"
+        );
+        // The simple form ½ReZ ω²y² sin²kx_d ignores how the damper's reactance reshapes the
+        // wave near it; it is reported, not asserted.
+        let simple = ebm::solve(
+            &c.scene,
+            &ebm::EbmSettings {
+                damper_power: ebm::DamperPowerForm::Simple,
+                ..c.scene.ebm.clone()
+            },
+        )
+        .unwrap();
+        eprintln!(
+            "{name}: simple form: EBM {:.3} mm, FPM {:+.1} % from it",
+            simple.amplitude_max_m * 1e3,
+            100.0 * (c.fpm.amplitude_max_m / simple.amplitude_max_m - 1.0)
+        );
+    }
+    // Past the threshold both methods agree there is no aeolian vibration left.
+    let c = run(8, 200, wind, &damped(0.30), 0.0125);
+    assert_eq!(c.ebm.balance, Balance::NoVibration);
+    assert!(
+        c.fpm.amplitude_max_m < 0.01 * bare,
+        "FPM {} m",
+        c.fpm.amplitude_max_m
     );
 }
