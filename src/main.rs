@@ -282,27 +282,13 @@ fn cmd_ebm(path: &Path, sets: &[String], json: bool) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-/// Writes `summary.json`, `scene.json` and `history.csv` into `dir`, each through a temporary
-/// name and a rename, so a reader never sees a half-written file.
+/// Writes `trajectory.png` (3-D runs), `history.csv`, `scene.json` and `summary.json` (last)
+/// into `dir`, each through a temporary name and a rename, so a reader never sees a
+/// half-written file.
 fn write_run_dir(dir: &Path, scene: &Scene, o: &Outcome, summary: &str) -> Result<()> {
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     let three_d = scene.three_d.is_some();
-    let mut csv = String::from(if three_d {
-        "probe,position_m,t_s,y_m,z_m\n"
-    } else {
-        "probe,position_m,t_s,y_m\n"
-    });
-    for (k, h) in o.histories.iter().enumerate() {
-        for (i, (t, y)) in h.t_s.iter().zip(&h.y_m).enumerate() {
-            if three_d {
-                let z = h.z_m.get(i).copied().unwrap_or(f64::NAN);
-                csv.push_str(&format!("{k},{},{t},{y:e},{z:e}\n", h.position_m));
-            } else {
-                csv.push_str(&format!("{k},{},{t},{y:e}\n", h.position_m));
-            }
-        }
-    }
-    write_atomic(&dir.join("history.csv"), &csv)?;
+    // The plot first: it is the one part that can fail on the data, and then nothing is written.
     if three_d && o.status == Status::Ok {
         // The trajectory of each probe in the cross-section: vertical against lateral
         // displacement from the static state, mm (the paper's Figs. 16–17).
@@ -333,6 +319,22 @@ fn write_run_dir(dir: &Path, scene: &Scene, o: &Outcome, summary: &str) -> Resul
             &series,
         )?;
     }
+    let mut csv = String::from(if three_d {
+        "probe,position_m,t_s,y_m,z_m\n"
+    } else {
+        "probe,position_m,t_s,y_m\n"
+    });
+    for (k, h) in o.histories.iter().enumerate() {
+        for (i, (t, y)) in h.t_s.iter().zip(&h.y_m).enumerate() {
+            if three_d {
+                let z = h.z_m.get(i).copied().unwrap_or(f64::NAN);
+                csv.push_str(&format!("{k},{},{t},{y:e},{z:e}\n", h.position_m));
+            } else {
+                csv.push_str(&format!("{k},{},{t},{y:e}\n", h.position_m));
+            }
+        }
+    }
+    write_atomic(&dir.join("history.csv"), &csv)?;
     write_atomic(
         &dir.join("scene.json"),
         &serde_json::to_string_pretty(scene)?,
@@ -391,7 +393,11 @@ fn print_human(scene: &Scene, o: &Outcome) {
         fa.bending_amplitude_pp_m * 1e3,
         fa.bending_stress_pa * 1e-6,
         fa.bending_strain_pp * 1e6,
-        if fa.within_endurance_limit { "within" } else { "OVER" },
+        match fa.within_endurance_limit {
+            Some(true) => "within",
+            Some(false) => "OVER",
+            None => "no verdict on",
+        },
         fa.bending_stress_antinode_pa * 1e-6
     );
     if let (Some(n), Some(h)) = (fa.safe_border_line_cycles, fa.safe_border_line_hours) {
@@ -565,6 +571,29 @@ fn cmd_tables(dir: &Path) -> Result<ExitCode> {
                 strain(r),
             ),
             None => println!("{kind:>6} {x:>6.1} (not in the dataset)"),
+        }
+    }
+    // What these numbers (ours, the EBM's and the strains) rest on, from the runs themselves.
+    let mut stand_ins: Vec<&str> = Vec::new();
+    for r in &runs {
+        for v in r
+            .get("stand_ins")
+            .and_then(|v| v.as_array())
+            .into_iter()
+            .flatten()
+        {
+            if let Some(t) = v.as_str() {
+                if !stand_ins.contains(&t) {
+                    stand_ins.push(t);
+                }
+            }
+        }
+    }
+    if !stand_ins.is_empty() {
+        println!();
+        println!("Stand-ins these runs rest on (the EBM column uses the same scenes):");
+        for t in stand_ins {
+            println!("  {t}");
         }
     }
     Ok(ExitCode::SUCCESS)

@@ -22,6 +22,7 @@ pub struct Chain3 {
     pub c: Chain,
     /// Lateral displacement from the static state at steps n and n−1, m.
     pub z: Vec<f64>,
+    /// (the n−1 one)
     pub zp: Vec<f64>,
     /// z components of the bar forces N·e (scratch of pass 1).
     pub fz: Vec<f64>,

@@ -128,6 +128,7 @@ pub struct EbmResult {
     pub self_damping_power_w: f64,
     /// All dampers together at the balance, W.
     pub damper_power_w: f64,
+    /// Each damper at the balance: its position, impedance Z, absorbed fraction E and power.
     pub dampers: Vec<EbmDamper>,
     /// `cigre` or `scene`.
     pub wind_power_source: WindPowerSource,

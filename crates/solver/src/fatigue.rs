@@ -44,9 +44,14 @@ pub fn bending_amplitude_pp_m(slope_rad: f64, tension_n: f64, ei_n_m2: f64) -> f
 /// The clamp slope of the chain from the amplitude `y1_m` of the particle `dx_m` from the clamp:
 /// the chain's nodes sit on sin(k_d x) with the discrete wavenumber of the frequency,
 /// sin(k_d Δx/2) = πΔx f/c (physics.md §2), and the slope is that of the continuum sine with the
-/// same amplitude, k·A with k = 2πf/c. Valid while no damper sits within the first element.
+/// same amplitude, k·A with k = 2πf/c. Valid while no damper sits within the first element;
+/// NaN at or above the chain's cut-off frequency.
 pub fn clamp_slope_rad(y1_m: f64, dx_m: f64, frequency_hz: f64, wave_speed_mps: f64) -> f64 {
-    let s = (std::f64::consts::PI * dx_m * frequency_hz / wave_speed_mps).min(1.0);
+    let s = std::f64::consts::PI * dx_m * frequency_hz / wave_speed_mps;
+    if s >= 1.0 {
+        // At or above the chain's cut-off c/(πΔx) no sine fits the nodes: no slope to give.
+        return f64::NAN;
+    }
     let kd_dx = 2.0 * s.asin();
     let k = 2.0 * std::f64::consts::PI * frequency_hz / wave_speed_mps;
     if kd_dx > 0.0 {
@@ -93,8 +98,8 @@ pub struct Fatigue {
     pub bending_stress_pa: f64,
     /// Bending strain peak-to-peak 2σ_a/E_a.
     pub bending_strain_pp: f64,
-    /// `bending_strain_pp` ≤ 150 µε.
-    pub within_endurance_limit: bool,
+    /// `bending_strain_pp` ≤ 150 µε (null when there is no strain to judge: a failed run).
+    pub within_endurance_limit: Option<bool>,
     /// Y_b from f·y_max instead (θ = 2πf y_max/c: one mode, no damper near the clamp), m.
     pub bending_amplitude_antinode_pp_m: f64,
     /// Stress from f·y_max, `π d E_a f y_max √(m/EI)`, Pa.
@@ -131,7 +136,7 @@ pub fn indicators(
         bending_amplitude_pp_m: y_b_pp,
         bending_stress_pa: sigma,
         bending_strain_pp: strain,
-        within_endurance_limit: strain <= ENDURANCE_STRAIN_PP,
+        within_endurance_limit: strain.is_finite().then_some(strain <= ENDURANCE_STRAIN_PP),
         bending_amplitude_antinode_pp_m: sigma_a / k,
         bending_stress_antinode_pa: sigma_a,
         bending_strain_antinode_pp: 2.0 * sigma_a / c.outer_wire_modulus_pa,

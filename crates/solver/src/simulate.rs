@@ -121,6 +121,7 @@ pub struct Outcome {
     /// 3-D runs with a static load: dynamic relaxation steps and final residual (largest net
     /// force on a particle / its static load). Null otherwise.
     pub relaxation_steps: Option<u64>,
+    /// The relaxation's final residual (see `relaxation_steps`).
     pub relaxation_residual: Option<f64>,
     #[serde(skip)]
     pub histories: Vec<ProbeHistory>,
@@ -332,6 +333,7 @@ pub trait Body: Stepped {
     const LATERAL: bool;
     /// The x–y chain (positions, mass, stations) the recorders and dampers use.
     fn chain(&self) -> &Chain;
+    /// The same, to write (the start-up impulse).
     fn chain_mut(&mut self) -> &mut Chain;
     /// Lateral displacement of every particle (empty in 2-D), m.
     fn lateral(&self) -> &[f64];
@@ -734,10 +736,11 @@ fn run_loop<B: Body, W: WindForce, P: PointLoads>(
         .as_deref()
         .and_then(crate::conductor::preset)
     {
-        if p.ei_min_n_m2 == scene.conductor.ei_min_n_m2
-            && p.outer_wire_modulus_pa == scene.conductor.outer_wire_modulus_pa
-        {
-            stand_ins.push("conductor.ei_min_n_m2, conductor.outer_wire_modulus_pa: computed from the stranding with handbook wire moduli, not measured (physics.md §1, §7)".to_string());
+        if p.ei_min_n_m2 == scene.conductor.ei_min_n_m2 {
+            stand_ins.push("conductor.ei_min_n_m2: computed from the stranding with handbook wire moduli, not measured (physics.md §1, §7)".to_string());
+        }
+        if p.outer_wire_modulus_pa == scene.conductor.outer_wire_modulus_pa {
+            stand_ins.push("conductor.outer_wire_modulus_pa: a handbook value for hard-drawn aluminium, not measured (physics.md §7)".to_string());
         }
     }
     for d in scene

@@ -503,5 +503,8 @@ fn clamp_strain_from_the_shape_matches_the_antinode_formula() {
         f.bending_stress_antinode_pa
     );
     assert!((f.bending_strain_pp - 2.0 * f.bending_stress_pa / 69e9).abs() < 1e-15);
-    assert_eq!(f.within_endurance_limit, f.bending_strain_pp <= 150e-6);
+    assert_eq!(
+        f.within_endurance_limit,
+        Some(f.bending_strain_pp <= 150e-6)
+    );
 }

@@ -237,7 +237,9 @@ fn rigid_cylinder_with_rising_wind_stays_locked_up_to_the_upper_edge_of_the_issu
     // each step starting from the last one's state (y, ẏ and the wake state, one fixed Δt), the
     // locked branch persists further. Measured: locked up to 5.42, unlocked from 5.44. The
     // harmonic balance's locked branch ends earlier (≈ 5.35): near its fold the first-harmonic
-    // balance is least exact. Tolerance ±0.05 on 5.4: half the last digit the issue gives.
+    // balance is least exact. Tolerance ±0.05 on 5.4: half the last digit the issue gives. The
+    // protocol (U_r swept upwards, each point continuing from the previous state) is that of
+    // Facchinetti et al.'s Fig. 5 as the public reproduction script runs it (U_r up, then down).
     let m = MU * RHO * D * D;
     let ws = 2.0 * PI * F_S;
     let k = m * ws * ws;

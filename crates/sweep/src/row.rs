@@ -237,10 +237,11 @@ pub fn outcome_row(
     r.wind_power_w = Some(o.wind_power_w);
     r.self_damping_power_w = Some(o.self_damping_power_w);
     r.energy_balance_error = Some(o.energy_balance_error);
-    r.bending_amplitude_pp_m = Some(o.fatigue.bending_amplitude_pp_m);
-    r.bending_strain_pp = Some(o.fatigue.bending_strain_pp);
-    r.bending_stress_pa = Some(o.fatigue.bending_stress_pa);
-    r.within_endurance_limit = Some(o.fatigue.within_endurance_limit);
+    let finite = |v: f64| v.is_finite().then_some(v);
+    r.bending_amplitude_pp_m = finite(o.fatigue.bending_amplitude_pp_m);
+    r.bending_strain_pp = finite(o.fatigue.bending_strain_pp);
+    r.bending_stress_pa = finite(o.fatigue.bending_stress_pa);
+    r.within_endurance_limit = o.fatigue.within_endurance_limit;
     r.amplitude_lateral_m = o.amplitude_lateral_m;
     r.sag_m = o.sag_m;
     r.blowout_m = o.blowout_m;

@@ -444,9 +444,11 @@ fn writer_loop(
         store.append(r).map_err(stop_on)
     };
     loop {
-        let wait = progress
-            .next_due()
-            .saturating_duration_since(Instant::now());
+        let mut due = progress.next_due();
+        if store.has_unsynced() {
+            due = due.min(last_sync + sync_every);
+        }
+        let wait = due.saturating_duration_since(Instant::now());
         match rx.recv_timeout(wait) {
             Ok(r) => {
                 let t = Instant::now();
@@ -463,14 +465,18 @@ fn writer_loop(
                     }
                 }
                 store.commit().map_err(stop_on)?;
-                if last_sync.elapsed() >= sync_every {
-                    store.sync().map_err(stop_on)?;
-                    last_sync = Instant::now();
-                }
                 stats.store_s += t.elapsed().as_secs_f64();
             }
             Err(RecvTimeoutError::Timeout) => {}
             Err(RecvTimeoutError::Disconnected) => break,
+        }
+        // Also when nothing else arrives (long runs): a published part waits at most
+        // `sync_every` for its fsync.
+        if store.has_unsynced() && last_sync.elapsed() >= sync_every {
+            let t = Instant::now();
+            store.sync().map_err(stop_on)?;
+            last_sync = Instant::now();
+            stats.store_s += t.elapsed().as_secs_f64();
         }
         progress.maybe_print();
     }

@@ -429,8 +429,11 @@ impl Store {
         };
         let runs_schema = runs_schema(axes);
         let mut stored = HashMap::new();
-        // Parts that cannot be decoded (only a machine crash between publishing and the next
-        // sync makes one): the runs part and its histories partner are moved aside below.
+        // Parts that cannot be decoded, or a runs part without its histories (only a machine
+        // crash between publishing and the next sync makes one): the runs part and its partner
+        // are moved aside below. Only the footer of a histories part is checked (reading every
+        // history back at each resume would cost more than the sweep's store); a crash leaves
+        // files cut short or empty, which the footer shows.
         let mut broken: Vec<String> = Vec::new();
         for h in parts(&hist_dir)? {
             if !decodes(&h)? {
@@ -439,7 +442,13 @@ impl Store {
         }
         for p in &existing_parts {
             let name = p.file_name().unwrap().to_string_lossy().into_owned();
-            if broken.contains(&name) {
+            // A runs part is published after its histories part, so one without it is what a
+            // machine crash before the sync left (the histories' directory entry never reached
+            // the disk): set aside too, and rerun.
+            if broken.contains(&name) || !hist_dir.join(&name).exists() {
+                if !broken.contains(&name) {
+                    broken.push(name);
+                }
                 continue;
             }
             let Ok((schema, batches)) = read_part(p, Some(&["run_id", "status"])) else {
@@ -489,7 +498,12 @@ impl Store {
                 for (d, tag) in [(&runs_dir, "runs"), (&hist_dir, "histories")] {
                     let from = d.join(name);
                     if from.exists() {
-                        let to = q.join(format!("{tag}-{name}"));
+                        let mut to = q.join(format!("{tag}-{name}"));
+                        let mut k = 1;
+                        while to.exists() {
+                            to = q.join(format!("{tag}-{name}.{k}"));
+                            k += 1;
+                        }
                         fs::rename(&from, &to).with_context(|| {
                             format!("cannot move the unreadable {} aside", from.display())
                         })?;
@@ -681,6 +695,11 @@ impl Store {
         publish(&tmp, &dest).with_context(|| format!("cannot publish {}", dest.display()))?;
         self.unsynced.push(dest);
         Ok(())
+    }
+
+    /// Whether parts were published since the last [`Store::sync`].
+    pub fn has_unsynced(&self) -> bool {
+        !self.unsynced.is_empty()
     }
 
     /// Fsyncs the parts published since the last call, then their directories: after it, a

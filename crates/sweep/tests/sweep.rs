@@ -308,6 +308,17 @@ fn parts_a_crash_left_unreadable_are_quarantined_and_rerun() {
     cut(&hist[hist.len() - 1]);
     let rep = run(&sweep, &out, 1);
     assert!(rep.ran >= 1 && rep.ran + rep.skipped == 4, "{rep}");
+    assert!(rep.to_string().contains("quarantine"), "{rep}");
+    assert_eq!(
+        rows_less_wall(&out),
+        before,
+        "every run exactly once, same values"
+    );
+    // A runs part whose histories part never reached the disk: set aside and rerun too.
+    let hist = parts("histories");
+    std::fs::remove_file(&hist[0]).unwrap();
+    let rep = run(&sweep, &out, 1);
+    assert!(rep.ran >= 1 && rep.ran + rep.skipped == 4, "{rep}");
     assert!(!rep.quarantined.is_empty());
     assert!(rep.to_string().contains("quarantine"), "{rep}");
     assert_eq!(
