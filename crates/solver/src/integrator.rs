@@ -223,40 +223,6 @@ impl Isa {
     }
 }
 
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f,avx512dq,avx2,avx")]
-#[allow(clippy::too_many_arguments)]
-unsafe fn advance_avx512<S: Stepped, W: WindForce, P: PointLoads>(
-    ch: &mut S,
-    wind: &mut W,
-    loads: &mut P,
-    fw: &mut [f64],
-    co: &Coef,
-    t0_s: f64,
-    steps: usize,
-    measure: bool,
-    sums: &mut PowerSums,
-) {
-    advance_body(ch, wind, loads, fw, co, t0_s, steps, measure, sums)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,avx")]
-#[allow(clippy::too_many_arguments)]
-unsafe fn advance_avx2<S: Stepped, W: WindForce, P: PointLoads>(
-    ch: &mut S,
-    wind: &mut W,
-    loads: &mut P,
-    fw: &mut [f64],
-    co: &Coef,
-    t0_s: f64,
-    steps: usize,
-    measure: bool,
-    sums: &mut PowerSums,
-) {
-    advance_body(ch, wind, loads, fw, co, t0_s, steps, measure, sums)
-}
-
 /// Advances a plane or 3-D chain `steps ≥ 1` steps from time `t0_s` with the chosen instruction
 /// set; the last one accumulates power sums if `measure`.
 #[allow(clippy::too_many_arguments)]
@@ -275,14 +241,8 @@ pub fn advance<S: Stepped, W: WindForce, P: PointLoads>(
     if steps == 0 {
         return;
     }
-    match isa {
-        // SAFETY: `Isa::detect`/`available` checked the CPU has these features.
-        #[cfg(target_arch = "x86_64")]
-        Isa::Avx512 => unsafe {
-            advance_avx512(ch, wind, loads, fw, co, t0_s, steps, measure, sums)
-        },
-        #[cfg(target_arch = "x86_64")]
-        Isa::Avx2 => unsafe { advance_avx2(ch, wind, loads, fw, co, t0_s, steps, measure, sums) },
-        _ => advance_body(ch, wind, loads, fw, co, t0_s, steps, measure, sums),
-    }
+    isa_dispatch!(isa, advance_body [S: Stepped, W: WindForce, P: PointLoads] (
+        ch: &mut S, wind: &mut W, loads: &mut P, fw: &mut [f64], co: &Coef, t0_s: f64,
+        steps: usize, measure: bool, sums: &mut PowerSums
+    ) -> ())
 }

@@ -2,6 +2,37 @@
 //! (Xie et al. 2017; equations as corrected in `shared/docs/physics.md`). Pure physics: no files,
 //! threads or progress bars.
 
+/// `isa_dispatch!(isa, body::<generics>(args) : [G: Bound, ...] (arg: Type, ...) -> R)` calls the
+/// `#[inline(always)]` function `body` compiled for the run-time instruction set `isa`
+/// (AVX-512, AVX2 or the baseline): it defines the two `#[target_feature]` copies in place and
+/// picks one. Every copy is the same code, so results are bit-identical (Rust never contracts
+/// a·b + c into an FMA on its own).
+macro_rules! isa_dispatch {
+    ($isa:expr, $body:ident [$($g:ident : $b:path),*] ($($a:ident : $t:ty),*) -> $r:ty) => {{
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx512f,avx512dq,avx2,avx")]
+        #[allow(clippy::too_many_arguments)]
+        unsafe fn avx512<$($g: $b),*>($($a: $t),*) -> $r {
+            $body($($a),*)
+        }
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx2,avx")]
+        #[allow(clippy::too_many_arguments)]
+        unsafe fn avx2<$($g: $b),*>($($a: $t),*) -> $r {
+            $body($($a),*)
+        }
+        match $isa {
+            // SAFETY: an `Isa` other than Baseline only comes from `Isa::detect` or a checked
+            // `Isa::available`: the CPU has its features.
+            #[cfg(target_arch = "x86_64")]
+            $crate::integrator::Isa::Avx512 => unsafe { avx512($($a),*) },
+            #[cfg(target_arch = "x86_64")]
+            $crate::integrator::Isa::Avx2 => unsafe { avx2($($a),*) },
+            _ => $body($($a),*),
+        }
+    }};
+}
+
 pub mod chain3;
 pub mod conductor;
 pub mod coupling;

@@ -74,8 +74,19 @@ impl Envelope {
         self.raw_min.fill(f64::INFINITY);
     }
 
-    /// Feeds one sample per channel. Returns the largest |value| seen (NaN if any is not finite),
-    /// which the caller uses to detect divergence.
+    /// Feeds one sample per channel with the loop compiled for `isa`. Returns the largest
+    /// |value| seen (NaN if any is not finite), which the caller uses to detect divergence.
+    pub fn sample_with(&mut self, isa: crate::integrator::Isa, v: &[f64]) -> f64 {
+        #[inline(always)]
+        fn body(e: &mut Envelope, v: &[f64]) -> f64 {
+            e.sample(v)
+        }
+        let e = self;
+        isa_dispatch!(isa, body [] (e: &mut Envelope, v: &[f64]) -> f64)
+    }
+
+    /// Feeds one sample per channel (see [`Envelope::sample_with`]).
+    #[inline(always)]
     pub fn sample(&mut self, v: &[f64]) -> f64 {
         let h = self.hp;
         let n = v.len();

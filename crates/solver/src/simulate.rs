@@ -626,9 +626,9 @@ fn run_loop<B: Body, W: WindForce, P: PointLoads>(
         }
         next_e += stride_e;
         env_count += 1;
-        let mut peak = env.sample(&body.chain().y[1..ne]);
+        let mut peak = env.sample_with(isa, &body.chain().y[1..ne]);
         if B::LATERAL {
-            let pz = env_z.sample(&body.lateral()[1..ne]);
+            let pz = env_z.sample_with(isa, &body.lateral()[1..ne]);
             peak = if peak.is_finite() && pz.is_finite() {
                 peak.max(pz)
             } else {
