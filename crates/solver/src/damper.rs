@@ -500,6 +500,8 @@ pub struct DamperStepper {
     f1_kg: f64,
     clamp_mass_kg: f64,
     dt_s: f64,
+    /// 1/(2Δt), for the centred velocities (a division kept out of the step).
+    half_inv_dt: f64,
     sides: [SideStep; MAX_SIDES],
 }
 
@@ -573,6 +575,7 @@ impl DamperStepper {
             f1_kg,
             clamp_mass_kg: params.clamp_mass_kg,
             dt_s,
+            half_inv_dt: 1.0 / (2.0 * dt_s),
             sides,
         }
     }
@@ -602,7 +605,7 @@ impl DamperStepper {
     /// Each side's predictor x_{n+1}(ü = 0) and the force offset f0 of [`Self::force_affine`].
     #[inline(always)]
     fn predict(&self, state: &DamperState) -> ([[f64; 2]; MAX_SIDES], f64) {
-        let h = 1.0 / (2.0 * self.dt_s);
+        let h = self.half_inv_dt;
         let mut q = [[0.0; 2]; MAX_SIDES];
         let mut f0 = 0.0;
         for (i, st) in self.sides.iter().enumerate().take(self.n_sides) {
@@ -626,7 +629,7 @@ impl DamperStepper {
     /// Moves the state to n + 1 from the predictor `q` and the clamp acceleration ü_n.
     #[inline(always)]
     fn finish(&self, state: &mut DamperState, q: &[[f64; 2]; MAX_SIDES], clamp_accel_mps2: f64) {
-        let h = 1.0 / (2.0 * self.dt_s);
+        let h = self.half_inv_dt;
         for (i, st) in self.sides.iter().enumerate().take(self.n_sides) {
             let xp = state.x_prev[i];
             let next = [
