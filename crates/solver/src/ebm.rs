@@ -396,20 +396,9 @@ pub fn solve(scene: &Scene, opts: &EbmSettings) -> Result<EbmResult, EbmError> {
         }
     );
     let mut stand_ins = damping::stand_ins(law, t_n, scene.conductor.rated_strength_n);
-    for s in scene
-        .dampers
-        .iter()
-        .filter(|s| s.params.surrogate && !s.mirrored)
-    {
-        stand_ins.push(format!(
-            "dampers {}: surrogate parameter set, not the manufacturer's data (physics.md §6)",
-            s.kind
-        ));
-    }
+    stand_ins.extend(scene.damper_stand_ins());
     if let (WindPowerSource::Scene, Some(p)) = (opts.wind_power, scanlan) {
-        if p.y1 == 2.26 && p.epsilon == 5.45 {
-            stand_ins.push("wind.y1, wind.epsilon: fitted to the CIGRE wind-power curve, not measured (physics.md §3.1)".to_string());
-        }
+        stand_ins.extend(p.stand_in());
     }
     Ok(EbmResult {
         amplitude_max_m: y,

@@ -420,10 +420,22 @@ pub struct ScanlanParams {
     pub band_q: f64,
 }
 
+/// Y1 and ε of the band-limited Scanlan force fitted to the CIGRE wind-power curve in the ½ρU²D
+/// convention (physics.md §3.1 [C]): the defaults, and a stand-in fit.
+pub const SCANLAN_FITTED_Y1: f64 = 2.26;
+pub const SCANLAN_FITTED_EPSILON: f64 = 5.45;
+
 impl ScanlanParams {
     /// Strouhal frequency f_st = St·U/D, Hz.
     pub fn strouhal_frequency_hz(&self, diameter_m: f64) -> f64 {
         self.strouhal * self.speed_mps / diameter_m
+    }
+    /// The `stand_ins` line when Y1 and ε are the fitted defaults.
+    pub fn stand_in(&self) -> Option<String> {
+        (self.y1 == SCANLAN_FITTED_Y1 && self.epsilon == SCANLAN_FITTED_EPSILON).then(|| {
+            "wind.y1, wind.epsilon: fitted to the CIGRE wind-power curve, not measured (physics.md §3.1)"
+                .to_string()
+        })
     }
 }
 
@@ -479,6 +491,21 @@ pub struct Output {
 }
 
 impl Scene {
+    /// The `stand_ins` lines of the scene's dampers: one per surrogate parameter set placed
+    /// (a mirrored copy is not listed again), physics.md §6.
+    pub fn damper_stand_ins(&self) -> Vec<String> {
+        self.dampers
+            .iter()
+            .filter(|d| d.params.surrogate && !d.mirrored)
+            .map(|d| {
+                format!(
+                    "dampers {}: surrogate parameter set, not the manufacturer's data (physics.md §6)",
+                    d.kind
+                )
+            })
+            .collect()
+    }
+
     /// Parses a scene from TOML text, applies `--set` overrides, resolves and validates it.
     /// `file` names the source in errors.
     pub fn from_toml_str(
@@ -1079,8 +1106,9 @@ fn resolve_wind(ck: &Check, w: RawWind, cond: &Conductor) -> Result<Wind, SceneE
                     "wind.air_density_kg_m3",
                     w.air_density_kg_m3.unwrap_or(1.225),
                 )?,
-                y1: ck.finite("wind.y1", w.y1.unwrap_or(2.26))?,
-                epsilon: ck.non_negative("wind.epsilon", w.epsilon.unwrap_or(5.45))?,
+                y1: ck.finite("wind.y1", w.y1.unwrap_or(SCANLAN_FITTED_Y1))?,
+                epsilon: ck
+                    .non_negative("wind.epsilon", w.epsilon.unwrap_or(SCANLAN_FITTED_EPSILON))?,
                 y2: ck.finite("wind.y2", w.y2.unwrap_or(0.0))?,
                 lift_coefficient: ck
                     .finite("wind.lift_coefficient", w.lift_coefficient.unwrap_or(0.0))?,

@@ -743,20 +743,9 @@ fn run_loop<B: Body, W: WindForce, P: PointLoads>(
             stand_ins.push("conductor.outer_wire_modulus_pa: a handbook value for hard-drawn aluminium, not measured (physics.md §7)".to_string());
         }
     }
-    for d in scene
-        .dampers
-        .iter()
-        .filter(|d| d.params.surrogate && !d.mirrored)
-    {
-        stand_ins.push(format!(
-            "dampers {}: surrogate parameter set, not the manufacturer's data (physics.md §6)",
-            d.kind
-        ));
-    }
+    stand_ins.extend(scene.damper_stand_ins());
     if let Wind::Scanlan(p) = &scene.wind {
-        if p.y1 == 2.26 && p.epsilon == 5.45 {
-            stand_ins.push("wind.y1, wind.epsilon: fitted to the CIGRE wind-power curve, not measured (physics.md §3.1)".to_string());
-        }
+        stand_ins.extend(p.stand_in());
     }
     if let Wind::WakeOscillator(p) = &scene.wind {
         if p.parameters == WakeSet::CigreCalibrated

@@ -378,6 +378,18 @@ where
         .map_err(pe)
 }
 
+/// ((x min, x max), (y min, y max)) over the finite points of `series` (±∞ when there are none).
+fn bounds(series: &[(String, Vec<(f64, f64)>)]) -> ((f64, f64), (f64, f64)) {
+    let empty = (f64::INFINITY, f64::NEG_INFINITY);
+    series
+        .iter()
+        .flat_map(|(_, p)| p.iter().copied())
+        .filter(|(x, y)| x.is_finite() && y.is_finite())
+        .fold((empty, empty), |((x0, x1), (y0, y1)), (x, y)| {
+            ((x0.min(x), x1.max(x)), (y0.min(y), y1.max(y)))
+        })
+}
+
 /// The hidden temporary a PNG is drawn into before it is renamed into place.
 fn hidden_tmp(out_png: &Path) -> std::path::PathBuf {
     out_png.with_file_name(format!(
@@ -420,18 +432,7 @@ pub fn line_plot(
     series: &[(String, Vec<(f64, f64)>)],
 ) -> Result<()> {
     ensure_font()?;
-    let pts = || {
-        series
-            .iter()
-            .flat_map(|(_, p)| p.iter().copied())
-            .filter(|(x, y)| x.is_finite() && y.is_finite())
-    };
-    let (x0, x1) = pts().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), (x, _)| {
-        (a.min(x), b.max(x))
-    });
-    let (y0, y1) = pts().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), (_, y)| {
-        (a.min(y), b.max(y))
-    });
+    let ((x0, x1), (y0, y1)) = bounds(series);
     if !(x0 < x1) {
         bail!("nothing to plot");
     }
@@ -465,19 +466,7 @@ pub fn orbit_plot(
     series: &[(String, Vec<(f64, f64)>)],
 ) -> Result<()> {
     ensure_font()?;
-    let pts = || {
-        series
-            .iter()
-            .flat_map(|(_, p)| p.iter().copied())
-            .filter(|(x, y)| x.is_finite() && y.is_finite())
-    };
-    let fold = |f: fn(&(f64, f64)) -> f64| {
-        pts().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
-            (a.min(f(&p)), b.max(f(&p)))
-        })
-    };
-    let (x0, x1) = fold(|p| p.0);
-    let (y0, y1) = fold(|p| p.1);
+    let ((x0, x1), (y0, y1)) = bounds(series);
     if !(x0.is_finite() && y0.is_finite()) {
         bail!("nothing to plot");
     }
