@@ -600,15 +600,15 @@ fn cmd_tables(dir: &Path) -> Result<ExitCode> {
 }
 
 /// The dampers `arg` names: a catalogue entry, or the (unmirrored) dampers of a scene file.
-fn dampers_of(arg: &str) -> Result<Vec<aeolian_solver::damper::DamperParams>> {
-    if let Some(p) = aeolian_solver::damper::catalogue(arg) {
+fn dampers_of(arg: &str) -> Result<Vec<aeolian_solver::model::damper::DamperParams>> {
+    if let Some(p) = aeolian_solver::model::damper::catalogue(arg) {
         return Ok(vec![p]);
     }
     let path = Path::new(arg);
     if !path.exists() {
         bail!(
             "`{arg}` is neither a catalogue damper ({}) nor a scene file",
-            aeolian_solver::damper::CATALOGUE_NAMES.join(", ")
+            aeolian_solver::model::damper::CATALOGUE_NAMES.join(", ")
         );
     }
     let scene = load_scene(path, &[])?;
@@ -649,7 +649,7 @@ fn cmd_damper(
             .map(|&f| {
                 let z = d.impedance(f);
                 serde_json::json!({
-                    "freq_hz": f, "z_re_n_s_per_m": z.re, "z_im_n_s_per_m": z.im, "z_abs_n_s_per_m": z.abs(),
+                    "freq_hz": f, "z_re_n_s_per_m": z.re, "z_im_n_s_per_m": z.im, "z_abs_n_s_per_m": z.norm(),
                     "z_phase_deg": z.arg().to_degrees(), "power_per_velocity_sq_w_s2_per_m2": d.power_per_velocity_sq(f),
                 })
             })

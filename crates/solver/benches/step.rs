@@ -3,14 +3,18 @@
 //! straightforward implementation of the same step, measured in the same run. Best of several
 //! repetitions, since these machines are shared and noisy: quote the ratios.
 
-use aeolian_solver::chain3::Chain3;
-use aeolian_solver::coupling::NoLoads;
-use aeolian_solver::integrator::{advance, Coef, Isa, PowerSums};
-use aeolian_solver::reference::ReferenceChain;
-use aeolian_solver::relax::{relax, StaticLoad};
-use aeolian_solver::simulate::initial_chain;
-use aeolian_solver::wind::ScanlanBand;
-use aeolian_solver::{damping, Scene};
+use aeolian_solver::kernel::chain3::Chain3;
+use aeolian_solver::kernel::loads::NoLoads;
+use aeolian_solver::kernel::reference::ReferenceChain;
+use aeolian_solver::kernel::relax::{relax, StaticLoad};
+use aeolian_solver::kernel::{
+    coef::{Coef, PowerSums},
+    isa::Isa,
+    step::advance,
+};
+use aeolian_solver::model::wind::ScanlanBand;
+use aeolian_solver::run::initial_chain;
+use aeolian_solver::{model::self_damping as damping, Scene};
 use std::time::Instant;
 
 const SCENE: &str = include_str!("../../../examples/paper.toml");
@@ -36,7 +40,7 @@ fn main() {
         scene.span.tension_n,
         scene.conductor.mass_kg_per_m,
     );
-    let aeolian_solver::scene::Wind::Scanlan(wp) = scene.wind.clone() else {
+    let aeolian_solver::model::wind::Wind::Scanlan(wp) = scene.wind.clone() else {
         unreachable!()
     };
     let d = scene.conductor.diameter_m;

@@ -1,4 +1,4 @@
-//! The consistency test between the two methods (physics.md §5): with the same wind power and the
+//! The consistency test between the two methods (docs/physics.md §5): with the same wind power and the
 //! same self-damping law, the FPM's steady span-max amplitude agrees with the energy balance
 //! method's, within 10 % on a bare span at three wind speeds and within 25 % with one damper at
 //! each end. Run in release mode (`make test`).
@@ -6,12 +6,12 @@
 //! Choices, so that the two methods answer the same question:
 //! * The EBM balances one standing wave at f_st; the FPM locks to a span mode. Each wind speed is
 //!   chosen so that f_st sits exactly on a mode of the discrete chain, U = f_n·D/St with
-//!   f_n = (c/πΔx) sin(nπΔx/2L) (physics.md §2), so both are at the same frequency and the wind's
+//!   f_n = (c/πΔx) sin(nπΔx/2L) (docs/physics.md §2), so both are at the same frequency and the wind's
 //!   band-pass has unit gain there.
 //! * The FPM starts on that mode (`initial.kind = "mode"`), at an amplitude away from the answer,
 //!   and runs until the solver's own steady test passes (`stop_when_steady`).
 //! * The EBM uses the scene's wind model (`ebm.wind_power = "scene"`): the standing-wave input of
-//!   the band-limited Scanlan force, physics.md §3.1.
+//!   the band-limited Scanlan force, docs/physics.md §3.1.
 //! * The real conductor, and a wind whose self-limiting coefficient is ε = 20 (both methods),
 //!   so the balance sits near 0.4 D, in the EBM's regime of a linear string. With the fitted
 //!   ε = 5.45 the amplitude is 0.6–0.8 D, and at that amplitude the sag-free chain hardens
@@ -118,7 +118,7 @@ fn bare_span_fpm_agrees_with_the_ebm_within_10_percent_at_three_wind_speeds() {
         // Not a trivial agreement: both well above zero.
         assert!(c.ebm.amplitude_max_m > 0.25 * D && c.fpm.amplitude_max_m > 0.25 * D);
     }
-    // The amplitude-dependent Foti–Martinelli law (physics.md §4.3), updated slowly from the
+    // The amplitude-dependent Foti–Martinelli law (docs/physics.md §4.3), updated slowly from the
     // running antinode amplitude in the FPM: measured 1.83 mm against 1.79 mm.
     let c = run(8, 100, "", "[self_damping]\nlaw = \"foti\"\n", 0.003);
     check("mode 8, Foti law", &c, 0.10);

@@ -1,9 +1,9 @@
-//! The energy balance method (physics.md §5) and the Foti–Martinelli law (§4.3) against values
+//! The energy balance method (docs/physics.md §5) and the Foti–Martinelli law (§4.3) against values
 //! written out here: a bisection of the balance and a hand computation.
 
-use aeolian_solver::damping::{self, foti_power_w_per_m};
 use aeolian_solver::ebm::{self, Balance};
-use aeolian_solver::scene::SelfDamping;
+use aeolian_solver::model::self_damping::SelfDamping;
+use aeolian_solver::model::self_damping::{self as damping, foti_power_w_per_m};
 use aeolian_solver::Scene;
 use std::f64::consts::PI;
 
@@ -107,7 +107,7 @@ fn ebm_amplitude_matches_a_bisection_written_out() {
 
 #[test]
 fn scanlan_wind_power_is_the_reduced_power_of_physics_md_at_f_st() {
-    // physics.md §3.1: P/(f³D⁴) = (π²ρY1/(2St)) a² (1 − 3εa²/16); at a = 0.5, f = 16 Hz:
+    // docs/physics.md §3.1: P/(f³D⁴) = (π²ρY1/(2St)) a² (1 − 3εa²/16); at a = 0.5, f = 16 Hz:
     // (π² × 1.225 × 2.26/0.4) × 0.25 × (1 − 3 × 5.45 × 0.25/16) = 68.3088 × 0.25 × 0.744531
     // = 12.71442, times f³D⁴ = 4096 × 3.90625e-7 = 1.6e-3 → 0.0203431 W/m.
     let s = Scene::from_toml_str(
@@ -116,7 +116,7 @@ fn scanlan_wind_power_is_the_reduced_power_of_physics_md_at_f_st() {
         &[],
     )
     .unwrap();
-    let aeolian_solver::scene::Wind::Scanlan(p) = &s.wind else {
+    let aeolian_solver::model::wind::Wind::Scanlan(p) = &s.wind else {
         panic!()
     };
     let hand = PI * PI * 1.225 * 2.26 / 0.4 * 0.25 * (1.0 - 3.0 * 5.45 * 0.25 / 16.0) * 1.6e-3;

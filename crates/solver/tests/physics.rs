@@ -1,12 +1,16 @@
-//! Physics tests of the core solver, each against an independent reference (physics.md §8).
+//! Physics tests of the core solver, each against an independent reference (docs/physics.md §8).
 //! Run in release mode (`make test`).
 
-use aeolian_solver::coupling::NoLoads;
-use aeolian_solver::integrator::{advance, Coef, Isa, PowerSums};
-use aeolian_solver::mesh::Chain;
-use aeolian_solver::reference::ReferenceChain;
-use aeolian_solver::simulate::{initial_chain, simulate_with};
-use aeolian_solver::wind::NoWind;
+use aeolian_solver::kernel::chain::Chain;
+use aeolian_solver::kernel::loads::NoLoads;
+use aeolian_solver::kernel::loads::NoWind;
+use aeolian_solver::kernel::reference::ReferenceChain;
+use aeolian_solver::kernel::{
+    coef::{Coef, PowerSums},
+    isa::Isa,
+    step::advance,
+};
+use aeolian_solver::run::{initial_chain, simulate_with};
 use aeolian_solver::{simulate, RunOptions, Scene, Status};
 use std::f64::consts::PI;
 
@@ -21,7 +25,7 @@ fn scene(extra: &str) -> Scene {
     Scene::from_toml_str(&text, "test.toml", &[]).unwrap_or_else(|e| panic!("{e}"))
 }
 
-/// Exact frequency of mode n of the discrete chain (physics.md §2).
+/// Exact frequency of mode n of the discrete chain (docs/physics.md §2).
 fn chain_freq(n: usize, dx: f64, l: f64, t: f64) -> f64 {
     let c = (t / M).sqrt();
     c / (PI * dx) * (n as f64 * PI * dx / (2.0 * l)).sin()
@@ -480,7 +484,7 @@ fn each_table_iv_damper_lowers_the_span_amplitude() {
 }
 
 /// The clamp strain from the simulated shape (the chain's slope at the clamp) and from f·y_max
-/// (physics.md §7) are the same relation for one standing wave (fatigue.rs): on a span vibrating
+/// (docs/physics.md §7) are the same relation for one standing wave (fatigue.rs): on a span vibrating
 /// freely in one mode they must agree. What is left: the span maximum is read on particles, at
 /// most cos(kΔx/2) = 0.6 % below the antinode here; 1 mm keeps the geometric stiffening of the
 /// frequency (which the slope's k = 2πf/c would see) under 0.01 %.

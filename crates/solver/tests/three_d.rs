@@ -2,11 +2,11 @@
 //! independent reference: the elastic catenary, the blow-out angle, Irvine's out-of-plane
 //! frequency, the exact discrete-chain frequency and the 2-D path. Run in release mode.
 
-use aeolian_solver::chain3::{step3, Chain3};
-use aeolian_solver::integrator::{Coef, PowerSums};
-use aeolian_solver::mesh::Chain;
-use aeolian_solver::relax::{relax, StaticLoad};
-use aeolian_solver::wind::NoWind;
+use aeolian_solver::kernel::chain::Chain;
+use aeolian_solver::kernel::chain3::{step3, Chain3};
+use aeolian_solver::kernel::coef::{Coef, PowerSums};
+use aeolian_solver::kernel::loads::NoWind;
+use aeolian_solver::kernel::relax::{relax, StaticLoad};
 use aeolian_solver::{simulate, Outcome, Scene, Status};
 use std::f64::consts::PI;
 
@@ -52,7 +52,7 @@ fn elastic_catenary(l: f64, h: f64, w: f64, ea: f64) -> (f64, f64) {
 
 #[test]
 fn static_sag_and_support_tension_match_the_elastic_catenary() {
-    // 300 m at 18 % RTS (H = 23 058 N): sag ≈ 8.08 m (physics.md §1).
+    // 300 m at 18 % RTS (H = 23 058 N): sag ≈ 8.08 m (docs/physics.md §1).
     let o = sagged(300.0, 18.0, 1.0, "");
     assert_eq!(o.status, Status::Ok, "{:?}", o.error);
     let h = 0.18 * RTS;
@@ -191,7 +191,7 @@ fn first_swing_frequency_of_the_sagged_span_is_irvines() {
     assert!((f / f_irvine - 1.0).abs() < 0.02, "{f} vs {f_irvine}");
 }
 
-/// Exact frequency of mode n of the discrete chain (physics.md §2).
+/// Exact frequency of mode n of the discrete chain (docs/physics.md §2).
 fn chain_freq(n: usize, dx: f64, l: f64, t: f64) -> f64 {
     let c = (t / M).sqrt();
     c / (PI * dx) * (n as f64 * PI * dx / (2.0 * l)).sin()
@@ -232,11 +232,11 @@ impl With3d for Scene {
     /// The same scene on the 3-D path (dimensions = 3, no gravity, no drag).
     fn clone_with_3d(&self) -> Scene {
         let mut s = self.clone();
-        s.three_d = Some(aeolian_solver::scene::ThreeD {
+        s.three_d = Some(aeolian_solver::config::ThreeD {
             gravity: false,
             gravity_mps2: G,
             drag_coefficient: 0.0,
-            drag_start: aeolian_solver::scene::DragStart::Static,
+            drag_start: aeolian_solver::config::DragStart::Static,
             relaxation_tolerance: 1e-6,
             relaxation_max_steps: 1000,
         });

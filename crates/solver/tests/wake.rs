@@ -1,6 +1,6 @@
-//! Tests of the wake-oscillator wind (physics.md §3.2), each against an independent reference:
+//! Tests of the wake-oscillator wind (docs/physics.md §3.2), each against an independent reference:
 //! the harmonic balance of the coupled equations and the linear coupled-mode flutter band (both
-//! derived below), the exact discrete-chain mode frequencies (physics.md §2), and the energy
+//! derived below), the exact discrete-chain mode frequencies (docs/physics.md §2), and the energy
 //! balance. Run in release mode.
 //!
 //! Facchinetti, de Langre & Biolley (J. Fluids Struct. 19, 2004), §4.2 (their Figs. 5–7): St =
@@ -11,9 +11,10 @@
 //! could not be found in the stored sources, so the assertions below are against the analysis,
 //! and against the lock-in band the issue quotes for this case (U_r ≈ 4.8–5.4).
 
-use aeolian_solver::integrator::Coef;
-use aeolian_solver::scene::{WakeParams, WakeSet};
-use aeolian_solver::wind::{WakeOscillator, WindForce};
+use aeolian_solver::kernel::coef::Coef;
+use aeolian_solver::kernel::loads::WindForce;
+use aeolian_solver::model::wind::WakeOscillator;
+use aeolian_solver::model::wind::{WakeParams, WakeSet};
 use aeolian_solver::{simulate, Scene, Status};
 use std::f64::consts::PI;
 
@@ -285,7 +286,7 @@ const C_MPS: f64 = 116.880_7; // √(T/m) at 18 % RTS: √(23 058 / 1.688)
 const SPAN_M: f64 = 20.0;
 const DX_M: f64 = 0.25;
 
-/// Exact frequency of mode n of the discrete chain (physics.md §2).
+/// Exact frequency of mode n of the discrete chain (docs/physics.md §2).
 fn chain_freq(n: usize) -> f64 {
     C_MPS / (PI * DX_M) * (n as f64 * PI * DX_M / (2.0 * SPAN_M)).sin()
 }

@@ -1,7 +1,7 @@
 //! One row of the runs table, made from a planned run and its outcome.
 
 use crate::plan::{AxisColumn, Planned};
-use aeolian_solver::simulate::ProbeHistory;
+use aeolian_solver::ProbeHistory;
 use aeolian_solver::{Outcome, Scene, Status};
 
 /// Names of the standard runs columns, in order (axis columns, `scene_json` and `outcome_json`

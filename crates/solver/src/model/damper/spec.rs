@@ -1,7 +1,7 @@
 //! `[[dampers]]` in the scene: which Stockbridge damper, where, and how it couples to the span.
 
-use crate::damper::{catalogue, DamperParams, DamperSide, CATALOGUE_NAMES};
-use crate::scene::SceneError;
+use crate::check::SceneError;
+use crate::model::damper::stockbridge::{catalogue, DamperParams, DamperSide, CATALOGUE_NAMES};
 use serde::{Deserialize, Serialize};
 
 /// A `[[dampers]]` table as written.
@@ -22,7 +22,7 @@ pub struct RawDamper {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Coupling {
-    /// Each side's two DOFs integrated in time, base-excited by the clamp (physics.md §6 [D]).
+    /// Each side's two DOFs integrated in time, base-excited by the clamp (docs/physics.md §6 [D]).
     Dynamic,
     /// The paper's: an equivalent spring and dashpot from Z(ω_st).
     Impedance,

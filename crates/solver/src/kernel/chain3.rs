@@ -8,9 +8,10 @@
 //! in 2-D. With no static load the offsets are zero and the arithmetic is the 2-D kernel's,
 //! operation for operation (a test checks the two paths agree).
 
-use crate::integrator::{Coef, PowerSums, Stepped};
-use crate::mesh::Chain;
-use crate::wind::WindForce;
+use crate::kernel::chain::Chain;
+use crate::kernel::coef::{Coef, PowerSums};
+use crate::kernel::loads::WindForce;
+use crate::kernel::step::Stepped;
 
 /// The 3-D chain.
 #[derive(Clone, Debug)]
@@ -35,7 +36,7 @@ pub struct Chain3 {
     /// Static vertical and lateral positions of every particle, m.
     pub ys: Vec<f64>,
     pub zs: Vec<f64>,
-    /// Bar law `N = max(0, t_r + k (l − l_r))` (paper eq. 18 in total form, physics.md §2; a
+    /// Bar law `N = max(0, t_r + k (l − l_r))` (paper eq. 18 in total form, docs/physics.md §2; a
     /// slack bar carries nothing): reference tension, N.
     pub t_r_n: f64,
     /// Bar stiffness k, N/m.

@@ -76,7 +76,7 @@ impl Envelope {
 
     /// Feeds one sample per channel with the loop compiled for `isa`. Returns the largest
     /// |value| seen (NaN if any is not finite), which the caller uses to detect divergence.
-    pub fn sample_with(&mut self, isa: crate::integrator::Isa, v: &[f64]) -> f64 {
+    pub fn sample_with(&mut self, isa: crate::kernel::isa::Isa, v: &[f64]) -> f64 {
         #[inline(always)]
         fn body(e: &mut Envelope, v: &[f64]) -> f64 {
             e.sample(v)

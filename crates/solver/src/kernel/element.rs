@@ -3,7 +3,7 @@
 /// Force of one bar on its left particle, given the bar vector `(dx, dy)` = x_B − x_A.
 ///
 /// `N = T0 + EA·(l − l0)/l0` along the current unit vector e = (dx, dy)/l: the rigid-body part of
-/// the motion drops out because only the length enters (paper eq. 18, physics.md §2). Returns
+/// the motion drops out because only the length enters (paper eq. 18, docs/physics.md §2). Returns
 /// `N·e` (the force on A; B gets the opposite). `k_n_per_m` is EA/l0.
 #[inline(always)]
 pub fn bar_force(dx: f64, dy: f64, t0_n: f64, k_n_per_m: f64, l0_m: f64) -> (f64, f64) {

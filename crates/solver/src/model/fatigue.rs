@@ -1,4 +1,4 @@
-//! Fatigue indicators at the suspension clamp (physics.md §7): the bending amplitude Y_b at
+//! Fatigue indicators at the suspension clamp (docs/physics.md §7): the bending amplitude Y_b at
 //! 89 mm from the clamp, the Poffenberger–Swart stress and strain, and the checks against the
 //! 150 µε peak-to-peak endurance limit and the CIGRE safe border line.
 //!
@@ -9,12 +9,12 @@
 //! recorder 89 mm out would read. With θ = k·y_max (one standing wave, no damper between the
 //! antinode and the clamp) both of §7's formulas are this same relation, which the tests use.
 
-use crate::conductor::Conductor;
+use crate::model::conductor::Conductor;
 use serde::Serialize;
 
 /// Distance from the clamp's last point of contact at which Y_b is defined (IEEE 1965), m.
 pub const X_B_M: f64 = 0.089;
-/// Endurance limit for ACSR, bending strain peak-to-peak (IEEE/EPRI), physics.md §7.
+/// Endurance limit for ACSR, bending strain peak-to-peak (IEEE/EPRI), docs/physics.md §7.
 pub const ENDURANCE_STRAIN_PP: f64 = 150e-6;
 
 /// p = √(T/EI), 1/m: the inverse length of the bending boundary layer at the clamp.
@@ -23,7 +23,7 @@ pub fn boundary_layer_p_per_m(tension_n: f64, ei_n_m2: f64) -> f64 {
 }
 
 /// Poffenberger–Swart `K = E_a d p² / [4(e^{−p x_b} − 1 + p x_b)]`, Pa per metre of Y_b
-/// (peak-to-peak), giving the zero-to-peak stress σ_a = K·Y_b (physics.md §7).
+/// (peak-to-peak), giving the zero-to-peak stress σ_a = K·Y_b (docs/physics.md §7).
 pub fn poffenberger_swart_k_pa_per_m(
     wire_diameter_m: f64,
     wire_modulus_pa: f64,
@@ -43,7 +43,7 @@ pub fn bending_amplitude_pp_m(slope_rad: f64, tension_n: f64, ei_n_m2: f64) -> f
 
 /// The clamp slope of the chain from the amplitude `y1_m` of the particle `dx_m` from the clamp:
 /// the chain's nodes sit on sin(k_d x) with the discrete wavenumber of the frequency,
-/// sin(k_d Δx/2) = πΔx f/c (physics.md §2), and the slope is that of the continuum sine with the
+/// sin(k_d Δx/2) = πΔx f/c (docs/physics.md §2), and the slope is that of the continuum sine with the
 /// same amplitude, k·A with k = 2πf/c. Valid while no damper sits within the first element;
 /// NaN at or above the chain's cut-off frequency.
 pub fn clamp_slope_rad(y1_m: f64, dx_m: f64, frequency_hz: f64, wave_speed_mps: f64) -> f64 {
@@ -61,7 +61,7 @@ pub fn clamp_slope_rad(y1_m: f64, dx_m: f64, frequency_hz: f64, wave_speed_mps: 
     }
 }
 
-/// Stress from the antinode amplitude, `σ_a = π d E_a f y_max √(m/EI)` (physics.md §7), Pa.
+/// Stress from the antinode amplitude, `σ_a = π d E_a f y_max √(m/EI)` (docs/physics.md §7), Pa.
 pub fn stress_from_antinode_pa(c: &Conductor, frequency_hz: f64, amplitude_max_m: f64) -> f64 {
     std::f64::consts::PI
         * c.outer_wire_diameter_m
@@ -73,7 +73,7 @@ pub fn stress_from_antinode_pa(c: &Conductor, frequency_hz: f64, amplitude_max_m
 
 /// Cycles to the CIGRE safe border line for multilayer ACSR at zero-to-peak stress σ_a:
 /// `σ_a = A N^b` with A = 450 MPa, b = −0.20 for N ≤ 1.56e7, A = 263 MPa, b = −0.17 above
-/// (physics.md §7). Infinite at zero stress.
+/// (docs/physics.md §7). Infinite at zero stress.
 pub fn safe_border_line_cycles(stress_pa: f64) -> f64 {
     let s_mpa = stress_pa * 1e-6;
     if s_mpa <= 0.0 {
@@ -87,7 +87,7 @@ pub fn safe_border_line_cycles(stress_pa: f64) -> f64 {
     }
 }
 
-/// The fatigue indicators of one run (physics.md §7), with EImin. Amplitudes zero-to-peak unless
+/// The fatigue indicators of one run (docs/physics.md §7), with EImin. Amplitudes zero-to-peak unless
 /// `_pp`; stresses zero-to-peak.
 #[derive(Clone, Copy, Debug, Serialize)]
 pub struct Fatigue {
@@ -149,7 +149,7 @@ pub fn indicators(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::conductor::preset;
+    use crate::model::conductor::preset;
 
     /// K by hand for LGJ-500/45 at 18 % RTS: T = 23 058 N, EI = 31.5 N·m², d = 3.6 mm,
     /// E_a = 69 GPa: p = √(23058/31.5) = 27.0555 /m; p·x_b = 2.40794; e^{−2.40794} = 0.090001;

@@ -3,31 +3,14 @@
 //! moves it by `a·P` after the bare step: dampers cost nothing where a scene has none, and the
 //! damper force can be solved implicitly together with the clamp motion it depends on.
 
-use crate::damper::{DamperState, DamperStepper};
-use crate::damper_spec::{Coupling, DamperSpec};
-use crate::integrator::{Coef, PowerSums};
-use crate::mesh::Chain;
-
-/// Loads applied after each bare step (`ch.y` holds the predicted d_{n+1}, `ch.yp` d_n).
-pub trait PointLoads {
-    /// Adds the loads' displacement `a·P` to the predicted positions; on measuring steps adds
-    /// the power the loads take out of the conductor to `sums.damper_w`.
-    fn apply<const MEASURE: bool>(&mut self, ch: &mut Chain, co: &Coef, sums: &mut PowerSums);
-    /// Called before the loop and whenever the step coefficients change (an amplitude-dependent
-    /// law updating μ), so constants that depend on them are made outside the time step.
-    fn set_coef(&mut self, _co: &Coef) {}
-}
-
-/// No point loads: the step runs the bare chain.
-pub struct NoLoads;
-
-impl PointLoads for NoLoads {
-    #[inline(always)]
-    fn apply<const MEASURE: bool>(&mut self, _ch: &mut Chain, _co: &Coef, _sums: &mut PowerSums) {}
-}
+use crate::kernel::chain::Chain;
+use crate::kernel::coef::{Coef, PowerSums};
+use crate::kernel::loads::PointLoads;
+use crate::model::damper::spec::{Coupling, DamperSpec};
+use crate::model::damper::stepper::{DamperState, DamperStepper};
 
 enum Model {
-    /// Each side's two DOFs integrated in time, base-excited by the clamp (physics.md §6 [D]).
+    /// Each side's two DOFs integrated in time, base-excited by the clamp (docs/physics.md §6 [D]).
     Dynamic {
         stepper: DamperStepper,
         state: DamperState,

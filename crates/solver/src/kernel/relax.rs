@@ -3,14 +3,14 @@
 //! mass-proportional μ damping), and the unstretched length that gives the target horizontal
 //! tension H (the everyday-stress convention: `span.tension_*` is H of the static state).
 //!
-//! Model conventions (physics.md §2, §3.3, §8): the conductor's mass per length m is per unit
+//! Model conventions (docs/physics.md §2, §3.3, §8): the conductor's mass per length m is per unit
 //! length as strung, so a particle carries M = m·S/n with S the static arc length and n the
 //! number of bars; gravity −M g along y and drag F_z·S/n along z act on every interior particle.
 //! A bar is linear-elastic about its unstretched length L_u: N = (EA/L_u)(l − L_u), slack below.
 
-use crate::chain3::{step3, Chain3};
-use crate::integrator::{Coef, PowerSums};
-use crate::wind::NoWind;
+use crate::kernel::chain3::{step3, Chain3};
+use crate::kernel::coef::{Coef, PowerSums};
+use crate::kernel::loads::NoWind;
 
 /// What the static solve did and found.
 #[derive(Clone, Debug)]

@@ -1,56 +1,16 @@
-//! The damped central-difference step (paper eq. 20), its stability limit, and the run-time
-//! choice of vector instructions.
+//! The damped central-difference step (paper eq. 20, docs/physics.md §2), its stability limit,
+//! and [`advance`], the inner loop of a run through the run-time instruction-set dispatch.
 
-use crate::coupling::PointLoads;
-use crate::element::chain_forces;
-use crate::mesh::Chain;
-use crate::wind::WindForce;
+use crate::kernel::chain::Chain;
+use crate::kernel::coef::{Coef, PowerSums};
+use crate::kernel::element::chain_forces;
+use crate::kernel::isa::Isa;
+use crate::kernel::loads::{PointLoads, WindForce};
 
-/// Explicit stability limit Δt_crit = Δx/√(EA/m) (physics.md §2): the highest axial chain mode
+/// Explicit stability limit Δt_crit = Δx/√(EA/m) (docs/physics.md §2): the highest axial chain mode
 /// has ω = 2c_ax/Δx and the central difference needs ω·Δt ≤ 2.
 pub fn stability_limit_s(element_length_m: f64, axial_wave_speed_mps: f64) -> f64 {
     element_length_m / axial_wave_speed_mps
-}
-
-/// Coefficients of eq. 20: `d_{n+1} = a·F + b·d_n − c·d_{n−1}` with
-/// a = 2Δt²/((2+μΔt)M), b = 4/(2+μΔt), c = (2−μΔt)/(2+μΔt).
-#[derive(Clone, Copy, Debug)]
-pub struct Coef {
-    pub a: f64,
-    pub b: f64,
-    pub c: f64,
-    pub dt_s: f64,
-    /// μ, 1/s.
-    pub mu_per_s: f64,
-    pub mass_kg: f64,
-}
-
-impl Coef {
-    pub fn new(dt_s: f64, mu_per_s: f64, mass_kg: f64) -> Coef {
-        let d = 2.0 + mu_per_s * dt_s;
-        Coef {
-            a: 2.0 * dt_s * dt_s / (d * mass_kg),
-            b: 4.0 / d,
-            c: (2.0 - mu_per_s * dt_s) / d,
-            dt_s,
-            mu_per_s,
-            mass_kg,
-        }
-    }
-}
-
-/// Power sums sampled on measuring steps, with the central velocity (d_{n+1} − d_{n−1})/(2Δt)
-/// the scheme itself uses for its damping term, so the bookkeeping is the scheme's own.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct PowerSums {
-    /// Σ_steps Σ_i F_wind,i · v_i, W.
-    pub wind_w: f64,
-    /// Σ_steps Σ_i μ M |v_i|², W.
-    pub self_damping_w: f64,
-    /// Σ_steps power taken out of the conductor by point loads (dampers), W.
-    pub damper_w: f64,
-    /// Number of measuring steps summed.
-    pub samples: u64,
 }
 
 /// One time step of the chain: bar forces (pass 1), wind forces, and the update of every interior
@@ -115,7 +75,7 @@ pub fn step<W: WindForce, const MEASURE: bool>(
 }
 
 /// A chain the damped central difference advances: the plane [`Chain`] or the 3-D
-/// [`crate::chain3::Chain3`]. One [`advance`] (and its instruction-set variants) serves both.
+/// [`crate::kernel::chain3::Chain3`]. One [`advance`] (and its instruction-set variants) serves both.
 pub trait Stepped {
     /// One step of eq. 20 with the wind (point loads come after, from the caller).
     fn step<W: WindForce, const MEASURE: bool>(
@@ -171,55 +131,6 @@ fn advance_body<S: Stepped, W: WindForce, P: PointLoads>(
     if measure {
         ch.step::<W, true>(wind, fw, co, t0_s + plain as f64 * co.dt_s, sums);
         loads.apply::<true>(ch.plane(), co, sums);
-    }
-}
-
-/// Vector instruction set used by the step, detected at run time (sweeps run on nodes that may
-/// differ from the build machine). Every variant gives bit-identical results: the code is the
-/// same and Rust never contracts a·b + c into an FMA on its own.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Isa {
-    Avx512,
-    Avx2,
-    Baseline,
-}
-
-impl Isa {
-    /// The best set this CPU has.
-    pub fn detect() -> Isa {
-        #[cfg(target_arch = "x86_64")]
-        {
-            if std::is_x86_feature_detected!("avx512f") && std::is_x86_feature_detected!("avx512dq")
-            {
-                return Isa::Avx512;
-            }
-            if std::is_x86_feature_detected!("avx2") {
-                return Isa::Avx2;
-            }
-        }
-        Isa::Baseline
-    }
-    /// Whether this CPU can run `self`.
-    pub fn available(self) -> bool {
-        match self {
-            Isa::Baseline => true,
-            #[cfg(target_arch = "x86_64")]
-            Isa::Avx2 => std::is_x86_feature_detected!("avx2"),
-            #[cfg(target_arch = "x86_64")]
-            Isa::Avx512 => {
-                std::is_x86_feature_detected!("avx512f")
-                    && std::is_x86_feature_detected!("avx512dq")
-            }
-            #[cfg(not(target_arch = "x86_64"))]
-            _ => false,
-        }
-    }
-    pub fn name(self) -> &'static str {
-        match self {
-            Isa::Avx512 => "avx512",
-            Isa::Avx2 => "avx2",
-            Isa::Baseline => "baseline",
-        }
     }
 }
 

@@ -21,7 +21,7 @@ pub struct ReferenceChain {
 }
 
 impl ReferenceChain {
-    pub fn from_chain(ch: &crate::mesh::Chain) -> Self {
+    pub fn from_chain(ch: &crate::kernel::chain::Chain) -> Self {
         let n = ch.particles();
         let particles = (0..n)
             .map(|i| Particle {

@@ -75,7 +75,7 @@ impl Chain {
         for j in 0..self.elements() {
             // Mean of the two levels: the half-step energy of the leapfrog scheme.
             let s = |x: &[f64], y: &[f64]| {
-                crate::element::bar_energy(
+                crate::kernel::element::bar_energy(
                     x[j + 1] - x[j],
                     y[j + 1] - y[j],
                     self.tension_n,

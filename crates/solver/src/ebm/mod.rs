@@ -1,61 +1,20 @@
-//! The energy balance method (EBM, physics.md §5): the industry baseline against which the
+//! The energy balance method (EBM, docs/physics.md §5): the industry baseline against which the
 //! time-domain FPM is checked. One standing wave `y = y_max sin kx cos ωt` over the span at one
 //! frequency; the steady antinode amplitude balances the wind input against self-damping and the
 //! dampers, `L·P_w(y, f) = L·P_c(y, f, T) + Σ P_d(y, f)`, solved by bisection on (0, 5D].
 //!
 //! Everything here is a pure function of the resolved [`Scene`]: the self-damping laws are
-//! `damping.rs`'s, the damper impedance is `damper.rs`'s, and the dampers are the scene's own
-//! (positions and mirrors as `damper_spec.rs` resolved them for the time-domain solver).
+//! `model/self_damping.rs`'s, the damper impedance is `model/damper/stockbridge.rs`'s, and the
+//! dampers are the scene's own (positions and mirrors as `model/damper/spec.rs` resolved them for the time-domain solver).
 
-use crate::damper::Complex;
-use crate::damping;
-use crate::scene::{ScanlanParams, Scene, SelfDamping, Wind};
-use serde::{Deserialize, Serialize};
+pub use crate::config::ebm_settings::{DamperPowerForm, EbmSettings, WindPowerSource};
+use crate::config::stand_ins::damper_stand_ins;
+use crate::config::Scene;
+use crate::model::damper::Complex;
+use crate::model::self_damping::{self as damping, SelfDamping};
+use crate::model::wind::{ScanlanParams, Wind};
+use serde::Serialize;
 use std::f64::consts::PI;
-
-/// Where the EBM's wind power comes from (scene key `ebm.wind_power`).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum WindPowerSource {
-    /// The CIGRE curve with the turbulence reduction (physics.md §5): the industry baseline.
-    #[default]
-    Cigre,
-    /// The scene's own wind model, as its standing-wave energy input (physics.md §3.1): the same
-    /// wind power as the time-domain solver's, for comparing the two methods.
-    Scene,
-}
-
-/// Which damper power formula the EBM uses (scene key `ebm.damper_power`, physics.md §5).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum DamperPowerForm {
-    /// Semi-infinite string with a point impedance: the absorbed fraction E of the incident wave.
-    #[default]
-    Wave,
-    /// `½ Re Z ω² y_max² sin²(k x_d)`: the damper does not disturb the standing wave.
-    Simple,
-}
-
-/// The `[ebm]` table of a scene: settings of `aeolian ebm`, ignored by `aeolian run`.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
-pub struct EbmSettings {
-    /// `ebm.wind_power`: CIGRE (default) or the scene's model.
-    pub wind_power: WindPowerSource,
-    /// `ebm.damper_power`: the wave form (default) or the simple form.
-    pub damper_power: DamperPowerForm,
-    /// Longitudinal turbulence intensity I_v (0–1) of the CIGRE wind power's reduction
-    /// 1/√(1 + (I_v/0.09)²) (physics.md §5, Foti & Martinelli). Not used with `wind_power = scene`.
-    pub turbulence_intensity: f64,
-    /// Frequency at which to balance, Hz; default the Strouhal frequency f_st.
-    pub frequency_hz: Option<f64>,
-}
-
-impl EbmSettings {
-    /// True when every setting is its default (then the scene's canonical JSON leaves them out).
-    pub fn is_default(&self) -> bool {
-        *self == EbmSettings::default()
-    }
-}
 
 /// Why the EBM cannot run on a scene: the key to change and what is wrong.
 #[derive(Clone, Debug, PartialEq)]
@@ -103,7 +62,7 @@ pub struct EbmDamper {
     pub absorbed_fraction: f64,
     /// Mean power the damper takes at the balance, W.
     pub power_w: f64,
-    /// True for a stand-in parameter set (FR-3, FR-4: physics.md §6).
+    /// True for a stand-in parameter set (FR-3, FR-4: docs/physics.md §6).
     pub surrogate: bool,
 }
 
@@ -144,19 +103,19 @@ pub struct EbmResult {
     pub stand_ins: Vec<String>,
 }
 
-/// The CIGRE reduced wind power P_w/(f³D⁴) at a = y_max/D, W/(m·Hz³·m⁴) (physics.md §5):
+/// The CIGRE reduced wind power P_w/(f³D⁴) at a = y_max/D, W/(m·Hz³·m⁴) (docs/physics.md §5):
 /// `−99.73 a³ + 101.62 a² + 0.1627 a + 0.2256` (peak 15.97 at a = 0.68, zero at a = 1.023).
 pub fn cigre_reduced_power(a: f64) -> f64 {
     ((-99.73 * a + 101.62) * a + 0.1627) * a + 0.2256
 }
 
-/// Turbulence reduction of the CIGRE wind power, 1/√(1 + (I_v/0.09)²) (physics.md §5).
+/// Turbulence reduction of the CIGRE wind power, 1/√(1 + (I_v/0.09)²) (docs/physics.md §5).
 pub fn turbulence_factor(turbulence_intensity: f64) -> f64 {
     1.0 / (1.0 + (turbulence_intensity / 0.09).powi(2)).sqrt()
 }
 
 /// CIGRE wind power per unit length, W/m: `f³ D⁴ · cigre_reduced_power(y/D)` times the turbulence
-/// factor (physics.md §5).
+/// factor (docs/physics.md §5).
 pub fn cigre_power_w_per_m(y_m: f64, f_hz: f64, diameter_m: f64, turbulence_intensity: f64) -> f64 {
     f_hz.powi(3)
         * diameter_m.powi(4)
@@ -164,41 +123,19 @@ pub fn cigre_power_w_per_m(y_m: f64, f_hz: f64, diameter_m: f64, turbulence_inte
         * turbulence_factor(turbulence_intensity)
 }
 
-/// Frequency response H(f) of the band-pass the Scanlan Y1 term acts on (physics.md §3.1 [D]):
-/// `H = (i f f_st/Q)/(f_st² − f² + i f f_st/Q)`, unit gain and zero phase at f_st; 1 for the
-/// literal form (`band_q = 0`). The continuous-time form of the solver's bilinear resonator.
-pub fn scanlan_band_response(p: &ScanlanParams, diameter_m: f64, f_hz: f64) -> Complex {
-    if p.band_q == 0.0 {
-        return Complex::new(1.0, 0.0);
-    }
-    let f0 = p.strouhal_frequency_hz(diameter_m);
-    let num = Complex::new(0.0, f_hz * f0 / p.band_q);
-    num / Complex::new(f0 * f0 - f_hz * f_hz, f_hz * f0 / p.band_q)
-}
+/// The Scanlan force's band-pass response (see [`crate::model::wind::scanlan::band_response`]).
+pub use crate::model::wind::scanlan::band_response as scanlan_band_response;
+/// The Scanlan force's standing-wave power (see [`crate::model::wind::scanlan::power_w_per_m`]).
+pub use crate::model::wind::scanlan::power_w_per_m as scanlan_power_w_per_m;
 
-/// Span-averaged energy input per unit length of the Scanlan force (physics.md §3.1) into the
-/// standing wave `y = y0 sin kx cos ωt` at `f_hz`, W/m. With `c1 = ½ρU D Y1` and the band-pass H
-/// (so y_f = H y): `P = c1 ω² y0²/4 · Re H · (1 − 3ε|H|² a²/16)`, a = y0/D (time average of
-/// `(1 − ε y_f²/D²) ẏ_f ẏ` with ⟨sin²kx⟩ = ½, ⟨sin⁴kx⟩ = 3/8). At f = f_st, H = 1 and this is
-/// physics.md's `P/(f³D⁴) = (π²ρY1/(2St)) a² (1 − 3εa²/16)`. The Y2 term is conservative and the
-/// forced C_L term is not a standing-wave self-excitation: neither enters.
-pub fn scanlan_power_w_per_m(p: &ScanlanParams, diameter_m: f64, y_m: f64, f_hz: f64) -> f64 {
-    let h = scanlan_band_response(p, diameter_m, f_hz);
-    let g2 = h.re * h.re + h.im * h.im;
-    let a = y_m / diameter_m;
-    let c1 = 0.5 * p.air_density_kg_m3 * p.speed_mps * diameter_m * p.y1;
-    let w = 2.0 * PI * f_hz;
-    c1 * w * w * y_m * y_m / 4.0 * h.re * (1.0 - 3.0 * p.epsilon * g2 * a * a / 16.0)
-}
-
-/// Damper power, simple form (physics.md §5): `½ Re Z ω² y_max² sin²(k x_d)`, W.
+/// Damper power, simple form (docs/physics.md §5): `½ Re Z ω² y_max² sin²(k x_d)`, W.
 pub fn damper_power_simple_w(z: Complex, f_hz: f64, y_max_m: f64, k_per_m: f64, x_d_m: f64) -> f64 {
     let w = 2.0 * PI * f_hz;
     0.5 * z.re * w * w * y_max_m * y_max_m * (k_per_m * x_d_m).sin().powi(2)
 }
 
 /// Absorbed fraction of the incident wave power by a point impedance Z at distance `x_d_m` from a
-/// clamp on a semi-infinite string (physics.md §5): with z = Z/Z_c, θ = k x_d,
+/// clamp on a semi-infinite string (docs/physics.md §5): with z = Z/Z_c, θ = k x_d,
 /// `E = 4 Re z sin²θ / [(1 + Re z)² sin²θ + (Im z sin θ − cos θ)²]`.
 pub fn absorbed_fraction(z: Complex, z_c_n_s_per_m: f64, k_per_m: f64, x_d_m: f64) -> f64 {
     let (zr, zi) = (z.re / z_c_n_s_per_m, z.im / z_c_n_s_per_m);
@@ -210,7 +147,7 @@ pub fn absorbed_fraction(z: Complex, z_c_n_s_per_m: f64, k_per_m: f64, x_d_m: f6
     4.0 * zr * s * s / den
 }
 
-/// Damper power, wave form (physics.md §5): `a_inc = y_max/(1 + √(1 − E))`,
+/// Damper power, wave form (docs/physics.md §5): `a_inc = y_max/(1 + √(1 − E))`,
 /// `P_d = E · ½ Z_c ω² a_inc²`, W.
 pub fn damper_power_wave_w(
     z: Complex,
@@ -263,7 +200,7 @@ pub fn solve_scene(scene: &Scene) -> Result<EbmResult, EbmError> {
     solve(scene, &scene.ebm)
 }
 
-/// Solves the energy balance (physics.md §5) for `scene` with `opts`: the steady antinode
+/// Solves the energy balance (docs/physics.md §5) for `scene` with `opts`: the steady antinode
 /// amplitude, its frequency, the three powers at the balance and the assumptions.
 pub fn solve(scene: &Scene, opts: &EbmSettings) -> Result<EbmResult, EbmError> {
     let d = scene.conductor.diameter_m;
@@ -396,7 +333,7 @@ pub fn solve(scene: &Scene, opts: &EbmSettings) -> Result<EbmResult, EbmError> {
         }
     );
     let mut stand_ins = damping::stand_ins(law, t_n, scene.conductor.rated_strength_n);
-    stand_ins.extend(scene.damper_stand_ins());
+    stand_ins.extend(damper_stand_ins(scene));
     if let (WindPowerSource::Scene, Some(p)) = (opts.wind_power, scanlan) {
         stand_ins.extend(p.stand_in());
     }
@@ -426,7 +363,7 @@ mod tests {
 
     #[test]
     fn cigre_curve_has_its_published_peak_and_zero() {
-        // physics.md §5: peak 15.97 at a = 0.68, zero at a = 1.023.
+        // docs/physics.md §5: peak 15.97 at a = 0.68, zero at a = 1.023.
         assert!((cigre_reduced_power(0.68) - 15.97).abs() < 0.01);
         assert!(cigre_reduced_power(1.023).abs() < 0.05);
     }

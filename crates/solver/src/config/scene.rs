@@ -1,0 +1,302 @@
+//! The scene: one TOML file describes one run. Parsing (unknown keys are errors), `--set`
+//! overrides by dotted path, the defaults (each model owns its own), and validation with errors
+//! that name the file, the key and the allowed range (docs/scenes.md).
+//!
+//! Each table is resolved by its owner: `[conductor]`, `[wind]` and `[self_damping]` by their
+//! models, `[[dampers]]` by the damper spec, `[initial]` and `[ebm]` here in `config/`, and the
+//! span, mesh, time, output and 3-D keys by [`super::sections`].
+
+use super::ebm_settings::{self, EbmSettings, RawEbm};
+use super::initial::{self, Initial, RawInitial};
+use super::sections::{self, RawMesh, RawOutput, RawRelaxation, RawSpan, RawTime};
+use super::set::{parse_value, set_path};
+use crate::check::{first_line, Check, SceneError};
+use crate::model::conductor::{self, Conductor, RawConductor};
+use crate::model::damper::{spec as damper_spec, DamperSpec, RawDamper};
+use crate::model::self_damping::{self, SelfDamping};
+use crate::model::wind::{self, Wind};
+use serde::{Deserialize, Serialize};
+
+/// A scene as written: each table in its owner's raw form (`[wind]` and `[self_damping]` stay
+/// tables until their model is known).
+#[derive(Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+struct RawScene {
+    #[serde(default)]
+    conductor: RawConductor,
+    span: Option<RawSpan>,
+    #[serde(default)]
+    mesh: RawMesh,
+    time: Option<RawTime>,
+    #[serde(default)]
+    wind: toml::Table,
+    #[serde(default)]
+    self_damping: toml::Table,
+    #[serde(default)]
+    initial: RawInitial,
+    #[serde(default)]
+    output: RawOutput,
+    #[serde(default)]
+    dampers: Vec<RawDamper>,
+    #[serde(default)]
+    ebm: RawEbm,
+    #[serde(default)]
+    relaxation: RawRelaxation,
+}
+
+/// A fully resolved, validated scene: every default filled in. Its JSON form is canonical
+/// (fixed field order), so a hash of it identifies a run.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Scene {
+    pub conductor: Conductor,
+    pub span: Span,
+    pub mesh: Mesh,
+    pub time: Time,
+    pub wind: Wind,
+    pub self_damping: SelfDamping,
+    pub initial: Initial,
+    pub output: Output,
+    pub dampers: Vec<DamperSpec>,
+    /// Settings of the energy balance method (`aeolian ebm`, docs/physics.md §5); the time-domain run
+    /// ignores them. Left out of the canonical JSON when all default, so run ids do not change.
+    #[serde(default, skip_serializing_if = "EbmSettings::is_default")]
+    pub ebm: EbmSettings,
+    /// The 3-D model's settings; `None` for a plane (2-D) scene, which runs the 2-D path and
+    /// whose canonical JSON (and so its run id) is what it was before the 3-D path existed.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub three_d: Option<ThreeD>,
+}
+
+/// Settings of the 3-D path (x along the span, y vertical with gravity along −y, z lateral
+/// along the wind). Chosen when `span.gravity = true` or `span.dimensions = 3`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ThreeD {
+    /// Self-weight on (`span.gravity`). With it `span.tension_*` is the horizontal tension H of
+    /// the static equilibrium (the everyday-stress convention).
+    pub gravity: bool,
+    /// Standard gravity g, m/s².
+    pub gravity_mps2: f64,
+    /// Drag coefficient C_D of the lateral drag F_z = ½ρU²D·C_D per length (paper eq. 21,
+    /// docs/physics.md §3.3); 0 without wind.
+    pub drag_coefficient: f64,
+    /// Whether the drag is in the static equilibrium the run starts from (`static`) or applied
+    /// suddenly at t = 0 to the span at rest under its weight (`step`, the paper's start).
+    pub drag_start: DragStart,
+    /// Dynamic relaxation stops when the largest residual force on a particle is below this
+    /// fraction of the largest static load on a particle.
+    pub relaxation_tolerance: f64,
+    /// Dynamic relaxation gives up (a failed run) after this many steps, all solves together.
+    pub relaxation_max_steps: u64,
+}
+
+/// When the lateral drag starts acting (docs/physics.md §3.3).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum DragStart {
+    /// Part of the static equilibrium: the run starts blown out, at rest.
+    Static,
+    /// A step at t = 0 on the span at rest under gravity only (what the paper's Example 3 does).
+    Step,
+}
+
+impl ThreeD {
+    /// Lateral drag per unit length of conductor, ½ρU²D·C_D (paper eq. 21), N/m.
+    pub fn drag_n_per_m(&self, wind: &Wind, diameter_m: f64) -> f64 {
+        match (wind.speed_mps(), wind.air_density_kg_m3()) {
+            (Some(u), Some(rho)) => 0.5 * rho * u * u * diameter_m * self.drag_coefficient,
+            _ => 0.0,
+        }
+    }
+}
+
+/// The span between two pinned clamps at equal height.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Span {
+    /// Span length L, m.
+    pub length_m: f64,
+    /// Conductor tension T, N.
+    pub tension_n: f64,
+    /// The same tension as % of the rated tensile strength.
+    pub tension_pct_rts: f64,
+}
+
+/// The particle chain: `elements` equal bars of `element_length_m` (= L / elements).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Mesh {
+    pub element_length_m: f64,
+    pub elements: usize,
+}
+
+/// Time integration.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Time {
+    /// Simulated time, s.
+    pub duration_s: f64,
+    /// Time step Δt, s.
+    pub step_s: f64,
+    /// Explicit stability limit Δx/√(EA/m), s (docs/physics.md §2).
+    pub step_limit_s: f64,
+    /// End the run once the amplitude is steady.
+    pub stop_when_steady: bool,
+    /// A run whose amplitude passes this many diameters is declared diverged.
+    pub divergence_bound_diameters: f64,
+}
+
+/// What is recorded.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Output {
+    /// Positions along the span of the recorded histories, m.
+    pub probes_m: Vec<f64>,
+    /// Sample rate of the recorded histories, Hz.
+    pub history_rate_hz: f64,
+}
+
+impl Scene {
+    /// The `stand_ins` lines of the scene's dampers (see [`super::stand_ins`]).
+    pub fn damper_stand_ins(&self) -> Vec<String> {
+        super::stand_ins::damper_stand_ins(self)
+    }
+
+    /// Parses a scene from TOML text, applies `--set` overrides, resolves and validates it.
+    /// `file` names the source in errors.
+    pub fn from_toml_str(
+        text: &str,
+        file: &str,
+        sets: &[(String, String)],
+    ) -> Result<Scene, SceneError> {
+        let mut doc: toml::Table = text.parse().map_err(|e: toml::de::Error| SceneError {
+            file: file.into(),
+            key: "(file)".into(),
+            message: format!("not valid TOML: {}", e.message()),
+        })?;
+        for (path, value) in sets {
+            set_path(&mut doc, path, parse_value(value)).map_err(|message| SceneError {
+                file: "--set".into(),
+                key: path.clone(),
+                message,
+            })?;
+        }
+        let from = if sets.is_empty() {
+            file.to_string()
+        } else {
+            format!("{file} (with --set)")
+        };
+        Scene::from_table(doc, &from)
+    }
+
+    /// Resolves and validates a scene from a TOML table (after any overrides).
+    pub fn from_table(doc: toml::Table, file: &str) -> Result<Scene, SceneError> {
+        let raw: RawScene =
+            serde_path_to_error::deserialize(toml::Value::Table(doc)).map_err(|e| {
+                let path = e.path().to_string();
+                SceneError {
+                    file: file.into(),
+                    key: if path == "." {
+                        "(top level)".into()
+                    } else {
+                        path
+                    },
+                    message: first_line(&e.into_inner().to_string()),
+                }
+            })?;
+        resolve(raw, file)
+    }
+
+    /// The frequency the run is about, Hz: f_st with wind, else the initial mode's, else the
+    /// fundamental. It sets the default mesh, the damping law's frequency and the envelope windows.
+    pub fn reference_frequency_hz(&self) -> f64 {
+        reference_frequency(
+            &self.wind,
+            &self.initial,
+            &self.conductor,
+            self.span.tension_n,
+            self.span.length_m,
+        )
+    }
+
+    /// f_st if the scene has wind.
+    pub fn strouhal_frequency_hz(&self) -> Option<f64> {
+        self.wind.strouhal_frequency_hz(self.conductor.diameter_m)
+    }
+
+    /// Transverse wave speed c = √(T/m), m/s.
+    pub fn wave_speed_mps(&self) -> f64 {
+        (self.span.tension_n / self.conductor.mass_kg_per_m).sqrt()
+    }
+
+    /// The canonical JSON of the resolved scene (fixed key order): what a run id hashes.
+    pub fn canonical_json(&self) -> String {
+        serde_json::to_string(self).expect("a scene always serialises")
+    }
+
+    /// Reads back a resolved scene from its canonical JSON (a dataset's `scene_json` column). It is
+    /// not validated again: it was validated when it was resolved.
+    pub fn from_canonical_json(json: &str) -> Result<Scene, serde_json::Error> {
+        serde_json::from_str(json)
+    }
+}
+
+pub(crate) fn reference_frequency(
+    wind: &Wind,
+    initial: &Initial,
+    c: &Conductor,
+    t: f64,
+    l: f64,
+) -> f64 {
+    let f1 = (t / c.mass_kg_per_m).sqrt() / (2.0 * l);
+    if let Some(f_st) = wind.strouhal_frequency_hz(c.diameter_m) {
+        return f_st;
+    }
+    match initial {
+        Initial::Mode { mode, .. } => *mode as f64 * f1,
+        _ => f1,
+    }
+}
+
+/// Resolves every table in the order the later ones need the earlier (the step needs the mesh,
+/// the mesh needs the wind).
+fn resolve(raw: RawScene, file: &str) -> Result<Scene, SceneError> {
+    let ck = Check { file };
+    let mut wind_table = raw.wind;
+    let drag = sections::take_drag(&ck, &mut wind_table)?;
+    wind::check_keys(&ck, &wind_table)?;
+    self_damping::check_keys(&ck, &raw.self_damping)?;
+    let cond = conductor::resolve(&ck, raw.conductor)?;
+    let (span, shape) = sections::span(&ck, raw.span, &cond)?;
+    let rt = ck.required("time", raw.time, "a [time] table with duration_s")?;
+    let duration_s = ck.positive(
+        "time.duration_s",
+        ck.required("time.duration_s", rt.duration_s, "s, > 0")?,
+    )?;
+    let wind = wind::resolve(&ck, wind_table)?;
+    let three_d = sections::three_d(&ck, shape, drag, raw.relaxation, &wind)?;
+    let initial = initial::resolve(&ck, raw.initial, span.length_m)?;
+    let f_ref = reference_frequency(&wind, &initial, &cond, span.tension_n, span.length_m);
+    let mesh = sections::mesh(&ck, raw.mesh, &span, &cond, f_ref, &initial)?;
+    let time = sections::time(&ck, &rt, duration_s, &mesh, &cond, &wind, &initial)?;
+    let self_damping =
+        self_damping::resolve(&ck, raw.self_damping, span.tension_n, cond.rated_strength_n)?;
+    let ebm = ebm_settings::resolve(&ck, raw.ebm)?;
+    let output = sections::output(&ck, raw.output, &span, &time)?;
+    let dampers: Vec<DamperSpec> = raw
+        .dampers
+        .into_iter()
+        .enumerate()
+        .map(|(i, d)| damper_spec::resolve(d, i, span.length_m, file))
+        .collect::<Result<Vec<_>, _>>()?
+        .concat();
+    sections::check_damper_steps(&ck, &dampers, time.step_s, f_ref)?;
+    Ok(Scene {
+        conductor: cond,
+        span,
+        mesh,
+        time,
+        wind,
+        self_damping,
+        initial,
+        output,
+        dampers,
+        ebm,
+        three_d,
+    })
+}

@@ -1,0 +1,406 @@
+//! The span, mesh, time, output and 3-D keys (docs/scenes.md): their raw forms and resolution,
+//! in the order the scene needs them (the step needs the mesh, the mesh the reference frequency).
+
+use super::initial::Initial;
+use super::scene::{DragStart, Mesh, Output, Span, ThreeD, Time};
+use crate::check::{Check, SceneError};
+use crate::model::conductor::Conductor;
+use crate::model::damper::DamperSpec;
+use crate::model::wind::Wind;
+use serde::Deserialize;
+
+/// `[span]` as written.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawSpan {
+    length_m: Option<f64>,
+    tension_pct_rts: Option<f64>,
+    tension_n: Option<f64>,
+    gravity: Option<bool>,
+    dimensions: Option<i64>,
+}
+
+/// `[mesh]` as written.
+#[derive(Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct RawMesh {
+    element_length_m: Option<f64>,
+}
+
+/// `[time]` as written.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawTime {
+    pub(crate) duration_s: Option<f64>,
+    step_s: Option<f64>,
+    #[serde(default)]
+    stop_when_steady: bool,
+    divergence_bound_diameters: Option<f64>,
+}
+
+/// `[output]` as written.
+#[derive(Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct RawOutput {
+    probes_m: Option<Vec<f64>>,
+    history_rate_hz: Option<f64>,
+}
+
+/// `[relaxation]` as written (3-D only).
+#[derive(Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct RawRelaxation {
+    tolerance: Option<f64>,
+    max_steps: Option<i64>,
+}
+
+/// The 3-D keys of `[wind]` (the lateral drag, docs/physics.md §3.3).
+#[derive(Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct RawDrag {
+    drag_coefficient: Option<f64>,
+    drag_start: Option<String>,
+}
+
+/// Whether the scene runs the plane path or the 3-D one, and with gravity.
+#[derive(Clone, Copy, Debug)]
+pub struct Shape {
+    gravity: bool,
+    dimensions: i64,
+}
+
+/// Resolves `[span]`: its length, exactly one tension, gravity and dimensions.
+pub fn span(
+    ck: &Check,
+    raw: Option<RawSpan>,
+    cond: &Conductor,
+) -> Result<(Span, Shape), SceneError> {
+    let rs = ck.required("span", raw, "a [span] table with length_m and a tension")?;
+    let length_m = ck.positive(
+        "span.length_m",
+        ck.required("span.length_m", rs.length_m, "m, > 0")?,
+    )?;
+    let rts = cond.rated_strength_n;
+    let (tension_n, tension_pct_rts) = match (rs.tension_n, rs.tension_pct_rts) {
+        (Some(_), Some(_)) => {
+            return Err(ck.err(
+                "span.tension_n",
+                "give exactly one of `span.tension_n` and `span.tension_pct_rts`, not both",
+            ))
+        }
+        (None, None) => {
+            return Err(ck.err(
+                "span.tension_pct_rts",
+                "is required: give `span.tension_pct_rts` (0 < % ≤ 100) or `span.tension_n`",
+            ))
+        }
+        (Some(t), None) => {
+            let t = ck.positive("span.tension_n", t)?;
+            if t > rts {
+                return Err(ck.err(
+                    "span.tension_n",
+                    format!(
+                        "{t} N is above the rated strength {rts} N: allowed 0 < tension_n ≤ {rts}"
+                    ),
+                ));
+            }
+            (t, 100.0 * t / rts)
+        }
+        (None, Some(p)) => {
+            let p = ck.positive("span.tension_pct_rts", p)?;
+            if p > 100.0 {
+                return Err(ck.err(
+                    "span.tension_pct_rts",
+                    format!("{p} % is above the rated strength: allowed 0 < tension_pct_rts ≤ 100"),
+                ));
+            }
+            (p / 100.0 * rts, p)
+        }
+    };
+
+    let gravity = rs.gravity.unwrap_or(false);
+    let dimensions = match rs.dimensions {
+        None => {
+            if gravity {
+                3
+            } else {
+                2
+            }
+        }
+        Some(d @ (2 | 3)) => d,
+        Some(d) => {
+            return Err(ck.err(
+                "span.dimensions",
+                format!("{d} is not allowed: 2 (the plane problem) or 3"),
+            ))
+        }
+    };
+    if gravity && dimensions == 2 {
+        return Err(ck.err(
+            "span.dimensions",
+            "2 is not allowed with `span.gravity = true`: gravity needs the 3-D path (dimensions = 3)",
+        ));
+    }
+    Ok((
+        Span {
+            length_m,
+            tension_n,
+            tension_pct_rts,
+        },
+        Shape {
+            gravity,
+            dimensions,
+        },
+    ))
+}
+
+/// Takes the drag keys out of `[wind]` (the wind models do not see them).
+pub fn take_drag(ck: &Check, wind: &mut toml::Table) -> Result<RawDrag, SceneError> {
+    let mut t = toml::Table::new();
+    for key in ["drag_coefficient", "drag_start"] {
+        if let Some(v) = wind.remove(key) {
+            t.insert(key.to_string(), v);
+        }
+    }
+    ck.raw("wind", t)
+}
+
+/// The 3-D settings when the scene is 3-D; in 2-D the 3-D keys are refused as having no effect.
+pub fn three_d(
+    ck: &Check,
+    shape: Shape,
+    drag: RawDrag,
+    relaxation: RawRelaxation,
+    wind: &Wind,
+) -> Result<Option<ThreeD>, SceneError> {
+    let (drag_coefficient, drag_start) = (drag.drag_coefficient, drag.drag_start);
+    let Shape {
+        gravity,
+        dimensions,
+    } = shape;
+    let raw_relaxation = relaxation;
+    Ok(if dimensions == 3 {
+        let drag_coefficient =
+            ck.non_negative("wind.drag_coefficient", drag_coefficient.unwrap_or(1.0))?;
+        if drag_coefficient > 10.0 {
+            return Err(ck.err(
+                "wind.drag_coefficient",
+                format!("{drag_coefficient} is out of range: allowed 0 ≤ drag_coefficient ≤ 10"),
+            ));
+        }
+        let drag_start = match drag_start.as_deref().unwrap_or("static") {
+            "static" => DragStart::Static,
+            "step" => DragStart::Step,
+            other => {
+                return Err(ck.err(
+                    "wind.drag_start",
+                    format!("unknown value \"{other}\"; known: static, step"),
+                ))
+            }
+        };
+        let tol = raw_relaxation.tolerance.unwrap_or(1e-6);
+        if !(tol.is_finite() && tol > 0.0 && tol < 1.0) {
+            return Err(ck.err(
+                "relaxation.tolerance",
+                format!("{tol} is out of range: allowed 0 < tolerance < 1"),
+            ));
+        }
+        let max_steps = raw_relaxation.max_steps.unwrap_or(5_000_000);
+        if !(1..=1_000_000_000).contains(&max_steps) {
+            return Err(ck.err(
+                "relaxation.max_steps",
+                format!("{max_steps} is out of range: allowed 1 ≤ max_steps ≤ 1e9"),
+            ));
+        }
+        Some(ThreeD {
+            gravity,
+            gravity_mps2: 9.80665,
+            drag_coefficient: if matches!(wind, Wind::None) {
+                0.0
+            } else {
+                drag_coefficient
+            },
+            drag_start,
+            relaxation_tolerance: tol,
+            relaxation_max_steps: max_steps as u64,
+        })
+    } else {
+        for (key, given) in [
+            ("wind.drag_coefficient", drag_coefficient.is_some()),
+            ("wind.drag_start", drag_start.is_some()),
+            ("relaxation.tolerance", raw_relaxation.tolerance.is_some()),
+            ("relaxation.max_steps", raw_relaxation.max_steps.is_some()),
+        ] {
+            if given {
+                return Err(ck.err(
+                    key,
+                    "has no effect on a plane (2-D) scene: set `span.dimensions = 3` (or `span.gravity = true`) for the 3-D path",
+                ));
+            }
+        }
+        None
+    })
+}
+
+/// Resolves `[mesh]`: by default Δx ≤ λ(f_ref)/20 (docs/physics.md §2), at least 4 elements.
+pub fn mesh(
+    ck: &Check,
+    raw: RawMesh,
+    span: &Span,
+    cond: &Conductor,
+    f_ref: f64,
+    initial: &Initial,
+) -> Result<Mesh, SceneError> {
+    let (length_m, tension_n) = (span.length_m, span.tension_n);
+    let c = (tension_n / cond.mass_kg_per_m).sqrt();
+    let dx_wanted = match raw.element_length_m {
+        Some(v) => ck.positive("mesh.element_length_m", v)?,
+        None => c / f_ref / 20.0,
+    };
+    let elements = if raw.element_length_m.is_some() {
+        (length_m / dx_wanted).round() as usize
+    } else {
+        ((length_m / dx_wanted).ceil() as usize).max(4)
+    };
+    if (length_m / dx_wanted) > 1.0e6 {
+        return Err(ck.err("mesh.element_length_m", format!("{dx_wanted:e} m gives more than 1e6 elements on {length_m} m: allowed element_length_m ≥ {:e}", length_m / 1.0e6)));
+    }
+    if elements < 4 {
+        return Err(ck.err("mesh.element_length_m", format!("{dx_wanted} m gives {elements} elements on {length_m} m: at least 4 are needed (allowed 0 < element_length_m ≤ {})", length_m / 4.0)));
+    }
+    let dx = length_m / elements as f64;
+    if let Initial::Mode { mode, .. } = *initial {
+        if mode >= elements {
+            return Err(ck.err(
+                "initial.mode",
+                format!(
+                    "mode {mode} does not exist on {elements} elements: allowed 1 ≤ mode ≤ {}",
+                    elements - 1
+                ),
+            ));
+        }
+    }
+    Ok(Mesh {
+        element_length_m: dx,
+        elements,
+    })
+}
+
+/// Resolves `[time]`: the step (default 0.8 of the explicit limit; a given step above it is
+/// refused with both numbers), the wake oscillator's own step limit and the run's size.
+pub fn time(
+    ck: &Check,
+    rt: &RawTime,
+    duration_s: f64,
+    mesh: &Mesh,
+    cond: &Conductor,
+    wind: &Wind,
+    initial: &Initial,
+) -> Result<Time, SceneError> {
+    let dx = mesh.element_length_m;
+    let step_limit_s = dx / cond.axial_wave_speed_mps();
+    let step_s = match rt.step_s {
+        Some(v) => {
+            let v = ck.positive("time.step_s", v)?;
+            if v > step_limit_s {
+                return Err(ck.err("time.step_s", format!("{v:e} s is above the stability limit Δx/√(EA/m) = {step_limit_s:e} s (Δx = {dx} m): allowed 0 < step_s ≤ {step_limit_s:e}")));
+            }
+            v
+        }
+        None => 0.8 * step_limit_s,
+    };
+    if let Wind::WakeOscillator(p) = &wind {
+        // The wake equation is integrated by the same explicit central difference: it needs
+        // Ω_f·Δt well inside its limit 2, and ε·Ω_f·Δt < 2 for the van der Pol term (docs/physics.md §3.2).
+        let w_dt = p.omega_f_rad_s(cond.diameter_m) * step_s * p.wake_epsilon.max(1.0);
+        if w_dt > 0.5 {
+            let key = if rt.step_s.is_some() {
+                "time.step_s"
+            } else {
+                "wind.speed_mps"
+            };
+            return Err(ck.err(key, format!("{step_s:e} s is too long for the wake oscillator at Ω_f = {:.1} rad/s: allowed Ω_f·max(1, ε)·Δt ≤ 0.5, i.e. step_s ≤ {:e}", p.omega_f_rad_s(cond.diameter_m), step_s * 0.5 / w_dt)));
+        }
+    }
+    if duration_s / step_s > 1.0e11 {
+        let key = if rt.step_s.is_some() {
+            "time.step_s"
+        } else {
+            "time.duration_s"
+        };
+        return Err(ck.err(key, format!("`time.duration_s` = {duration_s} s at `time.step_s` = {step_s:e} s is more than 1e11 steps: allowed duration_s/step_s ≤ 1e11")));
+    }
+    let divergence_bound_diameters = ck.positive(
+        "time.divergence_bound_diameters",
+        rt.divergence_bound_diameters.unwrap_or(10.0),
+    )?;
+    if let Initial::Impulse { duration_s: d, .. } = *initial {
+        if d > duration_s {
+            return Err(ck.err(
+                "initial.duration_s",
+                format!("{d} s is longer than the run ({duration_s} s)"),
+            ));
+        }
+    }
+    Ok(Time {
+        duration_s,
+        step_s,
+        step_limit_s,
+        stop_when_steady: rt.stop_when_steady,
+        divergence_bound_diameters,
+    })
+}
+
+/// Resolves `[output]`: probes on the span (default mid-span) and the history rate.
+pub fn output(ck: &Check, raw: RawOutput, span: &Span, time: &Time) -> Result<Output, SceneError> {
+    let (length_m, step_s, duration_s) = (span.length_m, time.step_s, time.duration_s);
+    let probes_m = raw.probes_m.unwrap_or_else(|| vec![length_m / 2.0]);
+    for (i, &p) in probes_m.iter().enumerate() {
+        if !(p.is_finite() && (0.0..=length_m).contains(&p)) {
+            return Err(ck.err(
+                &format!("output.probes_m[{i}]"),
+                format!("{p} m is off the span: allowed 0 ≤ probe ≤ {length_m}"),
+            ));
+        }
+    }
+    let nyquist_rate = 1.0 / step_s;
+    let history_rate_hz = raw.history_rate_hz.unwrap_or(500.0f64.min(nyquist_rate));
+    if !(history_rate_hz.is_finite() && history_rate_hz > 0.0 && history_rate_hz <= nyquist_rate) {
+        return Err(ck.err("output.history_rate_hz", format!("{history_rate_hz} Hz is not allowed: 0 < history_rate_hz ≤ 1/step_s = {nyquist_rate:.1}")));
+    }
+
+    let samples = duration_s * history_rate_hz.min(1.0 / step_s);
+    if samples > 5.0e7 {
+        return Err(ck.err("output.history_rate_hz", format!("{history_rate_hz} Hz over {duration_s} s is {samples:.2e} samples per probe: allowed at most 5e7 (lower the rate)")));
+    }
+    Ok(Output {
+        probes_m,
+        history_rate_hz,
+    })
+}
+
+/// Refuses a step that a damper's own modes cannot follow (docs/physics.md §6).
+pub fn check_damper_steps(
+    ck: &Check,
+    dampers: &[DamperSpec],
+    step_s: f64,
+    f_ref: f64,
+) -> Result<(), SceneError> {
+    for (i, d) in dampers.iter().enumerate() {
+        let beta = d
+            .params
+            .sides
+            .iter()
+            .map(|s| s.loss_factor)
+            .fold(0.0, f64::max)
+            / (2.0 * std::f64::consts::PI * f_ref);
+        let limit = d.params.stable_step_limit_s(beta);
+        if step_s >= limit {
+            return Err(ck.err(
+                "time.step_s",
+                format!("{step_s:e} s is above the stability limit {limit:e} s of damper {i} ({} at {} m; highest clamp-held frequency {:.1} Hz)", d.kind, d.position_m, d.params.max_resonance_hz()),
+            ));
+        }
+    }
+    Ok(())
+}

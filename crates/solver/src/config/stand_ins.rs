@@ -1,0 +1,39 @@
+//! The stand-in list: every input of a scene that rests on a stand-in or a guessed coefficient,
+//! as the lines every output carries (`stand_ins`), in one place for the run and the EBM.
+
+use crate::config::Scene;
+use crate::model::{conductor, self_damping, wind::Wind};
+
+/// The damper lines: one per surrogate parameter set placed (a mirrored copy is not listed
+/// again), docs/physics.md §6.
+pub fn damper_stand_ins(scene: &Scene) -> Vec<String> {
+    scene
+        .dampers
+        .iter()
+        .filter(|d| d.params.surrogate && !d.mirrored)
+        .map(|d| {
+            format!(
+                "dampers {}: surrogate parameter set, not the manufacturer's data (docs/physics.md §6)",
+                d.kind
+            )
+        })
+        .collect()
+}
+
+/// Every stand-in line of `scene`: self-damping, conductor, dampers, wind, drag.
+pub fn stand_ins(scene: &Scene) -> Vec<String> {
+    let mut out = self_damping::stand_ins(
+        &scene.self_damping,
+        scene.span.tension_n,
+        scene.conductor.rated_strength_n,
+    );
+    out.extend(conductor::stand_ins(&scene.conductor));
+    out.extend(damper_stand_ins(scene));
+    out.extend(scene.wind.stand_in());
+    if let Some(td) = &scene.three_d {
+        if td.drag_coefficient > 0.0 && !matches!(scene.wind, Wind::None) {
+            out.push(format!("wind.drag_coefficient = {}: a typical value for a stranded conductor (1.0–1.2), not measured for this one (docs/physics.md §3.3)", td.drag_coefficient));
+        }
+    }
+    out
+}

@@ -1,0 +1,49 @@
+//! The coefficients of the damped central difference (paper eq. 20, docs/physics.md §2) and the
+//! power sums its measuring steps accumulate.
+
+/// Coefficients of eq. 20: `d_{n+1} = a·F + b·d_n − c·d_{n−1}` with
+/// a = 2Δt²/((2+μΔt)M), b = 4/(2+μΔt), c = (2−μΔt)/(2+μΔt).
+#[derive(Clone, Copy, Debug)]
+pub struct Coef {
+    /// 2Δt²/((2+μΔt)M), m/N.
+    pub a: f64,
+    /// 4/(2+μΔt).
+    pub b: f64,
+    /// (2−μΔt)/(2+μΔt).
+    pub c: f64,
+    /// Δt, s.
+    pub dt_s: f64,
+    /// μ, 1/s.
+    pub mu_per_s: f64,
+    /// Particle mass M, kg.
+    pub mass_kg: f64,
+}
+
+impl Coef {
+    /// The coefficients for step Δt, rate μ and particle mass M.
+    pub fn new(dt_s: f64, mu_per_s: f64, mass_kg: f64) -> Coef {
+        let d = 2.0 + mu_per_s * dt_s;
+        Coef {
+            a: 2.0 * dt_s * dt_s / (d * mass_kg),
+            b: 4.0 / d,
+            c: (2.0 - mu_per_s * dt_s) / d,
+            dt_s,
+            mu_per_s,
+            mass_kg,
+        }
+    }
+}
+
+/// Power sums sampled on measuring steps, with the central velocity (d_{n+1} − d_{n−1})/(2Δt)
+/// the scheme itself uses for its damping term, so the bookkeeping is the scheme's own.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct PowerSums {
+    /// Σ_steps Σ_i F_wind,i · v_i, W.
+    pub wind_w: f64,
+    /// Σ_steps Σ_i μ M |v_i|², W.
+    pub self_damping_w: f64,
+    /// Σ_steps power taken out of the conductor by point loads (dampers), W.
+    pub damper_w: f64,
+    /// Number of measuring steps summed.
+    pub samples: u64,
+}

@@ -1,0 +1,85 @@
+//! The run-time choice of vector instructions (sweeps run on nodes that may differ from the build
+//! machine), and the macro that compiles one body for each.
+
+/// `isa_dispatch!(isa, body::<generics>(args) : [G: Bound, ...] (arg: Type, ...) -> R)` calls the
+/// `#[inline(always)]` function `body` compiled for the run-time instruction set `isa`
+/// (AVX-512, AVX2 or the baseline): it defines the two `#[target_feature]` copies in place and
+/// picks one. Every copy is the same code, so results are bit-identical (Rust never contracts
+/// a·b + c into an FMA on its own).
+macro_rules! isa_dispatch {
+    ($isa:expr, $body:ident [$($g:ident : $b:path),*] ($($a:ident : $t:ty),*) -> $r:ty) => {{
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx512f,avx512dq,avx2,avx")]
+        #[allow(clippy::too_many_arguments)]
+        unsafe fn avx512<$($g: $b),*>($($a: $t),*) -> $r {
+            $body($($a),*)
+        }
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx2,avx")]
+        #[allow(clippy::too_many_arguments)]
+        unsafe fn avx2<$($g: $b),*>($($a: $t),*) -> $r {
+            $body($($a),*)
+        }
+        match $isa {
+            // SAFETY: an `Isa` other than Baseline only comes from `Isa::detect` or a checked
+            // `Isa::available`: the CPU has its features.
+            #[cfg(target_arch = "x86_64")]
+            $crate::kernel::isa::Isa::Avx512 => unsafe { avx512($($a),*) },
+            #[cfg(target_arch = "x86_64")]
+            $crate::kernel::isa::Isa::Avx2 => unsafe { avx2($($a),*) },
+            _ => $body($($a),*),
+        }
+    }};
+}
+
+/// differ from the build machine). Every variant gives bit-identical results: the code is the
+/// same and Rust never contracts a·b + c into an FMA on its own.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Isa {
+    /// AVX-512 (F and DQ).
+    Avx512,
+    /// AVX2.
+    Avx2,
+    /// Baseline x86-64 (SSE2), or any other architecture.
+    Baseline,
+}
+
+impl Isa {
+    /// The best set this CPU has.
+    pub fn detect() -> Isa {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::is_x86_feature_detected!("avx512f") && std::is_x86_feature_detected!("avx512dq")
+            {
+                return Isa::Avx512;
+            }
+            if std::is_x86_feature_detected!("avx2") {
+                return Isa::Avx2;
+            }
+        }
+        Isa::Baseline
+    }
+    /// Whether this CPU can run `self`.
+    pub fn available(self) -> bool {
+        match self {
+            Isa::Baseline => true,
+            #[cfg(target_arch = "x86_64")]
+            Isa::Avx2 => std::is_x86_feature_detected!("avx2"),
+            #[cfg(target_arch = "x86_64")]
+            Isa::Avx512 => {
+                std::is_x86_feature_detected!("avx512f")
+                    && std::is_x86_feature_detected!("avx512dq")
+            }
+            #[cfg(not(target_arch = "x86_64"))]
+            _ => false,
+        }
+    }
+    /// The name the summary reports (`isa`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Isa::Avx512 => "avx512",
+            Isa::Avx2 => "avx2",
+            Isa::Baseline => "baseline",
+        }
+    }
+}

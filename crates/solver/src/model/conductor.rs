@@ -1,0 +1,149 @@
+//! The conductor: section properties, the preset catalogue, and the `[conductor]` keys with their
+//! resolution (docs/physics.md §1).
+
+use crate::check::{Check, SceneError};
+use serde::{Deserialize, Serialize};
+
+/// A stranded conductor's section properties, all SI.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Conductor {
+    /// Preset the values came from, if any (explicit fields may override it).
+    pub preset: Option<String>,
+    /// Outer diameter D, m: sets the Strouhal frequency and the aerodynamic force.
+    pub diameter_m: f64,
+    /// Mass per unit length m, kg/m.
+    pub mass_kg_per_m: f64,
+    /// Effective axial modulus E, Pa.
+    pub elastic_modulus_pa: f64,
+    /// Total cross-section area A, m².
+    pub area_m2: f64,
+    /// Rated tensile strength (RTS), N.
+    pub rated_strength_n: f64,
+    /// Diameter of an outer-layer wire d, m (Poffenberger–Swart, docs/physics.md §7).
+    pub outer_wire_diameter_m: f64,
+    /// Young's modulus of the outer-layer wires E_a, Pa (docs/physics.md §7).
+    pub outer_wire_modulus_pa: f64,
+    /// Minimum bending stiffness EImin (all wires slipping: Σ E_i π d_i⁴/64), N·m²; the value
+    /// the fatigue indicators use (docs/physics.md §7).
+    pub ei_min_n_m2: f64,
+}
+
+/// Names accepted by `conductor.preset`.
+pub const PRESET_NAMES: &[&str] = &["LGJ-500/45-paper", "LGJ-500/45"];
+
+/// Looks up a preset: `LGJ-500/45-paper` is the paper's Table I (D = 25 mm, which its Table II
+/// frequencies imply); `LGJ-500/45` the real conductor per GB/T 1179 (D = 30 mm), docs/physics.md §1.
+pub fn preset(name: &str) -> Option<Conductor> {
+    let diameter_m = match name {
+        "LGJ-500/45-paper" => 0.025,
+        "LGJ-500/45" => 0.030,
+        _ => return None,
+    };
+    Some(Conductor {
+        preset: Some(name.to_string()),
+        diameter_m,
+        mass_kg_per_m: 1.688,
+        elastic_modulus_pa: 6.3e10,
+        area_m2: 531.68e-6,
+        rated_strength_n: 128_100.0,
+        // Outer layer: aluminium wires of 3.60 mm (GB/T 1179), E = 69 GPa (hard-drawn aluminium,
+        // a handbook value). EImin = 48·69e9·π·0.0036⁴/64 + 7·200e9·π·0.0028⁴/64 = 31.5 N·m²
+        // (docs/physics.md §1, [C]).
+        outer_wire_diameter_m: 0.0036,
+        outer_wire_modulus_pa: 69e9,
+        ei_min_n_m2: 31.5,
+    })
+}
+
+impl Conductor {
+    /// Axial stiffness EA, N.
+    pub fn axial_stiffness_n(&self) -> f64 {
+        self.elastic_modulus_pa * self.area_m2
+    }
+    /// Axial (longitudinal) wave speed √(EA/m), m/s: it sets the explicit step limit (docs/physics.md §2).
+    pub fn axial_wave_speed_mps(&self) -> f64 {
+        (self.axial_stiffness_n() / self.mass_kg_per_m).sqrt()
+    }
+}
+
+/// The `[conductor]` keys as written: a preset, then any field overridden (docs/scenes.md).
+#[derive(Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct RawConductor {
+    preset: Option<String>,
+    diameter_m: Option<f64>,
+    mass_kg_per_m: Option<f64>,
+    elastic_modulus_pa: Option<f64>,
+    area_m2: Option<f64>,
+    rated_strength_n: Option<f64>,
+    outer_wire_diameter_m: Option<f64>,
+    outer_wire_modulus_pa: Option<f64>,
+    ei_min_n_m2: Option<f64>,
+}
+
+/// The preset `conductor.preset` defaults to: the paper's Table I.
+pub const DEFAULT_PRESET: &str = "LGJ-500/45-paper";
+
+/// Resolves `[conductor]`: the preset (default the paper's), then each given field, > 0.
+pub fn resolve(ck: &Check, rc: RawConductor) -> Result<Conductor, SceneError> {
+    let name = rc.preset.unwrap_or_else(|| DEFAULT_PRESET.to_string());
+    let mut c = preset(&name).ok_or_else(|| {
+        ck.err(
+            "conductor.preset",
+            format!(
+                "unknown preset \"{name}\"; known: {}",
+                PRESET_NAMES.join(", ")
+            ),
+        )
+    })?;
+    let fields: [(&str, Option<f64>, &mut f64); 8] = [
+        ("conductor.diameter_m", rc.diameter_m, &mut c.diameter_m),
+        (
+            "conductor.mass_kg_per_m",
+            rc.mass_kg_per_m,
+            &mut c.mass_kg_per_m,
+        ),
+        (
+            "conductor.elastic_modulus_pa",
+            rc.elastic_modulus_pa,
+            &mut c.elastic_modulus_pa,
+        ),
+        ("conductor.area_m2", rc.area_m2, &mut c.area_m2),
+        (
+            "conductor.rated_strength_n",
+            rc.rated_strength_n,
+            &mut c.rated_strength_n,
+        ),
+        (
+            "conductor.outer_wire_diameter_m",
+            rc.outer_wire_diameter_m,
+            &mut c.outer_wire_diameter_m,
+        ),
+        (
+            "conductor.outer_wire_modulus_pa",
+            rc.outer_wire_modulus_pa,
+            &mut c.outer_wire_modulus_pa,
+        ),
+        ("conductor.ei_min_n_m2", rc.ei_min_n_m2, &mut c.ei_min_n_m2),
+    ];
+    for (key, given, field) in fields {
+        if let Some(v) = given {
+            *field = ck.positive(key, v)?;
+        }
+    }
+    Ok(c)
+}
+
+/// The `stand_ins` lines of a preset's computed or handbook values left as they are.
+pub fn stand_ins(c: &Conductor) -> Vec<String> {
+    let mut out = Vec::new();
+    if let Some(p) = c.preset.as_deref().and_then(preset) {
+        if p.ei_min_n_m2 == c.ei_min_n_m2 {
+            out.push("conductor.ei_min_n_m2: computed from the stranding with handbook wire moduli, not measured (docs/physics.md §1, §7)".to_string());
+        }
+        if p.outer_wire_modulus_pa == c.outer_wire_modulus_pa {
+            out.push("conductor.outer_wire_modulus_pa: a handbook value for hard-drawn aluminium, not measured (docs/physics.md §7)".to_string());
+        }
+    }
+    out
+}

@@ -1,0 +1,9 @@
+//! The physical models, one room each: the conductor, the wind models, self-damping, the
+//! Stockbridge damper and the fatigue indicators. Each owns its parameters with their defaults,
+//! its scene keys and their resolution, and its power formula for the energy balance method.
+
+pub mod conductor;
+pub mod damper;
+pub mod fatigue;
+pub mod self_damping;
+pub mod wind;

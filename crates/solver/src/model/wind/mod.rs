@@ -1,0 +1,201 @@
+//! Wind force models (docs/physics.md §3). One file per model, each owning its parameters (with
+//! their defaults), its scene keys, their resolution, its force type and its power formula; this
+//! module holds the [`Wind`] enum, the choice of a model from `wind.model`, and the one place a
+//! model is built before the loop ([`with_model`]).
+//!
+//! Adding a model: a new file `model/wind/<name>.rs`, a variant in [`Wind`], and one arm in each
+//! `match` below (resolution, [`with_model`], and the accessors).
+
+pub mod scanlan;
+pub mod wake;
+
+pub use scanlan::{
+    ScanlanBand, ScanlanLiteral, ScanlanParams, SCANLAN_FITTED_EPSILON, SCANLAN_FITTED_Y1,
+};
+pub use wake::{WakeOscillator, WakeParams, WakeSet, CIGRE_LIFT_COEFFICIENT};
+
+use crate::check::{Check, SceneError};
+use crate::kernel::loads::{NoWind, WindForce};
+use serde::de::DeserializeOwned;
+use serde::{Deserialize, Serialize};
+
+/// Wind force model (an enum: one variant per model, each in its own file).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "model", rename_all = "kebab-case")]
+pub enum Wind {
+    /// No wind: no wind code runs.
+    None,
+    /// Scanlan–Ehsan vortex-shedding force, paper eq. 1 as corrected in docs/physics.md §3.1.
+    Scanlan(ScanlanParams),
+    /// Van der Pol wake oscillator coupled by the conductor's acceleration (Facchinetti, de Langre
+    /// & Biolley 2004), docs/physics.md §3.2.
+    WakeOscillator(WakeParams),
+}
+
+impl Wind {
+    /// Mean wind speed U if the model has one, m/s.
+    pub fn speed_mps(&self) -> Option<f64> {
+        match self {
+            Wind::None => None,
+            Wind::Scanlan(p) => Some(p.speed_mps),
+            Wind::WakeOscillator(p) => Some(p.speed_mps),
+        }
+    }
+    /// Strouhal frequency f_st = St·U/D if the model has wind, Hz (docs/physics.md §0).
+    pub fn strouhal_frequency_hz(&self, diameter_m: f64) -> Option<f64> {
+        match self {
+            Wind::None => None,
+            Wind::Scanlan(p) => Some(p.strouhal_frequency_hz(diameter_m)),
+            Wind::WakeOscillator(p) => Some(p.strouhal_frequency_hz(diameter_m)),
+        }
+    }
+}
+
+impl Wind {
+    /// The `stand_ins` line of the model's coefficients, if they rest on a stand-in fit.
+    pub fn stand_in(&self) -> Option<String> {
+        match self {
+            Wind::None => None,
+            Wind::Scanlan(p) => p.stand_in(),
+            Wind::WakeOscillator(p) => p.stand_in(),
+        }
+    }
+    /// Air density ρ if the model has wind, kg/m³.
+    pub fn air_density_kg_m3(&self) -> Option<f64> {
+        match self {
+            Wind::None => None,
+            Wind::Scanlan(p) => Some(p.air_density_kg_m3),
+            Wind::WakeOscillator(p) => Some(p.air_density_kg_m3),
+        }
+    }
+}
+
+/// The model names `wind.model` accepts.
+pub const MODEL_NAMES: &[&str] = &["scanlan", "wake-oscillator", "none"];
+
+/// `wind.speed_mps`, required by every model with wind: 0 < U < 40 m/s.
+fn speed(ck: &Check, v: Option<f64>) -> Result<f64, SceneError> {
+    ck.range(
+        "wind.speed_mps",
+        ck.required("wind.speed_mps", v, "m/s, 0 < U < 40")?,
+        0.0,
+        40.0,
+        "0 < speed_mps < 40 m/s",
+    )
+}
+
+/// Whether a model's raw keys accept `key` (an unknown key is then named with the model it
+/// belongs to).
+fn accepts<T: DeserializeOwned>(key: &str, value: &toml::Value) -> bool {
+    let mut t = toml::Table::new();
+    t.insert(key.to_string(), value.clone());
+    T::deserialize(toml::Value::Table(t)).is_ok()
+}
+
+/// Refuses a `[wind]` key that no model has (a typo), naming the keys there are; run before any
+/// other table is resolved, as serde would for a flat table.
+pub fn check_keys(ck: &Check, table: &toml::Table) -> Result<(), SceneError> {
+    let known = |k: &str, v: &toml::Value| {
+        k == "model" || accepts::<scanlan::RawScanlan>(k, v) || accepts::<wake::RawWake>(k, v)
+    };
+    match table.iter().find(|(k, v)| !known(k, v)) {
+        Some((key, value)) => {
+            let mut t = toml::Table::new();
+            t.insert(key.clone(), value.clone());
+            ck.raw::<scanlan::RawScanlan>("wind", t).map(|_| ())
+        }
+        None => Ok(()),
+    }
+}
+
+/// Resolves `[wind]` (without the 3-D drag keys, which [`crate::config`] takes first): the model
+/// is `wind.model`, by default `scanlan` when `speed_mps` is given and `none` otherwise.
+pub fn resolve(ck: &Check, table: toml::Table) -> Result<Wind, SceneError> {
+    let model = match table.get("model") {
+        None => if table.contains_key("speed_mps") {
+            "scanlan"
+        } else {
+            "none"
+        }
+        .to_string(),
+        Some(toml::Value::String(s)) => s.clone(),
+        Some(v) => {
+            return Err(ck.err(
+                "wind.model",
+                format!("{v} is not a model name; known: {}", MODEL_NAMES.join(", ")),
+            ))
+        }
+    };
+    // A key of another model is named as such, not as merely unknown.
+    let owners: [(&str, fn(&str, &toml::Value) -> bool); 2] = [
+        ("scanlan", accepts::<scanlan::RawScanlan>),
+        ("wake-oscillator", accepts::<wake::RawWake>),
+    ];
+    if model != "none" {
+        for (key, value) in &table {
+            let own = owners
+                .iter()
+                .find(|o| o.0 == model)
+                .is_none_or(|o| (o.1)(key, value));
+            if let (false, Some((other, _))) = (
+                own,
+                owners.iter().find(|o| o.0 != model && (o.1)(key, value)),
+            ) {
+                return Err(ck.err(
+                    &format!("wind.{key}"),
+                    format!("applies to `wind.model = \"{other}\"` only, not to \"{model}\""),
+                ));
+            }
+        }
+    }
+    match model.as_str() {
+        // Keys of the models are ignored without wind ([`check_keys`] refused any other).
+        "none" => Ok(Wind::None),
+        "scanlan" => Ok(Wind::Scanlan(scanlan::resolve(ck, ck.raw("wind", table)?)?)),
+        "wake-oscillator" => Ok(Wind::WakeOscillator(wake::resolve(
+            ck,
+            ck.raw("wind", table)?,
+        )?)),
+        other => Err(ck.err(
+            "wind.model",
+            format!(
+                "unknown model \"{other}\"; known: {}",
+                MODEL_NAMES.join(", ")
+            ),
+        )),
+    }
+}
+
+/// Something to run with a concrete wind model (the time loop is generic over it).
+pub trait WindVisitor {
+    /// What the run returns.
+    type Output;
+    /// Runs with `wind`.
+    fn visit<W: WindForce>(self, wind: W) -> Self::Output;
+}
+
+/// Builds the scene's wind model and hands it to `v`: the one place a model is chosen, before
+/// the loop. `y_init` is the initial displacement of the interior particles.
+pub fn with_model<V: WindVisitor>(
+    wind: &Wind,
+    diameter_m: f64,
+    tributary_m: f64,
+    dt_s: f64,
+    y_init: &[f64],
+    v: V,
+) -> V::Output {
+    match wind {
+        Wind::None => v.visit(NoWind),
+        Wind::Scanlan(p) if p.band_q == 0.0 => {
+            v.visit(ScanlanLiteral::new(p, diameter_m, tributary_m, dt_s))
+        }
+        Wind::Scanlan(p) => v.visit(ScanlanBand::new(p, diameter_m, tributary_m, dt_s, y_init)),
+        Wind::WakeOscillator(p) => v.visit(WakeOscillator::new(
+            p,
+            diameter_m,
+            tributary_m,
+            dt_s,
+            y_init,
+        )),
+    }
+}

@@ -1,0 +1,285 @@
+//! The Scanlan-type vortex-shedding force (Ehsan & Scanlan 1990; paper eq. 1 as corrected in
+//! docs/physics.md §3.1): its parameters with their defaults, its scene keys, their resolution,
+//! the force types the time loop runs, and the standing-wave power formula the EBM uses.
+//!
+//! `F/length = ½ρU²D [Y1 (1 − ε y_f²/D²) ẏ_f/U + Y2 y/D + ½C_L sin(ω_st t + φ)]`, where `y_f` is
+//! the displacement passed through a resonator at ω_st (band-limited, the default) or `y`
+//! itself (`band_q = 0`, the paper's literal form).
+
+use crate::check::{Check, SceneError};
+use crate::kernel::loads::WindForce;
+use num_complex::Complex64 as Complex;
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+
+/// Parameters of the Scanlan-type force (½ρU²D convention), docs/physics.md §3.1.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ScanlanParams {
+    /// Mean wind speed U, m/s.
+    pub speed_mps: f64,
+    /// Strouhal number St (f_st = St·U/D).
+    pub strouhal: f64,
+    /// Air density ρ, kg/m³.
+    pub air_density_kg_m3: f64,
+    /// Aerodynamic (negative) damping coefficient Y1. Fitted to the CIGRE curve (docs/physics.md §3.1).
+    pub y1: f64,
+    /// Self-limiting coefficient ε.
+    pub epsilon: f64,
+    /// Aerodynamic stiffness coefficient Y2 (usually 0).
+    pub y2: f64,
+    /// Lift coefficient C_L of the forced term (usually 0).
+    pub lift_coefficient: f64,
+    /// Phase φ of the forced term, rad.
+    pub lift_phase_rad: f64,
+    /// Quality factor of the band-pass the Y1 term acts on; 0 = the paper's literal form.
+    pub band_q: f64,
+}
+
+/// Y1 and ε of the band-limited Scanlan force fitted to the CIGRE wind-power curve in the ½ρU²D
+/// convention (docs/physics.md §3.1 [C]): the defaults, and a stand-in fit.
+pub const SCANLAN_FITTED_Y1: f64 = 2.26;
+pub const SCANLAN_FITTED_EPSILON: f64 = 5.45;
+
+impl ScanlanParams {
+    /// Strouhal frequency f_st = St·U/D, Hz.
+    pub fn strouhal_frequency_hz(&self, diameter_m: f64) -> f64 {
+        self.strouhal * self.speed_mps / diameter_m
+    }
+    /// The `stand_ins` line when Y1 and ε are the fitted defaults.
+    pub fn stand_in(&self) -> Option<String> {
+        (self.y1 == SCANLAN_FITTED_Y1 && self.epsilon == SCANLAN_FITTED_EPSILON).then(|| {
+            "wind.y1, wind.epsilon: fitted to the CIGRE wind-power curve, not measured (docs/physics.md §3.1)"
+                .to_string()
+        })
+    }
+}
+
+impl Default for ScanlanParams {
+    /// U = 2 m/s, St = 0.2, ρ = 1.225 kg/m³, the fitted Y1 = 2.26 and ε = 5.45, Y2 = 0, C_L = 0,
+    /// φ = 0, Q = 7.
+    fn default() -> Self {
+        ScanlanParams {
+            speed_mps: 2.0,
+            strouhal: 0.2,
+            air_density_kg_m3: 1.225,
+            y1: SCANLAN_FITTED_Y1,
+            epsilon: SCANLAN_FITTED_EPSILON,
+            y2: 0.0,
+            lift_coefficient: 0.0,
+            lift_phase_rad: 0.0,
+            band_q: 7.0,
+        }
+    }
+}
+
+/// The `[wind]` keys of `model = "scanlan"` as written (docs/scenes.md).
+#[derive(Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct RawScanlan {
+    /// The tag, read before the keys are.
+    #[allow(dead_code)]
+    model: Option<String>,
+    speed_mps: Option<f64>,
+    strouhal: Option<f64>,
+    air_density_kg_m3: Option<f64>,
+    y1: Option<f64>,
+    epsilon: Option<f64>,
+    y2: Option<f64>,
+    lift_coefficient: Option<f64>,
+    lift_phase_rad: Option<f64>,
+    band_q: Option<f64>,
+}
+
+/// Resolves and validates the Scanlan keys; every absent key takes its [`Default`].
+pub fn resolve(ck: &Check, w: RawScanlan) -> Result<ScanlanParams, SceneError> {
+    let d = ScanlanParams::default();
+    let p = ScanlanParams {
+        speed_mps: super::speed(ck, w.speed_mps)?,
+        strouhal: ck.range(
+            "wind.strouhal",
+            w.strouhal.unwrap_or(d.strouhal),
+            0.0,
+            1.0,
+            "0 < strouhal < 1",
+        )?,
+        air_density_kg_m3: ck.positive(
+            "wind.air_density_kg_m3",
+            w.air_density_kg_m3.unwrap_or(d.air_density_kg_m3),
+        )?,
+        y1: ck.finite("wind.y1", w.y1.unwrap_or(d.y1))?,
+        epsilon: ck.non_negative("wind.epsilon", w.epsilon.unwrap_or(d.epsilon))?,
+        y2: ck.finite("wind.y2", w.y2.unwrap_or(d.y2))?,
+        lift_coefficient: ck.finite(
+            "wind.lift_coefficient",
+            w.lift_coefficient.unwrap_or(d.lift_coefficient),
+        )?,
+        lift_phase_rad: ck.finite(
+            "wind.lift_phase_rad",
+            w.lift_phase_rad.unwrap_or(d.lift_phase_rad),
+        )?,
+        band_q: ck.non_negative("wind.band_q", w.band_q.unwrap_or(d.band_q))?,
+    };
+    if (p.band_q > 0.0 && p.band_q < 0.5) || p.band_q > 1000.0 {
+        return Err(ck.err(
+            "wind.band_q",
+            format!(
+                "{} is not allowed: 0 (the paper's literal form) or 0.5 ≤ band_q ≤ 1000",
+                p.band_q
+            ),
+        ));
+    }
+    Ok(p)
+}
+
+/// Frequency response of the band-pass at `f_hz` (1 for the literal form): y_f = H·y for a
+/// harmonic y (docs/physics.md §3.1).
+pub fn band_response(p: &ScanlanParams, diameter_m: f64, f_hz: f64) -> Complex {
+    if p.band_q == 0.0 {
+        return Complex::new(1.0, 0.0);
+    }
+    let f0 = p.strouhal_frequency_hz(diameter_m);
+    let num = Complex::new(0.0, f_hz * f0 / p.band_q);
+    num / Complex::new(f0 * f0 - f_hz * f_hz, f_hz * f0 / p.band_q)
+}
+
+/// Span-averaged energy input per unit length of the Scanlan force (docs/physics.md §3.1) into the
+/// standing wave `y = y0 sin kx cos ωt` at `f_hz`, W/m. With `c1 = ½ρU D Y1` and the band-pass H
+/// (so y_f = H y): `P = c1 ω² y0²/4 · Re H · (1 − 3ε|H|² a²/16)`, a = y0/D (time average of
+/// `(1 − ε y_f²/D²) ẏ_f ẏ` with ⟨sin²kx⟩ = ½, ⟨sin⁴kx⟩ = 3/8). At f = f_st, H = 1 and this is
+/// `P/(f³D⁴) = (π²ρY1/(2St)) a² (1 − 3εa²/16)`. The Y2 term is conservative and the
+/// forced C_L term is not a standing-wave self-excitation: neither enters.
+pub fn power_w_per_m(p: &ScanlanParams, diameter_m: f64, y_m: f64, f_hz: f64) -> f64 {
+    let h = band_response(p, diameter_m, f_hz);
+    let g2 = h.re * h.re + h.im * h.im;
+    let a = y_m / diameter_m;
+    let c1 = 0.5 * p.air_density_kg_m3 * p.speed_mps * diameter_m * p.y1;
+    let w = 2.0 * PI * f_hz;
+    c1 * w * w * y_m * y_m / 4.0 * h.re * (1.0 - 3.0 * p.epsilon * g2 * a * a / 16.0)
+}
+
+/// Coefficients of eq. 1 (docs/physics.md §3.1) on one particle of tributary length ℓ:
+/// `F = c1 (1 − ε y²/D²) ẏ + c2 y + c3 sin(ω_st t + φ)`, with c1 = ½ρU²D·Y1/U·ℓ,
+/// c2 = ½ρU²D·Y2/D·ℓ, c3 = ½ρU²D·½C_L·ℓ.
+#[derive(Clone, Copy, Debug)]
+struct ScanlanCoef {
+    c1: f64,
+    eps_over_d2: f64,
+    c2: f64,
+    c3: f64,
+    omega: f64,
+    phase: f64,
+    inv_dt: f64,
+}
+
+impl ScanlanCoef {
+    fn new(p: &ScanlanParams, diameter_m: f64, tributary_m: f64, dt_s: f64) -> Self {
+        let q = 0.5 * p.air_density_kg_m3 * p.speed_mps * p.speed_mps * diameter_m * tributary_m;
+        ScanlanCoef {
+            c1: q * p.y1 / p.speed_mps,
+            eps_over_d2: p.epsilon / (diameter_m * diameter_m),
+            c2: q * p.y2 / diameter_m,
+            c3: q * 0.5 * p.lift_coefficient,
+            omega: 2.0 * std::f64::consts::PI * p.strouhal_frequency_hz(diameter_m),
+            phase: p.lift_phase_rad,
+            inv_dt: 1.0 / dt_s,
+        }
+    }
+    #[inline(always)]
+    fn lift(&self, t_s: f64) -> f64 {
+        if self.c3 == 0.0 {
+            0.0
+        } else {
+            self.c3 * (self.omega * t_s + self.phase).sin()
+        }
+    }
+}
+
+/// The paper's eq. 1 read literally (`band_q = 0`): negative damping at every frequency. Kept to
+/// show its defect: it drives the low span modes (docs/physics.md §3.1).
+pub struct ScanlanLiteral {
+    k: ScanlanCoef,
+}
+
+impl ScanlanLiteral {
+    pub fn new(p: &ScanlanParams, diameter_m: f64, tributary_m: f64, dt_s: f64) -> Self {
+        ScanlanLiteral {
+            k: ScanlanCoef::new(p, diameter_m, tributary_m, dt_s),
+        }
+    }
+}
+
+impl WindForce for ScanlanLiteral {
+    const ACTIVE: bool = true;
+    #[inline(always)]
+    fn forces(&mut self, t_s: f64, y: &[f64], yp: &[f64], out: &mut [f64]) {
+        let k = self.k;
+        let lift = k.lift(t_s);
+        let n = out.len();
+        let (y, yp) = (&y[..n], &yp[..n]);
+        for i in 0..n {
+            let v = (y[i] - yp[i]) * k.inv_dt;
+            out[i] = k.c1 * (1.0 - k.eps_over_d2 * y[i] * y[i]) * v + k.c2 * y[i] + lift;
+        }
+    }
+}
+
+/// The band-limited Scanlan force (our default, docs/physics.md §3.1 [D]): the Y1 and ε terms act on
+/// `y_f`, the displacement passed through a resonator at ω_st with quality factor Q, so only
+/// motion near f_st is fed energy and lock-in happens there. The resonator is the bilinear-
+/// transform band-pass with unit gain and zero phase exactly at ω_st (RBJ form).
+pub struct ScanlanBand {
+    k: ScanlanCoef,
+    b0: f64,
+    a1: f64,
+    a2: f64,
+    /// y_f at steps n−1 and n−2, and y at n−2, per interior particle.
+    yf1: Vec<f64>,
+    yf2: Vec<f64>,
+    ym2: Vec<f64>,
+}
+
+impl ScanlanBand {
+    /// `y0` is the initial interior displacement (the filter starts at rest on it).
+    pub fn new(
+        p: &ScanlanParams,
+        diameter_m: f64,
+        tributary_m: f64,
+        dt_s: f64,
+        y_init: &[f64],
+    ) -> Self {
+        let k = ScanlanCoef::new(p, diameter_m, tributary_m, dt_s);
+        let w0 = k.omega * dt_s;
+        let alpha = w0.sin() / (2.0 * p.band_q);
+        let a0 = 1.0 + alpha;
+        ScanlanBand {
+            k,
+            b0: alpha / a0,
+            a1: -2.0 * w0.cos() / a0,
+            a2: (1.0 - alpha) / a0,
+            yf1: vec![0.0; y_init.len()],
+            yf2: vec![0.0; y_init.len()],
+            ym2: y_init.to_vec(),
+        }
+    }
+}
+
+impl WindForce for ScanlanBand {
+    const ACTIVE: bool = true;
+    #[inline(always)]
+    fn forces(&mut self, t_s: f64, y: &[f64], yp: &[f64], out: &mut [f64]) {
+        let k = self.k;
+        let (b0, a1, a2) = (self.b0, self.a1, self.a2);
+        let lift = k.lift(t_s);
+        let n = out.len();
+        let (y, yp) = (&y[..n], &yp[..n]);
+        let (yf1, yf2, ym2) = (&mut self.yf1[..n], &mut self.yf2[..n], &mut self.ym2[..n]);
+        for i in 0..n {
+            let yf = b0 * (y[i] - ym2[i]) - a1 * yf1[i] - a2 * yf2[i];
+            let vf = (yf - yf1[i]) * k.inv_dt;
+            out[i] = k.c1 * (1.0 - k.eps_over_d2 * yf * yf) * vf + k.c2 * y[i] + lift;
+            yf2[i] = yf1[i];
+            yf1[i] = yf;
+            ym2[i] = yp[i];
+        }
+    }
+}

@@ -1,0 +1,303 @@
+//! What the time loop records, each a separate type called on its own sampling stride (never on
+//! every step): the sampling plan, the span envelope, the point envelopes, the frequency ring,
+//! the probe histories and the energy books (docs/physics.md §2, "How amplitude, frequency and
+//! steady are measured").
+
+use crate::config::Scene;
+use crate::kernel::body::Body;
+use crate::kernel::chain::Chain;
+use crate::kernel::coef::PowerSums;
+use crate::kernel::isa::Isa;
+use crate::run::outcome::ProbeHistory;
+use crate::run::probe::{dominant_frequency, Envelope, Ring};
+
+/// Stations (fractions of the span) sampled for the frequency estimate besides the probes:
+/// irrational-looking, so no standing wave has a node at all of them.
+const FREQ_STATIONS: [f64; 7] = [0.0731, 0.1597, 0.2711, 0.3833, 0.5279, 0.6561, 0.8123];
+
+/// Frequency samples are taken on every this many envelope samples.
+const FREQ_EVERY: u64 = 4;
+
+/// When the loop samples: envelope ≥ 64 samples per period of f_ref; windows of ≥ 20 periods and
+/// at least one wave round trip 2L/c (a standing wave needs that long to form).
+#[derive(Clone, Copy, Debug)]
+pub struct Sampling {
+    /// Steps of the whole run.
+    pub steps: u64,
+    /// Steps between envelope samples.
+    pub envelope_stride: u64,
+    /// Envelope sampling rate, Hz.
+    pub envelope_rate_hz: f64,
+    /// Lower edge of the measured band (f_ref/10), Hz.
+    pub band_low_hz: f64,
+    /// Envelope samples per window.
+    pub window_samples: u64,
+    /// Window length, s.
+    pub window_s: f64,
+    /// Samples the frequency ring holds.
+    pub ring_capacity: usize,
+    /// Steps between history samples.
+    pub history_stride: u64,
+}
+
+impl Sampling {
+    /// The plan for `scene` about the reference frequency `f_ref_hz`.
+    pub fn new(scene: &Scene, f_ref_hz: f64) -> Sampling {
+        let dt = scene.time.step_s;
+        let l = scene.span.length_m;
+        let c = scene.wave_speed_mps();
+        let envelope_stride = ((1.0 / (64.0 * f_ref_hz * dt)).floor() as u64).max(1);
+        let fs = 1.0 / (envelope_stride as f64 * dt);
+        let window_wanted_s = (20.0 / f_ref_hz).max(2.0 * l / c);
+        let window_samples = ((window_wanted_s * fs).ceil() as u64).max(4);
+        let window_s = window_samples as f64 / fs;
+        let ring_rate = fs / FREQ_EVERY as f64;
+        let freq_span_s = (4.0 * window_s)
+            .max(20.0 / f_ref_hz)
+            .min(scene.time.duration_s / 2.0);
+        Sampling {
+            steps: (scene.time.duration_s / dt).round().max(1.0) as u64,
+            envelope_stride,
+            envelope_rate_hz: fs,
+            band_low_hz: f_ref_hz / 10.0,
+            window_samples,
+            window_s,
+            ring_capacity: ((freq_span_s * ring_rate).ceil() as usize).max(16),
+            history_stride: ((1.0 / (scene.output.history_rate_hz * dt)).round() as u64).max(1),
+        }
+    }
+}
+
+/// The envelope of every interior particle's displacement (and, in 3-D, its lateral one).
+pub struct SpanEnvelope {
+    /// Transverse (y).
+    pub y: Envelope,
+    /// Lateral (z); no channels in 2-D.
+    pub z: Envelope,
+}
+
+impl SpanEnvelope {
+    /// Starts on the body's current state.
+    pub fn new<B: Body>(body: &B, plan: &Sampling) -> SpanEnvelope {
+        let ne = body.chain().elements();
+        let lateral: &[f64] = if B::LATERAL {
+            &body.lateral()[1..ne]
+        } else {
+            &[]
+        };
+        SpanEnvelope {
+            y: Envelope::new(
+                &body.chain().y[1..ne],
+                plan.band_low_hz,
+                plan.envelope_rate_hz,
+            ),
+            z: Envelope::new(lateral, plan.band_low_hz, plan.envelope_rate_hz),
+        }
+    }
+    /// Samples the body; returns the largest raw magnitude seen in the window so far, NaN if any
+    /// displacement is not finite.
+    pub fn sample<B: Body>(&mut self, isa: Isa, body: &B) -> f64 {
+        let ne = body.chain().elements();
+        let peak = self.y.sample_with(isa, &body.chain().y[1..ne]);
+        if !B::LATERAL {
+            return peak;
+        }
+        let pz = self.z.sample_with(isa, &body.lateral()[1..ne]);
+        if peak.is_finite() && pz.is_finite() {
+            peak.max(pz)
+        } else {
+            f64::NAN
+        }
+    }
+    /// Ends the window: the amplitudes of its last closed window are then readable.
+    pub fn close_window(&mut self) {
+        self.y.close_window();
+        self.z.close_window();
+    }
+}
+
+/// Envelopes at fixed points: the probes, mid-span, each damper's clamp, then the first particle
+/// from each support clamp (its slope there gives the fatigue indicators).
+pub struct PointEnvelope {
+    stations_m: Vec<f64>,
+    buf: Vec<f64>,
+    env: Envelope,
+    probes: usize,
+    dampers: usize,
+}
+
+impl PointEnvelope {
+    /// The points of `scene` on `chain`, starting on its current state.
+    pub fn new(scene: &Scene, chain: &Chain, plan: &Sampling) -> PointEnvelope {
+        let ne = chain.elements();
+        let probes = &scene.output.probes_m;
+        let stations_m: Vec<f64> = probes
+            .iter()
+            .copied()
+            .chain(std::iter::once(scene.span.length_m / 2.0))
+            .chain(scene.dampers.iter().map(|d| d.position_m))
+            .chain([chain.station_m(1), chain.station_m(ne - 1)])
+            .collect();
+        let mut buf = vec![0.0; stations_m.len()];
+        sample_at(chain, &stations_m, &mut buf);
+        PointEnvelope {
+            env: Envelope::new(&buf, plan.band_low_hz, plan.envelope_rate_hz),
+            stations_m,
+            buf,
+            probes: probes.len(),
+            dampers: scene.dampers.len(),
+        }
+    }
+    /// Samples every point.
+    pub fn sample(&mut self, chain: &Chain) {
+        sample_at(chain, &self.stations_m, &mut self.buf);
+        self.env.sample(&self.buf);
+    }
+    /// Ends the window.
+    pub fn close_window(&mut self) {
+        self.env.close_window();
+    }
+    /// Band amplitude at each probe over the last closed window, m.
+    pub fn probes_m(&self) -> &[f64] {
+        &self.env.band_amp[..self.probes]
+    }
+    /// Band amplitude at mid-span, m.
+    pub fn midspan_m(&self) -> f64 {
+        self.env.band_amp[self.probes]
+    }
+    /// Band amplitude at each damper's clamp, m.
+    pub fn at_dampers_m(&self) -> &[f64] {
+        let k = self.probes + 1;
+        &self.env.band_amp[k..k + self.dampers]
+    }
+    /// The larger band amplitude of the two particles next to the support clamps, m.
+    pub fn next_to_clamps_m(&self) -> f64 {
+        let k = self.probes + 1 + self.dampers;
+        self.env.band_amp[k].max(self.env.band_amp[k + 1])
+    }
+}
+
+fn sample_at(ch: &Chain, stations_m: &[f64], out: &mut [f64]) {
+    for (o, &s) in out.iter_mut().zip(stations_m) {
+        *o = ch.y_at(s);
+    }
+}
+
+/// The displacement at the probes and seven fixed stations, kept for the frequency estimate.
+pub struct FrequencyRing {
+    stations_m: Vec<f64>,
+    buf: Vec<f64>,
+    ring: Ring,
+    capacity: usize,
+    calls: u64,
+}
+
+impl FrequencyRing {
+    /// The stations of `scene`.
+    pub fn new(scene: &Scene, plan: &Sampling) -> FrequencyRing {
+        let l = scene.span.length_m;
+        let stations_m: Vec<f64> = scene
+            .output
+            .probes_m
+            .iter()
+            .copied()
+            .chain(FREQ_STATIONS.iter().map(|f| f * l))
+            .collect();
+        FrequencyRing {
+            buf: vec![0.0; stations_m.len()],
+            ring: Ring::new(
+                stations_m.len(),
+                plan.ring_capacity,
+                plan.envelope_rate_hz / FREQ_EVERY as f64,
+            ),
+            stations_m,
+            capacity: plan.ring_capacity,
+            calls: 0,
+        }
+    }
+    /// Called on every envelope sample; keeps every fourth.
+    pub fn sample(&mut self, chain: &Chain) {
+        self.calls += 1;
+        if self.calls % FREQ_EVERY == 0 {
+            sample_at(chain, &self.stations_m, &mut self.buf);
+            self.ring.push(&self.buf);
+        }
+    }
+    /// (dominant frequency, bin width) above `f_low_hz`, Hz.
+    pub fn dominant(&self, f_low_hz: f64) -> Option<(f64, f64)> {
+        dominant_frequency(&self.ring, self.capacity, f_low_hz)
+    }
+}
+
+/// Decimated displacement histories at the probes.
+pub struct Histories {
+    /// One per probe.
+    pub probes: Vec<ProbeHistory>,
+}
+
+impl Histories {
+    /// Room for the whole run, so recording never reallocates.
+    pub fn new<B: Body>(scene: &Scene, plan: &Sampling) -> Histories {
+        let len = (plan.steps / plan.history_stride + 2) as usize;
+        Histories {
+            probes: scene
+                .output
+                .probes_m
+                .iter()
+                .map(|&p| ProbeHistory {
+                    position_m: p,
+                    t_s: Vec::with_capacity(len),
+                    y_m: Vec::with_capacity(len),
+                    z_m: Vec::with_capacity(if B::LATERAL { len } else { 0 }),
+                })
+                .collect(),
+        }
+    }
+    /// Records the body at time `t_s`.
+    pub fn record<B: Body>(&mut self, body: &B, t_s: f64) {
+        for p in self.probes.iter_mut() {
+            p.t_s.push(t_s);
+            p.y_m.push(body.chain().y_at(p.position_m));
+            if B::LATERAL {
+                p.z_m.push(body.z_at(p.position_m));
+            }
+        }
+    }
+}
+
+/// Mean powers over a window, from the sums the measuring steps accumulate, W.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct EnergyBooks {
+    /// Wind input.
+    pub wind_w: f64,
+    /// Self-damping plus dampers.
+    pub dissipated_w: f64,
+    /// Dampers alone.
+    pub damper_w: f64,
+}
+
+impl EnergyBooks {
+    /// The means of `sums`.
+    pub fn of(sums: &PowerSums) -> EnergyBooks {
+        let s = sums.samples.max(1) as f64;
+        EnergyBooks {
+            wind_w: sums.wind_w / s,
+            dissipated_w: (sums.self_damping_w + sums.damper_w) / s,
+            damper_w: sums.damper_w / s,
+        }
+    }
+    /// Input and dissipation within 2 % (or both nil).
+    pub fn balanced(&self) -> bool {
+        let (pin, pout) = (self.wind_w, self.dissipated_w);
+        (pin - pout).abs() <= 0.02 * pin.max(pout) || pin.max(pout) <= f64::MIN_POSITIVE
+    }
+    /// (input − dissipation)/max(input, dissipation), 0 when both are nil.
+    pub fn balance_error(&self) -> f64 {
+        let (pin, pout) = (self.wind_w, self.dissipated_w);
+        if pin.max(pout) > 0.0 {
+            (pin - pout) / pin.max(pout)
+        } else {
+            0.0
+        }
+    }
+}

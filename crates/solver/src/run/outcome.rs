@@ -1,0 +1,197 @@
+//! What a run reports: [`Outcome`], its [`Status`], the probe histories and the dampers as the
+//! summary shows them. `docs/scenes.md` lists every field.
+
+use crate::config::Scene;
+use crate::model::fatigue::{self, Fatigue};
+use serde::Serialize;
+
+/// How a run ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Status {
+    Ok,
+    Diverged,
+    Cancelled,
+    /// The run could not start: the static equilibrium (dynamic relaxation) was not found, or
+    /// the sagged chain's step limit is below the scene's step.
+    Failed,
+}
+
+/// A decimated displacement history at one probe.
+#[derive(Clone, Debug, Serialize)]
+pub struct ProbeHistory {
+    pub position_m: f64,
+    pub t_s: Vec<f64>,
+    pub y_m: Vec<f64>,
+    /// Lateral displacement from the static state (3-D runs; empty for a plane run), m.
+    pub z_m: Vec<f64>,
+}
+
+/// Everything a run reports. Amplitudes are zero-to-peak over the last envelope window; the
+/// `band` values ignore motion below `band_low_hz` (the slow swinging of low span modes), the
+/// `broadband` ones do not.
+#[derive(Clone, Debug, Serialize)]
+pub struct Outcome {
+    pub status: Status,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub error: Option<String>,
+    /// Simulated time reached, s.
+    pub time_s: f64,
+    /// Span-maximum (antinode) steady amplitude in the band, m.
+    pub amplitude_max_m: f64,
+    /// Where along the span that maximum is, m.
+    pub amplitude_max_position_m: f64,
+    /// Mid-span amplitude (the paper's figure; a node for even modes), m.
+    pub amplitude_midspan_m: f64,
+    /// Amplitude at each probe, m.
+    pub amplitude_probes_m: Vec<f64>,
+    /// Amplitude at each damper's clamp, m.
+    pub amplitude_at_dampers_m: Vec<f64>,
+    /// Bending amplitude, stress and strain at the support clamps, and their verdicts
+    /// (docs/physics.md §7), at the frequency measured (f_ref if none).
+    #[serde(flatten)]
+    pub fatigue: Fatigue,
+    /// Span-maximum amplitude without the high-pass, m.
+    pub amplitude_max_broadband_m: f64,
+    /// Dominant frequency of the last window, ignoring motion below `band_low_hz`, Hz.
+    pub frequency_hz: Option<f64>,
+    /// Dominant frequency over all frequencies, Hz.
+    pub frequency_broadband_hz: Option<f64>,
+    /// Bin width of the spectrum the frequencies were refined from (1/record length), Hz.
+    pub frequency_resolution_hz: Option<f64>,
+    /// Lower edge of the band the amplitude and frequency are measured in (f_ref/10), Hz.
+    pub band_low_hz: f64,
+    pub strouhal_frequency_hz: Option<f64>,
+    /// Mode spacing c/2L, Hz.
+    pub mode_spacing_hz: f64,
+    /// Amplitude within 1 % over three consecutive windows and wind input within 2 % of dissipation.
+    pub steady: bool,
+    /// Time at which the run became steady, s.
+    pub steady_time_s: Option<f64>,
+    /// Envelope window length, s.
+    pub window_s: f64,
+    pub dt_s: f64,
+    pub step_limit_s: f64,
+    pub element_length_m: f64,
+    pub particles: usize,
+    pub steps: u64,
+    pub wall_s: f64,
+    /// Particles × steps / wall time of the time loop.
+    pub particle_steps_per_s: f64,
+    /// Mean wind input over the last window, W (whole span).
+    pub wind_power_w: f64,
+    /// Mean self-damping dissipation over the last window, W.
+    pub self_damping_power_w: f64,
+    /// Mean power the dampers take out of the conductor over the last window, W (all dampers).
+    pub damper_power_w: f64,
+    /// The dampers on the span; `surrogate` marks stand-in parameter sets.
+    pub dampers: Vec<DamperReport>,
+    /// (input − dissipation)/max(input, dissipation) over the last window, dissipation being
+    /// self-damping plus dampers.
+    pub energy_balance_error: f64,
+    /// Final self-damping rate μ, 1/s.
+    pub self_damping_mu_per_s: f64,
+    /// Instruction set of the step.
+    pub isa: &'static str,
+    /// Inputs that rest on a stand-in or a guessed coefficient.
+    pub stand_ins: Vec<String>,
+    /// 3-D runs: span maximum of the zero-to-peak lateral (z) envelope over the last window,
+    /// broadband (the lateral motion is a low-frequency swing), m. Null for a plane run.
+    pub amplitude_lateral_m: Option<f64>,
+    /// 3-D runs: static mid-span sag below the clamps' chord (vertical), m. Null for a plane run.
+    pub sag_m: Option<f64>,
+    /// 3-D runs: static lateral mid-span displacement under the drag, m. Null for a plane run.
+    pub blowout_m: Option<f64>,
+    /// 3-D runs: the larger static support tension (clamp reaction), N. Null for a plane run.
+    pub support_tension_n: Option<f64>,
+    /// 3-D runs: horizontal tension H of the static state (= `span.tension_n` within the
+    /// relaxation tolerance), N. Null for a plane run.
+    pub horizontal_tension_n: Option<f64>,
+    /// 3-D runs with a static load: dynamic relaxation steps and final residual (largest net
+    /// force on a particle / its static load). Null otherwise.
+    pub relaxation_steps: Option<u64>,
+    /// The relaxation's final residual (see `relaxation_steps`).
+    pub relaxation_residual: Option<f64>,
+    #[serde(skip)]
+    pub histories: Vec<ProbeHistory>,
+}
+
+/// A damper as the summary shows it.
+#[derive(Clone, Debug, Serialize)]
+pub struct DamperReport {
+    #[serde(rename = "type")]
+    pub kind: String,
+    pub position_m: f64,
+    pub surrogate: bool,
+}
+
+/// Run-time options that are not part of the physics.
+
+impl Outcome {
+    /// The figures a scene fixes before any motion is computed, with every measured figure
+    /// unmeasured (NaN, null in JSON) and the status `ok`: what a run starts from and what a
+    /// run that could not start reports.
+    pub fn unmeasured(scene: &Scene) -> Outcome {
+        let f_ref = scene.reference_frequency_hz();
+        Outcome {
+            status: Status::Ok,
+            error: None,
+            time_s: 0.0,
+            amplitude_max_m: f64::NAN,
+            amplitude_max_position_m: f64::NAN,
+            amplitude_midspan_m: f64::NAN,
+            amplitude_probes_m: vec![],
+            amplitude_at_dampers_m: vec![],
+            // No motion was computed: every indicator is NaN (null in JSON).
+            fatigue: fatigue::indicators(
+                &scene.conductor,
+                scene.span.tension_n,
+                f_ref,
+                f64::NAN,
+                f64::NAN,
+            ),
+            amplitude_max_broadband_m: f64::NAN,
+            frequency_hz: None,
+            frequency_broadband_hz: None,
+            frequency_resolution_hz: None,
+            band_low_hz: f_ref / 10.0,
+            strouhal_frequency_hz: scene.strouhal_frequency_hz(),
+            mode_spacing_hz: scene.wave_speed_mps() / (2.0 * scene.span.length_m),
+            steady: false,
+            steady_time_s: None,
+            window_s: 0.0,
+            dt_s: scene.time.step_s,
+            step_limit_s: scene.time.step_limit_s,
+            element_length_m: scene.mesh.element_length_m,
+            particles: scene.mesh.elements + 1,
+            steps: 0,
+            wall_s: 0.0,
+            particle_steps_per_s: 0.0,
+            wind_power_w: 0.0,
+            self_damping_power_w: 0.0,
+            damper_power_w: 0.0,
+            dampers: vec![],
+            energy_balance_error: 0.0,
+            self_damping_mu_per_s: 0.0,
+            isa: "",
+            stand_ins: vec![],
+            amplitude_lateral_m: None,
+            sag_m: None,
+            blowout_m: None,
+            support_tension_n: None,
+            horizontal_tension_n: None,
+            relaxation_steps: None,
+            relaxation_residual: None,
+            histories: vec![],
+        }
+    }
+
+    /// The outcome of a run that could not start (`status = "failed"`).
+    pub fn failed(scene: &Scene, error: String) -> Outcome {
+        Outcome {
+            status: Status::Failed,
+            error: Some(error),
+            ..Outcome::unmeasured(scene)
+        }
+    }
+}

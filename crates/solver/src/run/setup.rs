@@ -1,0 +1,215 @@
+//! Everything a run needs before its first step: the start chain with the scene's initial
+//! disturbance, the static state of a 3-D run (dynamic relaxation), and the choice of the wind and point-load types.
+
+use crate::config::{DragStart, Initial, Scene};
+use crate::kernel::body::Body;
+use crate::kernel::chain::Chain;
+use crate::kernel::chain3::Chain3;
+use crate::kernel::loads::{NoLoads, WindForce};
+use crate::kernel::relax::{relax, StaticLoad};
+use crate::model::damper::Dampers;
+use crate::model::wind::{with_model, WindVisitor};
+use crate::run::outcome::Outcome;
+use crate::run::time_loop::{run_loop, RunOptions};
+
+/// The straight chain with the scene's initial disturbance applied (at rest, or for a pulse
+/// moving at the wave speed).
+pub fn initial_chain(scene: &Scene) -> Chain {
+    let c = &scene.conductor;
+    let mut ch = Chain::new(
+        scene.span.length_m,
+        scene.mesh.elements,
+        scene.span.tension_n,
+        c.axial_stiffness_n(),
+        c.mass_kg_per_m,
+    );
+    let n = ch.elements();
+    let l = scene.span.length_m;
+    let dt = scene.time.step_s;
+    match scene.initial {
+        Initial::Impulse { .. } => {}
+        Initial::Mode { mode, amplitude_m } => {
+            for i in 1..n {
+                ch.y[i] =
+                    amplitude_m * (mode as f64 * std::f64::consts::PI * ch.station_m(i) / l).sin();
+            }
+        }
+        Initial::Random { amplitude_m, seed } => {
+            // splitmix64: a fixed, documented generator, so a seed means the same start forever.
+            let mut s = seed;
+            for i in 1..n {
+                let u = crate::rng::splitmix64_unit(&mut s);
+                ch.y[i] = amplitude_m * (2.0 * u - 1.0);
+            }
+        }
+        Initial::Pulse {
+            position_m,
+            width_m,
+            amplitude_m,
+        } => {
+            let cw = scene.wave_speed_mps();
+            let g = |s: f64| amplitude_m * (-((s - position_m) / width_m).powi(2)).exp();
+            for i in 1..n {
+                ch.y[i] = g(ch.station_m(i));
+                // One step earlier the bump was c·Δt further left: it travels toward +x.
+                ch.yp[i] = g(ch.station_m(i) + cw * dt);
+            }
+        }
+    }
+    if !matches!(scene.initial, Initial::Pulse { .. }) {
+        ch.yp.copy_from_slice(&ch.y);
+    }
+    ch
+}
+
+/// The static state a 3-D run started from (all zero for a plane run).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct StaticInfo {
+    /// Whether the run is on the 3-D path.
+    pub three_d: bool,
+    /// Static mid-span sag, m.
+    pub sag_m: f64,
+    /// Static lateral mid-span displacement, m.
+    pub blowout_m: f64,
+    /// Larger static support tension, N.
+    pub support_tension_n: f64,
+    /// Horizontal tension of the static state, N.
+    pub horizontal_tension_n: f64,
+    /// Relaxation steps and final residual, if a static load was relaxed.
+    pub relaxation: Option<(u64, f64)>,
+}
+
+/// Builds the body and its wind and point loads, then runs `run` with them: the plane chain, or
+/// the 3-D chain on its static equilibrium (found by dynamic relaxation when there is a static
+/// load: gravity, or drag with `drag_start = "static"`).
+pub fn start(scene: &Scene, opts: RunOptions) -> Outcome {
+    if scene.three_d.is_none() {
+        let chain = initial_chain(scene);
+        let info = StaticInfo::default();
+        let trib = chain.l0_m;
+        return with_body(scene, chain, trib, info, opts);
+    }
+    match static_3d(scene) {
+        Ok((body, trib, info)) => with_body(scene, body, trib, info, opts),
+        Err(e) => Outcome::failed(scene, e),
+    }
+}
+
+/// The 3-D body on its static state, with the scene's initial disturbance as a displacement
+/// from it; the tributary length of a particle; the static figures.
+fn static_3d(scene: &Scene) -> Result<(Chain3, f64, StaticInfo), String> {
+    let td = scene.three_d.as_ref().expect("3-D scene");
+    let c = &scene.conductor;
+    let drag = td.drag_n_per_m(&scene.wind, c.diameter_m);
+    let weight = if td.gravity {
+        c.mass_kg_per_m * td.gravity_mps2
+    } else {
+        0.0
+    };
+    let static_drag = if td.drag_start == DragStart::Static {
+        drag
+    } else {
+        0.0
+    };
+    let start = initial_chain(scene);
+    let mut body = Chain3::from_chain(Chain::new(
+        scene.span.length_m,
+        scene.mesh.elements,
+        scene.span.tension_n,
+        c.axial_stiffness_n(),
+        c.mass_kg_per_m,
+    ));
+    let l = scene.span.length_m;
+    let mut info = StaticInfo {
+        three_d: true,
+        horizontal_tension_n: scene.span.tension_n,
+        support_tension_n: scene.span.tension_n,
+        ..Default::default()
+    };
+    let mut trib = body.c.l0_m;
+    if weight > 0.0 || static_drag > 0.0 {
+        let p = StaticLoad {
+            weight_n_per_m: weight,
+            drag_n_per_m: static_drag,
+            mass_kg_per_m: c.mass_kg_per_m,
+            ea_n: c.axial_stiffness_n(),
+            horizontal_tension_n: scene.span.tension_n,
+            tolerance: td.relaxation_tolerance,
+            max_steps: td.relaxation_max_steps,
+        };
+        match relax(&mut body, &p) {
+            Ok(r) => {
+                let (ys, zs) = body.static_at(l / 2.0);
+                info.sag_m = -ys;
+                info.blowout_m = zs;
+                info.support_tension_n = r.support_tension_n;
+                info.horizontal_tension_n = r.horizontal_tension_n;
+                info.relaxation = Some((r.steps, r.residual));
+                trib = r.arc_length_m / scene.mesh.elements as f64;
+            }
+            Err(e) => return Err(e),
+        }
+        let limit = body.step_limit_s();
+        if scene.time.step_s > limit {
+            return Err(format!(
+                "time.step_s = {:e} s is above the sagged chain's stability limit {limit:e} s: allowed 0 < step_s ≤ {limit:e}",
+                scene.time.step_s
+            ));
+        }
+    }
+    // The drag acts in the run whether it was in the static state or starts now.
+    body.load_z_n = drag * trib;
+    // The scene's initial disturbance, as a displacement from the static state.
+    body.c.y.copy_from_slice(&start.y);
+    body.c.yp.copy_from_slice(&start.yp);
+    Ok((body, trib, info))
+}
+
+fn with_body<B: Body>(
+    scene: &Scene,
+    body: B,
+    tributary_m: f64,
+    info: StaticInfo,
+    opts: RunOptions,
+) -> Outcome {
+    let ne = body.chain().elements();
+    let y_init: Vec<f64> = body.chain().y[1..ne].to_vec();
+    with_model(
+        &scene.wind,
+        scene.conductor.diameter_m,
+        tributary_m,
+        scene.time.step_s,
+        &y_init,
+        Runner {
+            scene,
+            body,
+            opts,
+            info,
+        },
+    )
+}
+
+struct Runner<'a, B: Body> {
+    scene: &'a Scene,
+    body: B,
+    opts: RunOptions<'a>,
+    info: StaticInfo,
+}
+
+impl<B: Body> WindVisitor for Runner<'_, B> {
+    type Output = Outcome;
+    fn visit<W: WindForce>(self, wind: W) -> Outcome {
+        let s = self.scene;
+        if s.dampers.is_empty() {
+            run_loop(s, self.body, wind, NoLoads, self.opts, self.info)
+        } else {
+            let dampers = Dampers::new(
+                &s.dampers,
+                self.body.chain(),
+                s.time.step_s,
+                s.reference_frequency_hz(),
+            );
+            run_loop(s, self.body, wind, dampers, self.opts, self.info)
+        }
+    }
+}

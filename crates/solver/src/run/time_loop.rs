@@ -1,0 +1,277 @@
+//! The time loop, in the order of argmin's executor: step the body to the next sampling point,
+//! let the observers record, then ask the stopping rules whether to end and why. Nothing in it
+//! allocates; the observers run on their sampling strides, outside the vectorised step.
+
+use crate::config::{stand_ins, Initial, Scene};
+use crate::kernel::body::Body;
+use crate::kernel::coef::{Coef, PowerSums};
+use crate::kernel::isa::Isa;
+use crate::kernel::loads::{PointLoads, WindForce};
+use crate::model::fatigue;
+use crate::model::self_damping;
+use crate::run::observers::{
+    EnergyBooks, FrequencyRing, Histories, PointEnvelope, Sampling, SpanEnvelope,
+};
+use crate::run::outcome::{DamperReport, Outcome, Status};
+use crate::run::setup::StaticInfo;
+use crate::run::stop::{Cancel, Divergence, SteadyDetector, StopReason};
+use std::sync::atomic::AtomicBool;
+use std::time::Instant;
+
+/// Run-time options that are not part of the physics.
+#[derive(Default, Clone, Copy)]
+pub struct RunOptions<'a> {
+    /// Checked once per envelope window; set it to abandon the run.
+    pub cancel: Option<&'a AtomicBool>,
+    /// Force an instruction set (default: the best available).
+    pub isa: Option<Isa>,
+}
+
+/// The self-damping rate μ and the step coefficients it sets; an amplitude-dependent law is
+/// updated from the running antinode amplitude once per window (docs/physics.md §4.2, §4.3).
+struct Damping<'a> {
+    scene: &'a Scene,
+    f_ref_hz: f64,
+    mu_per_s: f64,
+}
+
+impl Damping<'_> {
+    /// μ at the start: the law at f_ref (for an amplitude-dependent law, at the initial
+    /// amplitude or 0.1 D).
+    fn initial(scene: &Scene, f_ref_hz: f64) -> Damping<'_> {
+        let y0 = match scene.initial {
+            Initial::Mode { amplitude_m, .. }
+            | Initial::Random { amplitude_m, .. }
+            | Initial::Pulse { amplitude_m, .. } => amplitude_m,
+            Initial::Impulse { .. } => 0.1 * scene.conductor.diameter_m,
+        };
+        let mut d = Damping {
+            scene,
+            f_ref_hz,
+            mu_per_s: 0.0,
+        };
+        d.mu_per_s = d.rate(y0);
+        d
+    }
+    fn rate(&self, y_m: f64) -> f64 {
+        self_damping::mass_proportional_rate(
+            &self.scene.self_damping,
+            y_m,
+            self.f_ref_hz,
+            self.scene.span.tension_n,
+            self.scene.conductor.mass_kg_per_m,
+        )
+    }
+    /// The new μ after a window of span-max amplitude `amp_m`, if the law depends on it.
+    fn update(&mut self, amp_m: f64) -> Option<f64> {
+        if !self_damping::amplitude_dependent(&self.scene.self_damping) {
+            return None;
+        }
+        self.mu_per_s = self.rate(amp_m.max(1e-3 * self.scene.conductor.diameter_m));
+        Some(self.mu_per_s)
+    }
+}
+
+/// Runs `scene` on `body` with `wind` and `loads` to its end: the duration, steadiness (with
+/// `time.stop_when_steady`), divergence or cancellation.
+pub fn run_loop<B: Body, W: WindForce, P: PointLoads>(
+    scene: &Scene,
+    mut body: B,
+    mut wind: W,
+    mut loads: P,
+    opts: RunOptions,
+    info: StaticInfo,
+) -> Outcome {
+    let isa = opts
+        .isa
+        .filter(|i| i.available())
+        .unwrap_or_else(Isa::detect);
+    let dt = scene.time.step_s;
+    let f_ref = scene.reference_frequency_hz();
+    let plan = Sampling::new(scene, f_ref);
+    let ne = body.chain().elements();
+
+    let mut damping = Damping::initial(scene, f_ref);
+    let mut coef = Coef::new(dt, damping.mu_per_s, body.chain().mass_kg);
+    loads.set_coef(&coef);
+    let mut fw = vec![0.0; ne - 1];
+    let mut sums = PowerSums::default();
+
+    // Observers.
+    let mut span = SpanEnvelope::new(&body, &plan);
+    let mut points = PointEnvelope::new(scene, body.chain(), &plan);
+    let mut freq = FrequencyRing::new(scene, &plan);
+    let mut histories = Histories::new::<B>(scene, &plan);
+    histories.record(&body, 0.0);
+    let mut books = EnergyBooks::default();
+
+    // Stopping rules.
+    let divergence = Divergence {
+        bound_m: scene.time.divergence_bound_diameters * scene.conductor.diameter_m,
+        bound_diameters: scene.time.divergence_bound_diameters,
+    };
+    let mut steady = SteadyDetector::default();
+    let cancel = Cancel(opts.cancel);
+
+    // The paper's start-up impulse: a point load on every particle for its first steps.
+    let (impulse_steps, impulse_n) = match scene.initial {
+        Initial::Impulse {
+            force_n,
+            duration_s,
+        } => (((duration_s / dt).round() as u64).max(1), force_n),
+        _ => (0, 0.0),
+    };
+
+    let mut step: u64 = 0;
+    let (mut next_envelope, mut next_history) = (plan.envelope_stride, plan.history_stride);
+    let mut in_window: u64 = 0;
+    let mut closed_any = false;
+    let started = Instant::now();
+
+    let reason = loop {
+        if step >= plan.steps {
+            break StopReason::Duration;
+        }
+        // Step to the next sampling point (one step at a time during the impulse).
+        let mut next = next_envelope.min(next_history).min(plan.steps);
+        if step < impulse_steps {
+            next = step + 1;
+        }
+        let measure = next == next_envelope;
+        let k = (next - step) as usize;
+        body.advance(
+            isa,
+            &mut wind,
+            &mut loads,
+            &mut fw,
+            &coef,
+            step as f64 * dt,
+            k,
+            measure,
+            &mut sums,
+        );
+        step = next;
+        if step <= impulse_steps {
+            // Eq. 20 is linear in F: the impulse adds a·F to every particle.
+            let dy = coef.a * impulse_n;
+            body.chain_mut().y[1..ne].iter_mut().for_each(|y| *y += dy);
+        }
+        let t = step as f64 * dt;
+
+        // Observe.
+        if step == next_history {
+            histories.record(&body, t);
+            next_history += plan.history_stride;
+        }
+        if step != next_envelope {
+            continue;
+        }
+        next_envelope += plan.envelope_stride;
+        let peak = span.sample(isa, &body);
+        points.sample(body.chain());
+        freq.sample(body.chain());
+
+        // Decide.
+        if let Some(cause) = divergence.check(peak, t, step) {
+            break StopReason::Diverged(cause);
+        }
+        in_window += 1;
+        if in_window < plan.window_samples {
+            continue;
+        }
+        in_window = 0;
+        span.close_window();
+        points.close_window();
+        closed_any = true;
+        books = EnergyBooks::of(&sums);
+        sums = PowerSums::default();
+        let amp = span.y.band_peak().0;
+        let steady_now = steady.close_window(amp, &books, t);
+        if let Some(mu) = damping.update(amp) {
+            coef = Coef::new(dt, mu, body.chain().mass_kg);
+            loads.set_coef(&coef);
+        }
+        if cancel.requested() {
+            break StopReason::Cancelled(format!("cancelled at t = {t:.4} s"));
+        }
+        if scene.time.stop_when_steady && steady_now {
+            break StopReason::Steady;
+        }
+    };
+    let wall_s = started.elapsed().as_secs_f64();
+    if !closed_any {
+        span.close_window();
+        points.close_window();
+        books = EnergyBooks::of(&sums);
+    }
+    let (status, error) = match reason {
+        StopReason::Duration | StopReason::Steady => (Status::Ok, None),
+        StopReason::Diverged(e) => (Status::Diverged, Some(e)),
+        StopReason::Cancelled(e) => (Status::Cancelled, Some(e)),
+    };
+
+    let (amp, imax) = span.y.band_peak();
+    let band = freq.dominant(plan.band_low_hz);
+    let broadband = freq.dominant(0.0);
+    let ch = body.chain();
+    let particles = ch.particles();
+    let f = band.map_or(f_ref, |f| f.0);
+    let slope = fatigue::clamp_slope_rad(
+        points.next_to_clamps_m(),
+        ch.station_m(1),
+        f,
+        scene.wave_speed_mps(),
+    );
+    Outcome {
+        status,
+        error,
+        time_s: t_of(step, dt),
+        amplitude_max_m: amp,
+        amplitude_max_position_m: ch.station_m(imax + 1),
+        amplitude_midspan_m: points.midspan_m(),
+        amplitude_probes_m: points.probes_m().to_vec(),
+        amplitude_at_dampers_m: points.at_dampers_m().to_vec(),
+        fatigue: fatigue::indicators(&scene.conductor, scene.span.tension_n, f, amp, slope),
+        amplitude_max_broadband_m: span.y.raw_peak(),
+        frequency_hz: band.map(|f| f.0),
+        frequency_broadband_hz: broadband.map(|f| f.0),
+        frequency_resolution_hz: band.map(|f| f.1),
+        band_low_hz: plan.band_low_hz,
+        steady: steady.since_s.is_some(),
+        steady_time_s: steady.since_s,
+        window_s: plan.window_s,
+        particles,
+        steps: step,
+        wall_s,
+        particle_steps_per_s: particles as f64 * step as f64 / wall_s.max(1e-12),
+        wind_power_w: books.wind_w,
+        self_damping_power_w: books.dissipated_w - books.damper_w,
+        damper_power_w: books.damper_w,
+        dampers: scene
+            .dampers
+            .iter()
+            .map(|d| DamperReport {
+                kind: d.kind.clone(),
+                position_m: d.position_m,
+                surrogate: d.params.surrogate,
+            })
+            .collect(),
+        energy_balance_error: books.balance_error(),
+        self_damping_mu_per_s: damping.mu_per_s,
+        isa: isa.name(),
+        stand_ins: stand_ins(scene),
+        amplitude_lateral_m: info.three_d.then(|| span.z.raw_peak()),
+        sag_m: info.three_d.then_some(info.sag_m),
+        blowout_m: info.three_d.then_some(info.blowout_m),
+        support_tension_n: info.three_d.then_some(info.support_tension_n),
+        horizontal_tension_n: info.three_d.then_some(info.horizontal_tension_n),
+        relaxation_steps: info.relaxation.map(|r| r.0),
+        relaxation_residual: info.relaxation.map(|r| r.1),
+        histories: histories.probes,
+        ..Outcome::unmeasured(scene)
+    }
+}
+
+fn t_of(step: u64, dt_s: f64) -> f64 {
+    step as f64 * dt_s
+}
