@@ -53,3 +53,11 @@ pub mod wind;
 
 pub use scene::{Scene, SceneError};
 pub use simulate::{simulate, simulate_with, Outcome, RunOptions, Status};
+
+// Used by aeolian-sweep and the CLI, which import the solver only from the crate root.
+pub use damper::{catalogue, DamperParams, CATALOGUE_NAMES};
+pub use ebm::{
+    solve as solve_ebm, Balance, DamperPowerForm, EbmError, EbmResult, EbmSettings, WindPowerSource,
+};
+pub use scene::set_path;
+pub use simulate::ProbeHistory;

@@ -5,10 +5,13 @@
 //! - [`spec`]: the sweep file (format in its docs), [`grid`]: expansion, [`plan`]: run ids,
 //!   checks before anything runs, shards.
 //! - [`run`]: [`run_sweep`] (rayon, progress, Ctrl-C, `--fail-fast`).
-//! - [`store`]: the dataset directory; [`row`]: the runs table's columns; [`read`]: reading it
-//!   back; [`plot`](mod@plot): the PNG.
+//! - [`store`]: the dataset directory; [`columns`]: the runs table's columns, in one list;
+//!   [`row`]: the row they are read from; [`read`]: reading it back; [`plot`](mod@plot): the PNG;
+//!   [`paper`]: the paper's Tables III and IV beside a dataset's runs.
 
+pub mod columns;
 pub mod grid;
+pub mod paper;
 pub mod plan;
 pub mod plot;
 pub mod progress;

@@ -4,8 +4,7 @@
 
 use crate::grid::{describe, expand, Point};
 use crate::spec::{column_name, hex, Sweep, SweepError};
-use aeolian_solver::scene::set_path;
-use aeolian_solver::{Scene, SceneError};
+use aeolian_solver::{set_path, Scene, SceneError};
 use rayon::prelude::*;
 use sha2::{Digest, Sha256};
 use std::collections::HashMap;

@@ -2,7 +2,7 @@
 
 use crate::store::{parts, read_part};
 use anyhow::{Context, Result};
-use arrow::array::{Array, AsArray};
+use arrow::array::{Array, AsArray, RecordBatch};
 use arrow::datatypes::{DataType, Float64Type, Int32Type, Int64Type};
 use serde_json::{Map, Value};
 use std::path::{Path, PathBuf};
@@ -26,8 +26,8 @@ fn cell(a: &dyn Array, i: usize) -> Value {
     }
 }
 
-/// Every runs row of a dataset with the part file it is in, in part order.
-pub(crate) fn read_runs_parts(dir: &Path) -> Result<Vec<(PathBuf, Map<String, Value>)>> {
+/// The runs parts of a dataset, sorted by name.
+pub fn runs_parts(dir: &Path) -> Result<Vec<PathBuf>> {
     let runs = dir.join("runs");
     if !runs.is_dir() {
         anyhow::bail!(
@@ -35,8 +35,62 @@ pub(crate) fn read_runs_parts(dir: &Path) -> Result<Vec<(PathBuf, Map<String, Va
             dir.display()
         );
     }
+    parts(&runs)
+}
+
+/// Typed cells of one record batch by column name, read as [`read_runs`] reads them: a column
+/// the part lacks, a null, and a non-finite float are all `None`.
+pub struct Cells<'a> {
+    batch: &'a RecordBatch,
+}
+
+impl<'a> Cells<'a> {
+    /// The cells of `batch`.
+    pub fn new(batch: &'a RecordBatch) -> Self {
+        Cells { batch }
+    }
+    fn col(&self, name: &str, i: usize) -> Option<&'a dyn Array> {
+        let c = self.batch.column_by_name(name)?.as_ref();
+        c.is_valid(i).then_some(c)
+    }
+    /// A `Float64` cell (finite values only).
+    pub fn f64(&self, name: &str, i: usize) -> Option<f64> {
+        let v = self
+            .col(name, i)?
+            .as_primitive_opt::<Float64Type>()?
+            .value(i);
+        v.is_finite().then_some(v)
+    }
+    /// A `Boolean` cell.
+    pub fn bool(&self, name: &str, i: usize) -> Option<bool> {
+        Some(self.col(name, i)?.as_boolean_opt()?.value(i))
+    }
+    /// A `Utf8` cell.
+    pub fn str(&self, name: &str, i: usize) -> Option<&'a str> {
+        Some(self.col(name, i)?.as_string_opt::<i32>()?.value(i))
+    }
+    /// A `List<Float64>` cell; null or non-finite items are `None`.
+    pub fn f64_list(&self, name: &str, i: usize) -> Option<Vec<Option<f64>>> {
+        let inner = self.col(name, i)?.as_list_opt::<i32>()?.value(i);
+        let v = inner.as_primitive_opt::<Float64Type>()?;
+        Some(
+            (0..v.len())
+                .map(|j| (v.is_valid(j) && v.value(j).is_finite()).then(|| v.value(j)))
+                .collect(),
+        )
+    }
+    /// A `List<Utf8>` cell; null items are left out.
+    pub fn str_list(&self, name: &str, i: usize) -> Option<Vec<String>> {
+        let inner = self.col(name, i)?.as_list_opt::<i32>()?.value(i);
+        let v = inner.as_string_opt::<i32>()?;
+        Some(v.iter().flatten().map(String::from).collect())
+    }
+}
+
+/// Every runs row of a dataset with the part file it is in, in part order.
+pub(crate) fn read_runs_parts(dir: &Path) -> Result<Vec<(PathBuf, Map<String, Value>)>> {
     let mut out = Vec::new();
-    for p in parts(&runs)? {
+    for p in runs_parts(dir)? {
         let (schema, batches) = read_part(&p, None)?;
         for b in batches {
             for i in 0..b.num_rows() {

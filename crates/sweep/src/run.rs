@@ -331,7 +331,7 @@ pub fn run_sweep(sweep_path: &Path, opts: &SweepOptions) -> Result<SweepReport> 
                         Ok(mut o) => {
                             let histories = std::mem::take(&mut o.histories);
                             RunResult {
-                                row: outcome_row(p, scene, &o, axes, grid_label),
+                                row: outcome_row(p, scene, o, axes, grid_label),
                                 histories,
                             }
                         }

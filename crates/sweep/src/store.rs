@@ -8,14 +8,12 @@
 //! id in `runs/` always has its histories. Part names carry the shard (`part-0of1-000003`), so
 //! shards writing into one directory never collide; each shard has one writer at a time.
 
-use crate::plan::{AxisColumn, AxisKind};
-use crate::row::{RunResult, RunRow, STANDARD_COLUMNS};
+use crate::columns::{runs_batch, runs_schema};
+use crate::plan::AxisColumn;
+use crate::row::{RunResult, RunRow};
 use crate::spec::Sweep;
 use anyhow::{anyhow, bail, Context, Result};
-use arrow::array::{
-    ArrayRef, BooleanBuilder, Float64Array, Float64Builder, Int32Array, Int64Builder, ListBuilder,
-    RecordBatch, StringArray, StringBuilder,
-};
+use arrow::array::{Float64Array, Int32Array, RecordBatch, StringArray};
 use arrow::datatypes::{DataType, Field, Schema, SchemaRef};
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 use parquet::arrow::{ArrowWriter, ProjectionMask};
@@ -33,47 +31,6 @@ use std::sync::Arc;
 /// The git commit the tool was built from, when the build could tell.
 pub const GIT_COMMIT: Option<&str> = option_env!("AEOLIAN_GIT_COMMIT");
 
-fn list_of(t: DataType) -> DataType {
-    DataType::List(Arc::new(Field::new("item", t, true)))
-}
-
-/// The runs table's schema: the standard columns, one per axis, `scene_json`, `outcome_json`.
-/// It depends only on the sweep file, so every part of a dataset has the same one.
-pub fn runs_schema(axes: &[AxisColumn]) -> SchemaRef {
-    let mut fields: Vec<Field> = STANDARD_COLUMNS
-        .iter()
-        .map(|&name| {
-            let (t, nullable) = match name {
-                "run_id" | "status" => (DataType::Utf8, false),
-                "wall_s" => (DataType::Float64, false),
-                "error" | "grid" | "damper_type" => (DataType::Utf8, true),
-                "damper_count" | "elements" | "particles" | "steps" => (DataType::Int64, true),
-                "damper_mirror" | "surrogate" | "steady" | "within_endurance_limit" => {
-                    (DataType::Boolean, true)
-                }
-                "amplitude_probes_m" | "amplitude_at_dampers_m" => {
-                    (list_of(DataType::Float64), true)
-                }
-                "stand_ins" => (list_of(DataType::Utf8), true),
-                _ => (DataType::Float64, true),
-            };
-            Field::new(name, t, nullable)
-        })
-        .collect();
-    for a in axes {
-        let t = match a.kind {
-            AxisKind::Int => DataType::Int64,
-            AxisKind::Float => DataType::Float64,
-            AxisKind::Bool => DataType::Boolean,
-            AxisKind::Str | AxisKind::Text => DataType::Utf8,
-        };
-        fields.push(Field::new(&a.name, t, true));
-    }
-    fields.push(Field::new("scene_json", DataType::Utf8, true));
-    fields.push(Field::new("outcome_json", DataType::Utf8, true));
-    Arc::new(Schema::new(fields))
-}
-
 /// The histories table's schema (long format: one row per probe sample).
 pub fn histories_schema() -> SchemaRef {
     Arc::new(Schema::new(vec![
@@ -85,137 +42,6 @@ pub fn histories_schema() -> SchemaRef {
         // Lateral displacement: 3-D runs only, null for a plane run.
         Field::new("z_m", DataType::Float64, true),
     ]))
-}
-
-fn f64_col(rows: &[&RunRow], f: impl Fn(&RunRow) -> Option<f64>) -> ArrayRef {
-    Arc::new(rows.iter().map(|r| f(r)).collect::<Float64Array>())
-}
-fn i64_col(rows: &[&RunRow], f: impl Fn(&RunRow) -> Option<i64>) -> ArrayRef {
-    let mut b = Int64Builder::with_capacity(rows.len());
-    rows.iter().for_each(|r| b.append_option(f(r)));
-    Arc::new(b.finish())
-}
-fn bool_col(rows: &[&RunRow], f: impl Fn(&RunRow) -> Option<bool>) -> ArrayRef {
-    let mut b = BooleanBuilder::with_capacity(rows.len());
-    rows.iter().for_each(|r| b.append_option(f(r)));
-    Arc::new(b.finish())
-}
-fn str_col(rows: &[&RunRow], f: impl Fn(&RunRow) -> Option<&str>) -> ArrayRef {
-    Arc::new(rows.iter().map(|r| f(r)).collect::<StringArray>())
-}
-fn f64_list_col(rows: &[&RunRow], f: impl Fn(&RunRow) -> Option<&Vec<f64>>) -> ArrayRef {
-    let mut b = ListBuilder::new(Float64Builder::new());
-    for r in rows {
-        match f(r) {
-            Some(v) => {
-                v.iter().for_each(|x| b.values().append_value(*x));
-                b.append(true);
-            }
-            None => b.append(false),
-        }
-    }
-    Arc::new(b.finish())
-}
-fn str_list_col(rows: &[&RunRow], f: impl Fn(&RunRow) -> Option<&Vec<String>>) -> ArrayRef {
-    let mut b = ListBuilder::new(StringBuilder::new());
-    for r in rows {
-        match f(r) {
-            Some(v) => {
-                v.iter().for_each(|x| b.values().append_value(x));
-                b.append(true);
-            }
-            None => b.append(false),
-        }
-    }
-    Arc::new(b.finish())
-}
-
-/// An axis value as its column stores it.
-fn axis_col(rows: &[&RunRow], i: usize, kind: AxisKind) -> ArrayRef {
-    let v = |r: &RunRow| r.axes[i].clone();
-    match kind {
-        AxisKind::Int => i64_col(rows, |r| v(r).and_then(|x| x.as_integer())),
-        AxisKind::Float => f64_col(rows, |r| {
-            v(r).and_then(|x| x.as_float().or_else(|| x.as_integer().map(|i| i as f64)))
-        }),
-        AxisKind::Bool => bool_col(rows, |r| v(r).and_then(|x| x.as_bool())),
-        AxisKind::Str | AxisKind::Text => {
-            let texts: Vec<Option<String>> = rows
-                .iter()
-                .map(|r| {
-                    v(r).map(|x| match x {
-                        toml::Value::String(s) => s,
-                        other => other.to_string(),
-                    })
-                })
-                .collect();
-            Arc::new(texts.iter().map(|s| s.as_deref()).collect::<StringArray>())
-        }
-    }
-}
-
-/// The runs of a batch as one record batch.
-pub fn runs_batch(
-    schema: &SchemaRef,
-    axes: &[AxisColumn],
-    rows: &[&RunRow],
-) -> Result<RecordBatch> {
-    let mut cols: Vec<ArrayRef> = Vec::with_capacity(schema.fields().len());
-    for &name in STANDARD_COLUMNS {
-        let c = match name {
-            "run_id" => str_col(rows, |r| Some(&r.run_id)),
-            "status" => str_col(rows, |r| Some(&r.status)),
-            "error" => str_col(rows, |r| r.error.as_deref()),
-            "grid" => str_col(rows, |r| r.grid.as_deref()),
-            "wind_speed_mps" => f64_col(rows, |r| r.wind_speed_mps),
-            "strouhal_frequency_hz" => f64_col(rows, |r| r.strouhal_frequency_hz),
-            "span_length_m" => f64_col(rows, |r| r.span_length_m),
-            "tension_pct_rts" => f64_col(rows, |r| r.tension_pct_rts),
-            "tension_n" => f64_col(rows, |r| r.tension_n),
-            "damper_type" => str_col(rows, |r| r.damper_type.as_deref()),
-            "damper_position_m" => f64_col(rows, |r| r.damper_position_m),
-            "damper_count" => i64_col(rows, |r| r.damper_count),
-            "damper_mirror" => bool_col(rows, |r| r.damper_mirror),
-            "surrogate" => bool_col(rows, |r| r.surrogate),
-            "amplitude_max_m" => f64_col(rows, |r| r.amplitude_max_m),
-            "amplitude_max_position_m" => f64_col(rows, |r| r.amplitude_max_position_m),
-            "amplitude_midspan_m" => f64_col(rows, |r| r.amplitude_midspan_m),
-            "amplitude_max_broadband_m" => f64_col(rows, |r| r.amplitude_max_broadband_m),
-            "amplitude_probes_m" => f64_list_col(rows, |r| r.amplitude_probes_m.as_ref()),
-            "amplitude_at_dampers_m" => f64_list_col(rows, |r| r.amplitude_at_dampers_m.as_ref()),
-            "frequency_hz" => f64_col(rows, |r| r.frequency_hz),
-            "steady" => bool_col(rows, |r| r.steady),
-            "steady_time_s" => f64_col(rows, |r| r.steady_time_s),
-            "time_s" => f64_col(rows, |r| r.time_s),
-            "dt_s" => f64_col(rows, |r| r.dt_s),
-            "element_length_m" => f64_col(rows, |r| r.element_length_m),
-            "elements" => i64_col(rows, |r| r.elements),
-            "particles" => i64_col(rows, |r| r.particles),
-            "steps" => i64_col(rows, |r| r.steps),
-            "wind_power_w" => f64_col(rows, |r| r.wind_power_w),
-            "self_damping_power_w" => f64_col(rows, |r| r.self_damping_power_w),
-            "damper_power_w" => f64_col(rows, |r| r.damper_power_w),
-            "energy_balance_error" => f64_col(rows, |r| r.energy_balance_error),
-            "bending_amplitude_pp_m" => f64_col(rows, |r| r.bending_amplitude_pp_m),
-            "bending_strain_pp" => f64_col(rows, |r| r.bending_strain_pp),
-            "bending_stress_pa" => f64_col(rows, |r| r.bending_stress_pa),
-            "within_endurance_limit" => bool_col(rows, |r| r.within_endurance_limit),
-            "amplitude_lateral_m" => f64_col(rows, |r| r.amplitude_lateral_m),
-            "sag_m" => f64_col(rows, |r| r.sag_m),
-            "blowout_m" => f64_col(rows, |r| r.blowout_m),
-            "support_tension_n" => f64_col(rows, |r| r.support_tension_n),
-            "stand_ins" => str_list_col(rows, |r| r.stand_ins.as_ref()),
-            "wall_s" => f64_col(rows, |r| Some(r.wall_s)),
-            other => bail!("internal: no builder for runs column `{other}`"),
-        };
-        cols.push(c);
-    }
-    for (i, a) in axes.iter().enumerate() {
-        cols.push(axis_col(rows, i, a.kind));
-    }
-    cols.push(str_col(rows, |r| r.scene_json.as_deref()));
-    cols.push(str_col(rows, |r| r.outcome_json.as_deref()));
-    Ok(RecordBatch::try_new(schema.clone(), cols)?)
 }
 
 /// One run's histories as one record batch.

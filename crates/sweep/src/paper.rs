@@ -1,0 +1,310 @@
+//! The paper's Tables III and IV (Xie et al. 2017) beside a dataset of `sweeps/paper.toml`:
+//! our amplitudes, the energy balance method's on the same scenes, and the clamp strain.
+
+use crate::read::{runs_parts, Cells};
+use crate::store::read_part;
+use aeolian_solver::{solve_ebm, EbmSettings, Scene, WindPowerSource};
+use anyhow::Result;
+use std::fmt;
+use std::path::Path;
+
+/// A row of the paper's Table III: no damper.
+#[derive(Clone, Copy, Debug)]
+pub struct TableIiiEntry {
+    pub wind_speed_mps: f64,
+    /// The paper's zero-to-peak amplitude, mm.
+    pub amplitude_mm: f64,
+}
+
+/// A row of the paper's Table IV: U = 2 m/s, one damper at `position_m` from each clamp.
+#[derive(Clone, Copy, Debug)]
+pub struct TableIvEntry {
+    pub damper_type: &'static str,
+    pub position_m: f64,
+    /// The paper's zero-to-peak amplitude, mm.
+    pub amplitude_mm: f64,
+}
+
+/// The paper's Table III.
+pub const PAPER_TABLE_III: [TableIiiEntry; 6] = [
+    iii(2.0, 8.5),
+    iii(2.5, 9.3),
+    iii(3.0, 10.8),
+    iii(3.5, 13.5),
+    iii(4.0, 18.5),
+    iii(4.5, 22.6),
+];
+
+/// The paper's Table IV.
+pub const PAPER_TABLE_IV: [TableIvEntry; 4] = [
+    iv("FR-3", 1.0, 3.9),
+    iv("FR-3", 2.0, 3.2),
+    iv("FR-4", 1.0, 6.5),
+    iv("FR-4", 2.0, 4.8),
+];
+
+const fn iii(wind_speed_mps: f64, amplitude_mm: f64) -> TableIiiEntry {
+    TableIiiEntry {
+        wind_speed_mps,
+        amplitude_mm,
+    }
+}
+
+const fn iv(damper_type: &'static str, position_m: f64, amplitude_mm: f64) -> TableIvEntry {
+    TableIvEntry {
+        damper_type,
+        position_m,
+        amplitude_mm,
+    }
+}
+
+/// The runs columns the tables read (see `crate::columns`); `None` is a null, a non-finite
+/// value, or a column the dataset lacks.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct PaperRow {
+    pub run_id: String,
+    pub damper_type: Option<String>,
+    pub damper_position_m: Option<f64>,
+    pub wind_speed_mps: Option<f64>,
+    pub strouhal_frequency_hz: Option<f64>,
+    pub amplitude_max_m: Option<f64>,
+    pub amplitude_midspan_m: Option<f64>,
+    /// The first damper's clamp amplitude, m.
+    pub amplitude_at_first_damper_m: Option<f64>,
+    pub frequency_hz: Option<f64>,
+    pub steady: Option<bool>,
+    pub steady_time_s: Option<f64>,
+    pub damper_power_w: Option<f64>,
+    pub bending_strain_pp: Option<f64>,
+    pub within_endurance_limit: Option<bool>,
+    pub stand_ins: Vec<String>,
+    pub wall_s: Option<f64>,
+    pub scene_json: Option<String>,
+}
+
+const PAPER_COLUMNS: &[&str] = &[
+    "run_id",
+    "damper_type",
+    "damper_position_m",
+    "wind_speed_mps",
+    "strouhal_frequency_hz",
+    "amplitude_max_m",
+    "amplitude_midspan_m",
+    "amplitude_at_dampers_m",
+    "frequency_hz",
+    "steady",
+    "steady_time_s",
+    "damper_power_w",
+    "bending_strain_pp",
+    "within_endurance_limit",
+    "stand_ins",
+    "wall_s",
+    "scene_json",
+];
+
+/// Reads the [`PaperRow`] of every run in a dataset, sorted by run id.
+pub fn read_paper_rows(dir: &Path) -> Result<Vec<PaperRow>> {
+    let mut rows = Vec::new();
+    for p in runs_parts(dir)? {
+        let (_, batches) = read_part(&p, Some(PAPER_COLUMNS))?;
+        for b in &batches {
+            let c = Cells::new(b);
+            for i in 0..b.num_rows() {
+                rows.push(PaperRow {
+                    run_id: c.str("run_id", i).unwrap_or_default().to_string(),
+                    damper_type: c.str("damper_type", i).map(String::from),
+                    damper_position_m: c.f64("damper_position_m", i),
+                    wind_speed_mps: c.f64("wind_speed_mps", i),
+                    strouhal_frequency_hz: c.f64("strouhal_frequency_hz", i),
+                    amplitude_max_m: c.f64("amplitude_max_m", i),
+                    amplitude_midspan_m: c.f64("amplitude_midspan_m", i),
+                    amplitude_at_first_damper_m: c
+                        .f64_list("amplitude_at_dampers_m", i)
+                        .and_then(|a| a.first().copied().flatten()),
+                    frequency_hz: c.f64("frequency_hz", i),
+                    steady: c.bool("steady", i),
+                    steady_time_s: c.f64("steady_time_s", i),
+                    damper_power_w: c.f64("damper_power_w", i),
+                    bending_strain_pp: c.f64("bending_strain_pp", i),
+                    within_endurance_limit: c.bool("within_endurance_limit", i),
+                    stand_ins: c.str_list("stand_ins", i).unwrap_or_default(),
+                    wall_s: c.f64("wall_s", i),
+                    scene_json: c.str("scene_json", i).map(String::from),
+                });
+            }
+        }
+    }
+    rows.sort_by(|a, b| a.run_id.cmp(&b.run_id));
+    Ok(rows)
+}
+
+impl PaperRow {
+    /// The energy balance method's amplitude on the run's own scene (CIGRE wind power, the
+    /// scene's damping law and dampers, the wave form; physics.md §5), m.
+    pub fn ebm_amplitude_m(&self) -> Option<f64> {
+        let scene = Scene::from_canonical_json(self.scene_json.as_deref()?).ok()?;
+        let opts = EbmSettings {
+            wind_power: WindPowerSource::Cigre,
+            ..scene.ebm.clone()
+        };
+        solve_ebm(&scene, &opts).ok().map(|e| e.amplitude_max_m)
+    }
+}
+
+/// A dataset's runs beside the paper's tables; its `Display` is `aeolian tables`' text.
+pub struct Tables {
+    pub rows: Vec<PaperRow>,
+}
+
+impl Tables {
+    /// Reads the tables' runs from a dataset directory.
+    pub fn read(dir: &Path) -> Result<Tables> {
+        Ok(Tables {
+            rows: read_paper_rows(dir)?,
+        })
+    }
+
+    /// The first run (by id) without dampers at `wind_speed_mps`.
+    pub fn undamped(&self, wind_speed_mps: f64) -> Option<&PaperRow> {
+        self.rows.iter().find(|r| {
+            r.damper_type.as_deref() == Some("none")
+                && r.wind_speed_mps
+                    .is_some_and(|v| (v - wind_speed_mps).abs() < 1e-9)
+        })
+    }
+
+    /// The first run (by id) with dampers `damper_type` at `position_m`.
+    pub fn damped(&self, damper_type: &str, position_m: f64) -> Option<&PaperRow> {
+        self.rows.iter().find(|r| {
+            r.damper_type.as_deref() == Some(damper_type)
+                && r.damper_position_m
+                    .is_some_and(|v| (v - position_m).abs() < 1e-9)
+        })
+    }
+
+    /// The stand-ins the runs rest on, each once, in run-id order.
+    pub fn stand_ins(&self) -> Vec<&str> {
+        let mut out: Vec<&str> = Vec::new();
+        for t in self.rows.iter().flat_map(|r| &r.stand_ins) {
+            if !out.contains(&t.as_str()) {
+                out.push(t);
+            }
+        }
+        out
+    }
+}
+
+/// Metres as millimetres with two decimals, or "-".
+fn mm(v: Option<f64>) -> String {
+    v.map(|v| format!("{:.2}", v * 1e3))
+        .unwrap_or_else(|| "-".into())
+}
+
+/// Seconds to steady, or "no".
+fn steady(r: &PaperRow) -> String {
+    match (r.steady, r.steady_time_s) {
+        (Some(true), Some(t)) => format!("{t:.0}"),
+        _ => "no".into(),
+    }
+}
+
+/// Bending strain at the clamp (peak-to-peak, µε) and its verdict against 150 µε (physics.md §7).
+fn strain(r: &PaperRow) -> String {
+    match (r.bending_strain_pp, r.within_endurance_limit) {
+        (Some(e), Some(ok)) => format!("{:.0} {}", e * 1e6, if ok { "ok" } else { "OVER" }),
+        _ => "-".into(),
+    }
+}
+
+impl fmt::Display for Tables {
+    fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        writeln!(
+            f,
+            "Table III (no damper): zero-to-peak amplitudes in mm; ours the span maximum (antinode)."
+        )?;
+        writeln!(
+            f,
+            "EBM: the energy balance method (physics.md §5) on the same scene, CIGRE wind power."
+        )?;
+        writeln!(
+            f,
+            "{:>6} {:>8} {:>9} {:>9} {:>8} {:>9} {:>7} {:>6} {:>6} {:>10}",
+            "U m/s",
+            "f_st Hz",
+            "span max",
+            "mid-span",
+            "f Hz",
+            "steady s",
+            "wall s",
+            "EBM",
+            "paper",
+            "clamp µε"
+        )?;
+        for e in PAPER_TABLE_III {
+            let (u, paper) = (e.wind_speed_mps, e.amplitude_mm);
+            match self.undamped(u) {
+                Some(r) => writeln!(
+                    f,
+                    "{u:>6.1} {:>8.2} {:>9} {:>9} {:>8} {:>9} {:>7.1} {:>6} {paper:>6.1} {:>10}",
+                    r.strouhal_frequency_hz.unwrap_or(f64::NAN),
+                    mm(r.amplitude_max_m),
+                    mm(r.amplitude_midspan_m),
+                    r.frequency_hz
+                        .map(|f| format!("{f:.3}"))
+                        .unwrap_or_else(|| "-".into()),
+                    steady(r),
+                    r.wall_s.unwrap_or(f64::NAN),
+                    mm(r.ebm_amplitude_m()),
+                    strain(r),
+                )?,
+                None => writeln!(f, "{u:>6.1} (not in the dataset)")?,
+            }
+        }
+        writeln!(f)?;
+        writeln!(f, "Table IV (U = 2 m/s, one damper x_d from each clamp). FR-3/FR-4 are SURROGATE parameter sets (physics.md §6).")?;
+        writeln!(
+            f,
+            "{:>6} {:>6} {:>9} {:>9} {:>11} {:>9} {:>6} {:>6} {:>10}",
+            "damper",
+            "x_d m",
+            "span max",
+            "at damper",
+            "damper W",
+            "steady s",
+            "EBM",
+            "paper",
+            "clamp µε"
+        )?;
+        for e in PAPER_TABLE_IV {
+            let (kind, x, paper) = (e.damper_type, e.position_m, e.amplitude_mm);
+            match self.damped(kind, x) {
+                Some(r) => writeln!(
+                    f,
+                    "{kind:>6} {x:>6.1} {:>9} {:>9} {:>11.3e} {:>9} {:>6} {paper:>6.1} {:>10}",
+                    mm(r.amplitude_max_m),
+                    r.amplitude_at_first_damper_m
+                        .map(|v| format!("{:.3}", v * 1e3))
+                        .unwrap_or_else(|| "-".into()),
+                    r.damper_power_w.unwrap_or(f64::NAN),
+                    steady(r),
+                    mm(r.ebm_amplitude_m()),
+                    strain(r),
+                )?,
+                None => writeln!(f, "{kind:>6} {x:>6.1} (not in the dataset)")?,
+            }
+        }
+        // What these numbers (ours, the EBM's and the strains) rest on, from the runs themselves.
+        let stand_ins = self.stand_ins();
+        if !stand_ins.is_empty() {
+            writeln!(f)?;
+            writeln!(
+                f,
+                "Stand-ins these runs rest on (the EBM column uses the same scenes):"
+            )?;
+            for t in stand_ins {
+                writeln!(f, "  {t}")?;
+            }
+        }
+        Ok(())
+    }
+}
