@@ -6,6 +6,7 @@
 mod damper_report;
 mod run_dir;
 mod summary;
+mod wind_power_report;
 
 use aeolian_solver::{simulate, solve_ebm, DamperParams, Scene, Status};
 use anyhow::{bail, Context, Result};
@@ -44,13 +45,13 @@ enum Cmd {
     },
     /// The energy balance method (docs/physics.md §5) on a scene file: the steady antinode amplitude
     /// of one standing wave at f_st, with the wind power, self-damping and damper powers at the
-    /// balance. The `[ebm]` table (or `--set ebm.…`) picks the wind power (`cigre`, default, or
-    /// `scene`), the damper formula (`wave`, default, or `simple`), `turbulence_intensity` and
-    /// `frequency_hz`.
+    /// balance. The wind power is the scene's own (`wind.power_curve`, `wind.turbulence_intensity`);
+    /// the `[ebm]` table (or `--set ebm.…`) picks the damper formula (`wave`, default, or `simple`)
+    /// and `frequency_hz`. No `[time]` table is needed.
     Ebm {
         /// The scene (TOML), as for `aeolian run`.
         scene: PathBuf,
-        /// Override a scene key by dotted path, e.g. `--set ebm.wind_power=scene`.
+        /// Override a scene key by dotted path, e.g. `--set wind.power_curve=pon-1989`.
         #[arg(long = "set", value_name = "KEY=VALUE")]
         sets: Vec<String>,
         /// Print the result as one JSON object.
@@ -111,6 +112,22 @@ enum Cmd {
         /// The dataset directory.
         dir: PathBuf,
     },
+    /// The direct test of the scene's wind model: drive the span in one prescribed standing wave
+    /// at f_st at amplitudes 0.01–0.8 D and print the power the force takes in against the
+    /// scene's wind power curve (docs/physics.md §3.4). No `[time]` table is needed.
+    WindPower {
+        /// The scene (TOML), as for `aeolian run`.
+        scene: PathBuf,
+        /// Override a scene key by dotted path, e.g. `--set wind.model=wake-oscillator`.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        sets: Vec<String>,
+        /// Print the points as JSON.
+        #[arg(long)]
+        json: bool,
+        /// Write wind_power.csv and wind_power.png (log axes) into this directory.
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
 }
 
 fn main() -> ExitCode {
@@ -147,6 +164,13 @@ fn main() -> ExitCode {
             eprintln!("wrote {}", out.display());
             ExitCode::SUCCESS
         }),
+        Cmd::WindPower {
+            scene,
+            sets,
+            json,
+            out,
+        } => load_scene_untimed(&scene, &sets)
+            .and_then(|s| wind_power_report::run(&s, json, out.as_deref())),
         Cmd::Tables { dir } => aeolian_sweep::paper::Tables::read(&dir).map(|t| {
             print!("{t}");
             ExitCode::SUCCESS
@@ -190,14 +214,21 @@ fn parse_sets(sets: &[String]) -> Result<Vec<(String, String)>> {
 
 /// Reads and resolves a scene file with overrides.
 fn load_scene(path: &Path, sets: &[String]) -> Result<Scene> {
+    load(path, sets, Scene::from_toml_str)
+}
+
+/// A scene for a command that does not integrate in time: `[time]` may be left out.
+fn load_scene_untimed(path: &Path, sets: &[String]) -> Result<Scene> {
+    load(path, sets, Scene::from_toml_str_untimed)
+}
+
+type Resolve = fn(&str, &str, &[(String, String)]) -> Result<Scene, aeolian_solver::SceneError>;
+
+fn load(path: &Path, sets: &[String], resolve: Resolve) -> Result<Scene> {
     let sets = parse_sets(sets)?;
     let text = std::fs::read_to_string(path)
         .with_context(|| format!("cannot read scene file {}", path.display()))?;
-    Ok(Scene::from_toml_str(
-        &text,
-        &path.display().to_string(),
-        &sets,
-    )?)
+    Ok(resolve(&text, &path.display().to_string(), &sets)?)
 }
 
 fn cmd_run(path: &Path, sets: &[String], json: bool, out: Option<&Path>) -> Result<ExitCode> {
@@ -226,7 +257,7 @@ fn cmd_run(path: &Path, sets: &[String], json: bool, out: Option<&Path>) -> Resu
 }
 
 fn cmd_ebm(path: &Path, sets: &[String], json: bool) -> Result<ExitCode> {
-    let scene = load_scene(path, sets)?;
+    let scene = load_scene_untimed(path, sets)?;
     let from = if sets.is_empty() {
         path.display().to_string()
     } else {
@@ -253,7 +284,7 @@ fn dampers_of(arg: &str) -> Result<Vec<DamperParams>> {
             aeolian_solver::CATALOGUE_NAMES.join(", ")
         );
     }
-    let scene = load_scene(path, &[])?;
+    let scene = load_scene_untimed(path, &[])?;
     let v: Vec<_> = scene
         .dampers
         .iter()

@@ -1,6 +1,6 @@
 //! The text of `aeolian run` and `aeolian ebm`.
 
-use aeolian_solver::{Balance, DamperPowerForm, EbmResult, Outcome, Scene, WindPowerSource};
+use aeolian_solver::{Balance, DamperPowerForm, EbmResult, Outcome, Scene};
 use std::fmt;
 
 /// Metres as millimetres with three decimals.
@@ -148,14 +148,10 @@ impl fmt::Display for EbmSummary<'_> {
             "frequency         {:.3} Hz (λ = {:.3} m)",
             r.frequency_hz, r.wavelength_m
         )?;
-        let source = match r.wind_power_source {
-            WindPowerSource::Cigre => "cigre",
-            WindPowerSource::Scene => "scene",
-        };
         writeln!(
             w,
-            "wind power        {:.4e} W (ebm.wind_power = {source})",
-            r.wind_power_w
+            "wind power        {:.4e} W (wind.power_curve = {})",
+            r.wind_power_w, r.wind_power_source
         )?;
         writeln!(
             w,

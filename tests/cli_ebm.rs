@@ -22,7 +22,12 @@ fn ebm(args: &[&str]) -> (i32, String, String) {
 
 #[test]
 fn json_has_the_balance_and_its_powers() {
-    let (code, out, err) = ebm(&["examples/paper.toml", "--json"]);
+    let (code, out, err) = ebm(&[
+        "examples/paper.toml",
+        "--set",
+        "wind.power_curve=cigre",
+        "--json",
+    ]);
     assert_eq!(code, 0, "{err}");
     let v: Value = serde_json::from_str(&out).unwrap();
     let num = |k: &str| v[k].as_f64().unwrap_or_else(|| panic!("{k} missing: {v}"));
@@ -64,7 +69,7 @@ fn set_chooses_the_scene_wind_and_adds_mirrored_dampers() {
     let (code, out, err) = ebm(&[
         "examples/paper.toml",
         "--set",
-        "ebm.wind_power=scene",
+        "wind.power_curve=paper",
         "--set",
         "dampers.type=FR-3",
         "--set",
@@ -77,7 +82,7 @@ fn set_chooses_the_scene_wind_and_adds_mirrored_dampers() {
     ]);
     assert_eq!(code, 0, "{err}");
     let v: Value = serde_json::from_str(&out).unwrap();
-    assert_eq!(v["wind_power_source"], "scene");
+    assert_eq!(v["wind_power_source"], "paper");
     assert_eq!(v["damper_power_form"], "wave");
     let d = v["dampers"].as_array().unwrap();
     assert_eq!(d.len(), 2);
@@ -92,9 +97,9 @@ fn set_chooses_the_scene_wind_and_adds_mirrored_dampers() {
     assert!(p0 > 0.0 && (p0 - p1).abs() < 1e-9 * p0);
     assert!((v["damper_power_w"].as_f64().unwrap() - 2.0 * p0).abs() < 1e-9 * p0);
     // The human form says which wind power it used.
-    let (code, out, _) = ebm(&["examples/paper.toml", "--set", "ebm.wind_power=scene"]);
+    let (code, out, _) = ebm(&["examples/paper.toml", "--set", "wind.power_curve=paper"]);
     assert_eq!(code, 0);
-    assert!(out.contains("ebm.wind_power = scene"), "{out}");
+    assert!(out.contains("wind.power_curve = paper"), "{out}");
     assert!(out.contains("assumptions"), "{out}");
 }
 
@@ -102,14 +107,19 @@ fn set_chooses_the_scene_wind_and_adds_mirrored_dampers() {
 fn bad_input_exits_2_naming_the_file_the_key_and_the_range() {
     for (set, key, needle) in [
         (
-            "ebm.turbulence_intensity=2",
-            "ebm.turbulence_intensity",
+            "wind.turbulence_intensity=2",
+            "wind.turbulence_intensity",
             "allowed 0 ≤",
         ),
         (
-            "ebm.wind_power=\"fast\"",
+            "wind.power_curve=\"fast\"",
+            "wind.power_curve",
+            "known curves are cigre, olla, farquharson-1956",
+        ),
+        (
+            "ebm.wind_power=\"scene\"",
             "ebm.wind_power",
-            "known: cigre, scene",
+            "wind.power_curve",
         ),
         ("ebm.bogus=1", "bogus", "unknown field"),
         ("self_damping.x0_per_m=0.1", "self_damping.x0_per_m", "foti"),

@@ -352,6 +352,7 @@ fn set_adds_keys_absent_from_the_file() {
         &[
             "output.history_rate_hz=100",
             "output.probes_m=[10.0, 20.0]",
+            "wind.power_curve=paper",
             "wind.band_q=0",
         ],
         &["--json".as_ref(), "--out".as_ref(), out.as_os_str()],

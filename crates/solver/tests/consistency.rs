@@ -10,7 +10,7 @@
 //!   band-pass has unit gain there.
 //! * The FPM starts on that mode (`initial.kind = "mode"`), at an amplitude away from the answer,
 //!   and runs until the solver's own steady test passes (`stop_when_steady`).
-//! * The EBM uses the scene's wind model (`ebm.wind_power = "scene"`): the standing-wave input of
+//! * The EBM uses the scene's wind model (`wind.power_curve = "paper"` for both): the standing-wave input of
 //!   the band-limited Scanlan force, docs/physics.md §3.1.
 //! * The real conductor, and a wind whose self-limiting coefficient is ε = 20 (both methods),
 //!   so the balance sits near 0.4 D, in the EBM's regime of a linear string. With the fitted
@@ -52,9 +52,9 @@ fn run(n: usize, ne: usize, wind: &str, extra: &str, y0_m: f64) -> Case {
     let text = format!(
         "[span]\nlength_m = {l}\ntension_pct_rts = 18.0\n[mesh]\nelement_length_m = {dx}\n\
          [time]\nduration_s = 400.0\nstop_when_steady = true\n\
-         [wind]\nspeed_mps = {u}\n{wind}\
+         [wind]\npower_curve = \"paper\"\nspeed_mps = {u}\n{wind}\
          [initial]\nkind = \"mode\"\nmode = {n}\namplitude_m = {y0_m}\n\
-         [ebm]\nwind_power = \"scene\"\n{extra}",
+         [ebm]\n{extra}",
         dx = l / ne as f64
     );
     let scene =
@@ -147,8 +147,7 @@ fn one_damper_at_each_end_fpm_agrees_with_the_ebm_within_25_percent() {
     let bare = Scene::from_toml_str(
         &format!(
             "[span]\nlength_m = 30.0\ntension_pct_rts = 18.0\n[time]\nduration_s = 1.0\n\
-             [wind]\nspeed_mps = {}\n{wind}[self_damping]\nlaw = \"paper\"\nh_c = 1000.0\n\
-             [ebm]\nwind_power = \"scene\"\n",
+             [wind]\npower_curve = \"paper\"\nspeed_mps = {}\n{wind}[self_damping]\nlaw = \"paper\"\nh_c = 1000.0\n",
             speed_on_mode(8, 200, 30.0)
         ),
         "bare.toml",

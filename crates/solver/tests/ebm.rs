@@ -47,8 +47,8 @@ fn ebm_amplitude_matches_a_bisection_written_out() {
     // paper's damping law (H_c = 1000 J), an FR-3 1 m from each clamp, the wave form.
     let scene = Scene::from_toml_str(
         "[span]\nlength_m = 300.0\ntension_pct_rts = 18.0\n[time]\nduration_s = 1.0\n\
-         [wind]\nspeed_mps = 2.0\n[self_damping]\nlaw = \"paper\"\nh_c = 1000.0\n\
-         [ebm]\nturbulence_intensity = 0.05\n\
+         [wind]\nspeed_mps = 2.0\npower_curve = \"cigre\"\nturbulence_intensity = 0.05\n\
+         [self_damping]\nlaw = \"paper\"\nh_c = 1000.0\n\
          [[dampers]]\ntype = \"FR-3\"\nposition_m = 1.0\nmirror = true\n",
         "ebm.toml",
         &[],
@@ -111,7 +111,7 @@ fn scanlan_wind_power_is_the_reduced_power_of_physics_md_at_f_st() {
     // (π² × 1.225 × 2.26/0.4) × 0.25 × (1 − 3 × 5.45 × 0.25/16) = 68.3088 × 0.25 × 0.744531
     // = 12.71442, times f³D⁴ = 4096 × 3.90625e-7 = 1.6e-3 → 0.0203431 W/m.
     let s = Scene::from_toml_str(
-        "[span]\nlength_m = 300.0\ntension_pct_rts = 18.0\n[time]\nduration_s = 1.0\n[wind]\nspeed_mps = 2.0\n",
+        "[span]\nlength_m = 300.0\ntension_pct_rts = 18.0\n[time]\nduration_s = 1.0\n[wind]\nspeed_mps = 2.0\npower_curve = \"paper\"\n",
         "w.toml",
         &[],
     )
@@ -130,8 +130,8 @@ fn no_vibration_when_the_dampers_take_more_than_the_wind_gives() {
     // The scene's (Scanlan) wind has no input at zero amplitude, and two FR-4s 1 m from the clamps
     // absorb more than it gives at every amplitude: the answer is 0, said so.
     let s = Scene::from_toml_str(
-        "[span]\nlength_m = 300.0\ntension_pct_rts = 18.0\n[time]\nduration_s = 1.0\n[wind]\nspeed_mps = 2.0\n\
-         [ebm]\nwind_power = \"scene\"\n[[dampers]]\ntype = \"FR-4\"\nposition_m = 1.0\nmirror = true\n",
+        "[span]\nlength_m = 300.0\ntension_pct_rts = 18.0\n[time]\nduration_s = 1.0\n[wind]\nspeed_mps = 2.0\npower_curve = \"paper\"\n\
+         [[dampers]]\ntype = \"FR-4\"\nposition_m = 1.0\nmirror = true\n",
         "n.toml",
         &[],
     )
@@ -150,7 +150,7 @@ fn a_scene_reads_back_from_its_canonical_json_and_default_ebm_settings_leave_it_
     assert!(!s.canonical_json().contains("\"ebm\""));
     assert_eq!(Scene::from_canonical_json(&s.canonical_json()).unwrap(), s);
     let e = Scene::from_toml_str(
-        &format!("{base}[ebm]\nwind_power = \"scene\"\ndamper_power = \"simple\"\nturbulence_intensity = 0.1\nfrequency_hz = 20.0\n"),
+        &format!("{base}[ebm]\ndamper_power = \"simple\"\nfrequency_hz = 20.0\n"),
         "j.toml",
         &[],
     )

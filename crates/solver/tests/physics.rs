@@ -310,7 +310,7 @@ fn the_stability_limit_is_real_and_enforced() {
 fn band_limited_wind_locks_in_near_strouhal_while_the_literal_form_does_not() {
     let base = "[mesh]\nelement_length_m = 1.0\n[time]\nduration_s = 250.0\nstep_s = 1e-4\n[self_damping]\nlaw = \"paper\"\nh_c = 1000.0\n[initial]\nkind = \"random\"\namplitude_m = 1e-3\nseed = 7\n";
     let mk = |q: f64| {
-        let text = format!("[span]\nlength_m = 300.0\ntension_pct_rts = 18.0\n{base}[wind]\nmodel = \"scanlan\"\nspeed_mps = 2.0\nband_q = {q}\n");
+        let text = format!("[span]\nlength_m = 300.0\ntension_pct_rts = 18.0\n{base}[wind]\nmodel = \"scanlan\"\npower_curve = \"paper\"\nspeed_mps = 2.0\nband_q = {q}\n");
         simulate(&Scene::from_toml_str(&text, "lock.toml", &[]).unwrap())
     };
     let spacing = (T18 / M).sqrt() / 600.0;
@@ -336,7 +336,7 @@ fn band_limited_wind_locks_in_near_strouhal_while_the_literal_form_does_not() {
 fn wind_input_equals_self_damping_at_steady_state() {
     // Start on the Strouhal mode and run well past the time it becomes steady.
     let s = Scene::from_toml_str(
-        "[span]\nlength_m = 300.0\ntension_pct_rts = 18.0\n[mesh]\nelement_length_m = 1.0\n[time]\nduration_s = 300.0\nstep_s = 1e-4\n[wind]\nspeed_mps = 2.0\n[self_damping]\nlaw = \"paper\"\nh_c = 1000.0\n[initial]\nkind = \"mode\"\nmode = 82\namplitude_m = 0.01\n",
+        "[span]\nlength_m = 300.0\ntension_pct_rts = 18.0\n[mesh]\nelement_length_m = 1.0\n[time]\nduration_s = 300.0\nstep_s = 1e-4\n[wind]\npower_curve = \"paper\"\nspeed_mps = 2.0\n[self_damping]\nlaw = \"paper\"\nh_c = 1000.0\n[initial]\nkind = \"mode\"\nmode = 82\namplitude_m = 0.01\n",
         "e.toml",
         &[],
     )
@@ -425,7 +425,7 @@ fn fast_kernel_matches_the_plain_reference_step() {
 fn forced_damped(coupling: &str) -> aeolian_solver::Outcome {
     let text = format!(
         "[span]\nlength_m = 30.0\ntension_pct_rts = 18.0\n[mesh]\nelement_length_m = 0.125\n[time]\nduration_s = 60.0\n\
-         [wind]\nspeed_mps = 2.0\nlift_coefficient = 0.3\n[self_damping]\nlaw = \"paper\"\nh_c = 2.0e4\n\
+         [wind]\npower_curve = \"paper\"\nspeed_mps = 2.0\nlift_coefficient = 0.3\n[self_damping]\nlaw = \"paper\"\nh_c = 2.0e4\n\
          [initial]\nkind = \"mode\"\nmode = 8\namplitude_m = 1e-6\n\
          [[dampers]]\ntype = \"FR-3\"\nposition_m = 1.0\nmirror = true\ncoupling = \"{coupling}\"\n"
     );
@@ -470,7 +470,7 @@ fn each_table_iv_damper_lowers_the_span_amplitude() {
     let run = |dampers: &str| {
         let text = format!(
             "[span]\nlength_m = 300.0\ntension_pct_rts = 18.0\n[mesh]\nelement_length_m = 1.0\n[time]\nduration_s = 100.0\nstep_s = 1e-4\n\
-             [wind]\nspeed_mps = 2.0\n[self_damping]\nlaw = \"paper\"\nh_c = 1000.0\n[initial]\nkind = \"mode\"\nmode = 82\namplitude_m = 0.01\n{dampers}"
+             [wind]\npower_curve = \"paper\"\nspeed_mps = 2.0\n[self_damping]\nlaw = \"paper\"\nh_c = 1000.0\n[initial]\nkind = \"mode\"\nmode = 82\namplitude_m = 0.01\n{dampers}"
         );
         simulate(&Scene::from_toml_str(&text, "t4.toml", &[]).unwrap()).amplitude_max_m
     };

@@ -126,6 +126,7 @@ pub const COLUMNS: &[Column] = &[
     col("blowout_m", F64(|r| r.outcome()?.blowout_m)),
     col("support_tension_n", F64(|r| r.outcome()?.support_tension_n)),
     col("stand_ins", StrList(|r| Some(r.outcome()?.stand_ins.clone()))),
+    col("amplitude_below_wind_data", Bool(|r| r.outcome()?.amplitude_below_wind_data)),
     required("wall_s", F64(|r| Some(r.wall_s))),
 ];
 

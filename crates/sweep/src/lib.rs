@@ -21,7 +21,7 @@ pub mod run;
 pub mod spec;
 pub mod store;
 
-pub use plot::{line_plot, plot};
+pub use plot::{line_plot, loglog_plot, plot};
 pub use read::{read_histories, read_runs, History};
 pub use run::{parse_shard, run_sweep, SweepOptions, SweepReport};
 pub use spec::{Sweep, SweepError};

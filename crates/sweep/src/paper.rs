@@ -3,7 +3,7 @@
 
 use crate::read::{runs_parts, Cells};
 use crate::store::read_part;
-use aeolian_solver::{solve_ebm, EbmSettings, Scene, WindPowerSource};
+use aeolian_solver::{solve_ebm, Scene};
 use anyhow::Result;
 use std::fmt;
 use std::path::Path;
@@ -139,15 +139,13 @@ pub fn read_paper_rows(dir: &Path) -> Result<Vec<PaperRow>> {
 }
 
 impl PaperRow {
-    /// The energy balance method's amplitude on the run's own scene (CIGRE wind power, the
-    /// scene's damping law and dampers, the wave form; docs/physics.md §5), m.
+    /// The energy balance method's amplitude on the run's own scene (its wind power curve, damping
+    /// law and dampers, the wave form; docs/physics.md §5), m.
     pub fn ebm_amplitude_m(&self) -> Option<f64> {
         let scene = Scene::from_canonical_json(self.scene_json.as_deref()?).ok()?;
-        let opts = EbmSettings {
-            wind_power: WindPowerSource::Cigre,
-            ..scene.ebm.clone()
-        };
-        solve_ebm(&scene, &opts).ok().map(|e| e.amplitude_max_m)
+        solve_ebm(&scene, &scene.ebm)
+            .ok()
+            .map(|e| e.amplitude_max_m)
     }
 }
 
@@ -224,7 +222,7 @@ impl fmt::Display for Tables {
         )?;
         writeln!(
             f,
-            "EBM: the energy balance method (docs/physics.md §5) on the same scene, CIGRE wind power."
+            "EBM: the energy balance method (docs/physics.md §5) on the same scene and wind power curve."
         )?;
         writeln!(
             f,

@@ -431,12 +431,46 @@ pub fn line_plot(
     y_desc: &str,
     series: &[(String, Vec<(f64, f64)>)],
 ) -> Result<()> {
+    log_plot(out_png, title, x_desc, y_desc, series, false)
+}
+
+/// The same with both axes on log scales (non-positive points left out); used by
+/// `aeolian wind-power` for the power against amplitude.
+pub fn loglog_plot(
+    out_png: &Path,
+    title: &str,
+    x_desc: &str,
+    y_desc: &str,
+    series: &[(String, Vec<(f64, f64)>)],
+) -> Result<()> {
+    let positive: Vec<(String, Vec<(f64, f64)>)> = series
+        .iter()
+        .map(|(l, p)| {
+            (
+                l.clone(),
+                p.iter()
+                    .copied()
+                    .filter(|&(x, y)| x > 0.0 && y > 0.0)
+                    .collect(),
+            )
+        })
+        .collect();
+    log_plot(out_png, title, x_desc, y_desc, &positive, true)
+}
+
+fn log_plot(
+    out_png: &Path,
+    title: &str,
+    x_desc: &str,
+    y_desc: &str,
+    series: &[(String, Vec<(f64, f64)>)],
+    log_y: bool,
+) -> Result<()> {
     ensure_font()?;
     let ((x0, x1), (y0, y1)) = bounds(series);
     if !(x0 < x1) {
         bail!("nothing to plot");
     }
-    let (y0, y1) = (y0.min(0.0), if y1 > y0 { y1 * 1.05 } else { y0 + 1.0 });
     let tmp_png = hidden_tmp(out_png);
     {
         let root = BitMapBackend::new(&tmp_png, (1000, 600)).into_drawing_area();
@@ -446,10 +480,19 @@ pub fn line_plot(
             .margin(15)
             .x_label_area_size(45)
             .y_label_area_size(80);
-        let mut c = b
-            .build_cartesian_2d((x0..x1).log_scale(), y0..y1)
-            .map_err(pe)?;
-        draw_lines(&mut c, x_desc, y_desc, series, 1.0, 2)?;
+        if log_y {
+            let (y0, y1) = (y0 / 1.2, y1 * 1.2);
+            let mut c = b
+                .build_cartesian_2d((x0..x1).log_scale(), (y0..y1).log_scale())
+                .map_err(pe)?;
+            draw_lines(&mut c, x_desc, y_desc, series, 1.0, 2)?;
+        } else {
+            let (y0, y1) = (y0.min(0.0), if y1 > y0 { y1 * 1.05 } else { y0 + 1.0 });
+            let mut c = b
+                .build_cartesian_2d((x0..x1).log_scale(), y0..y1)
+                .map_err(pe)?;
+            draw_lines(&mut c, x_desc, y_desc, series, 1.0, 2)?;
+        }
         root.present().map_err(pe)?;
     }
     publish_with_sidecar(&tmp_png, out_png, title, x_desc, y_desc, series)

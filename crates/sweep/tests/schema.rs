@@ -66,6 +66,7 @@ const OLD_STANDARD: &[(&str, T, bool)] = &[
     ("blowout_m", T::F64, true),
     ("support_tension_n", T::F64, true),
     ("stand_ins", T::StrList, true),
+    ("amplitude_below_wind_data", T::Bool, true),
     ("wall_s", T::F64, false),
 ];
 

@@ -8,7 +8,7 @@ pub mod sections;
 pub mod set;
 pub mod stand_ins;
 
-pub use ebm_settings::{DamperPowerForm, EbmSettings, WindPowerSource};
+pub use ebm_settings::{DamperPowerForm, EbmSettings};
 pub use initial::Initial;
 pub use scene::{DragStart, Mesh, Output, Scene, Span, ThreeD, Time};
 pub use set::{parse_value, set_path};

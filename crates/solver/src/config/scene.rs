@@ -184,6 +184,34 @@ impl Scene {
         Scene::from_table(doc, &from)
     }
 
+    /// As [`Scene::from_toml_str`] for the commands that do not integrate in time (`aeolian ebm`,
+    /// `aeolian damper SCENE`, `aeolian wind-power`): a missing `[time]` table is not an error
+    /// (the scene then gets a placeholder duration of 1 s, which those commands never use).
+    pub fn from_toml_str_untimed(
+        text: &str,
+        file: &str,
+        sets: &[(String, String)],
+    ) -> Result<Scene, SceneError> {
+        let needs_time = match text.parse::<toml::Table>() {
+            Ok(doc) => {
+                !doc.contains_key("time") && !sets.iter().any(|(k, _)| k.starts_with("time."))
+            }
+            Err(_) => false,
+        };
+        if !needs_time {
+            return Scene::from_toml_str(text, file, sets);
+        }
+        let mut all = sets.to_vec();
+        all.push(("time.duration_s".into(), "1.0".into()));
+        Scene::from_toml_str(text, file, &all).map_err(|mut e| {
+            e.file = e.file.replace(" (with --set)", "");
+            if !sets.is_empty() {
+                e.file = format!("{} (with --set)", e.file);
+            }
+            e
+        })
+    }
+
     /// Resolves and validates a scene from a TOML table (after any overrides).
     pub fn from_table(doc: toml::Table, file: &str) -> Result<Scene, SceneError> {
         let raw: RawScene =

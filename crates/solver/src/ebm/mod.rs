@@ -7,12 +7,12 @@
 //! `model/self_damping.rs`'s, the damper impedance is `model/damper/stockbridge.rs`'s, and the
 //! dampers are the scene's own (positions and mirrors as `model/damper/spec.rs` resolved them for the time-domain solver).
 
-pub use crate::config::ebm_settings::{DamperPowerForm, EbmSettings, WindPowerSource};
+pub use crate::config::ebm_settings::{DamperPowerForm, EbmSettings};
 use crate::config::stand_ins::damper_stand_ins;
 use crate::config::Scene;
 use crate::model::damper::Complex;
 use crate::model::self_damping::{self as damping, SelfDamping};
-use crate::model::wind::{ScanlanParams, Wind};
+use crate::model::wind::{PowerCurve, ScanlanParams, Wind, WindCurve};
 use serde::Serialize;
 use std::f64::consts::PI;
 
@@ -89,9 +89,10 @@ pub struct EbmResult {
     pub damper_power_w: f64,
     /// Each damper at the balance: its position, impedance Z, absorbed fraction E and power.
     pub dampers: Vec<EbmDamper>,
-    /// `cigre` or `scene`.
-    pub wind_power_source: WindPowerSource,
-    /// The turbulence reduction applied to the CIGRE power (1 with the scene's model).
+    /// The wind power the balance used: a curve's name (`wind.power_curve`), `paper` (the
+    /// constant-coefficient Scanlan form's standing-wave input) or `none`.
+    pub wind_power_source: String,
+    /// The turbulence reduction applied to the curve (1 for the paper form).
     pub turbulence_factor: f64,
     /// `wave` or `simple`.
     pub damper_power_form: DamperPowerForm,
@@ -103,30 +104,34 @@ pub struct EbmResult {
     pub stand_ins: Vec<String>,
 }
 
-/// The CIGRE reduced wind power P_w/(f³D⁴) at a = y_max/D, W/(m·Hz³·m⁴) (docs/physics.md §5):
-/// `−99.73 a³ + 101.62 a² + 0.1627 a + 0.2256` (peak 15.97 at a = 0.68, zero at a = 1.023).
+/// The CIGRE reduced wind power P_w/(f³D⁴) at a = y_max/D (docs/physics.md §3.4, §5).
 pub fn cigre_reduced_power(a: f64) -> f64 {
-    ((-99.73 * a + 101.62) * a + 0.1627) * a + 0.2256
+    PowerCurve::Cigre.reduced_power(a)
 }
 
-/// Turbulence reduction of the CIGRE wind power, 1/√(1 + (I_v/0.09)²) (docs/physics.md §5).
-pub fn turbulence_factor(turbulence_intensity: f64) -> f64 {
-    1.0 / (1.0 + (turbulence_intensity / 0.09).powi(2)).sqrt()
-}
+pub use crate::model::wind::power_curve::turbulence_factor;
 
-/// CIGRE wind power per unit length, W/m: `f³ D⁴ · cigre_reduced_power(y/D)` times the turbulence
-/// factor (docs/physics.md §5).
+/// CIGRE wind power per unit length, W/m, with the turbulence factor (docs/physics.md §5).
 pub fn cigre_power_w_per_m(y_m: f64, f_hz: f64, diameter_m: f64, turbulence_intensity: f64) -> f64 {
-    f_hz.powi(3)
-        * diameter_m.powi(4)
-        * cigre_reduced_power(y_m / diameter_m)
-        * turbulence_factor(turbulence_intensity)
+    PowerCurve::Cigre.power_w_per_m(y_m, f_hz, diameter_m, turbulence_intensity)
 }
 
 /// The Scanlan force's band-pass response (see [`crate::model::wind::scanlan::band_response`]).
 pub use crate::model::wind::scanlan::band_response as scanlan_band_response;
 /// The Scanlan force's standing-wave power (see [`crate::model::wind::scanlan::power_w_per_m`]).
 pub use crate::model::wind::scanlan::power_w_per_m as scanlan_power_w_per_m;
+
+/// The wind power per metre of span that the scene's wind puts into one standing wave of
+/// antinode `y_m` at `f_hz`, W/m: its curve's (with the turbulence factor), the paper form's
+/// standing-wave input, or 0 without wind (docs/physics.md §3.4, §5).
+pub fn wind_power_w_per_m(scene: &Scene, y_m: f64, f_hz: f64) -> f64 {
+    let d = scene.conductor.diameter_m;
+    match (&scene.wind, scene.wind.power_curve()) {
+        (_, Some((c, ti))) => c.power_w_per_m(y_m, f_hz, d, ti),
+        (Wind::Scanlan(p), None) => scanlan_power_w_per_m(p, d, y_m, f_hz),
+        _ => 0.0,
+    }
+}
 
 /// Damper power, simple form (docs/physics.md §5): `½ Re Z ω² y_max² sin²(k x_d)`, W.
 pub fn damper_power_simple_w(z: Complex, f_hz: f64, y_max_m: f64, k_per_m: f64, x_d_m: f64) -> f64 {
@@ -223,57 +228,41 @@ pub fn solve(scene: &Scene, opts: &EbmSettings) -> Result<EbmResult, EbmError> {
     let z_c = (t_n * m).sqrt();
     let k = 2.0 * PI * f / c;
 
-    // Wind power per unit length, W/m, as a function of the antinode amplitude.
-    let scanlan: Option<&ScanlanParams> = if let Wind::Scanlan(p) = &scene.wind {
-        Some(p)
-    } else {
-        None
+    // Wind power per unit length, W/m, as a function of the antinode amplitude: the scene's own
+    // wind, so that both methods see the same (docs/physics.md §3.4).
+    let paper_form: Option<&ScanlanParams> = match &scene.wind {
+        Wind::Scanlan(p) if p.power_curve == WindCurve::Paper => Some(p),
+        _ => None,
     };
-    let (wind_desc, turb) = match opts.wind_power {
-        WindPowerSource::Cigre => {
-            if f_st.is_none() {
-                return Err(EbmError {
-                    key: "ebm.wind_power".into(),
-                    message: "\"cigre\" needs a wind speed (give `wind.speed_mps`)".into(),
-                });
-            }
-            (
-                format!(
-                    "CIGRE curve, turbulence I_v = {} (factor {:.4})",
-                    opts.turbulence_intensity,
-                    turbulence_factor(opts.turbulence_intensity)
-                ),
-                turbulence_factor(opts.turbulence_intensity),
-            )
-        }
-        WindPowerSource::Scene => match (&scene.wind, scanlan) {
-            (_, Some(p)) => (
-                format!(
-                    "the scene's Scanlan model as a standing-wave input (Y1 = {}, ε = {}, band Q = {}){}",
-                    p.y1,
-                    p.epsilon,
-                    p.band_q,
-                    if p.lift_coefficient != 0.0 {
-                        "; its forced C_L term is left out"
-                    } else {
-                        ""
-                    }
-                ),
-                1.0,
+    let curve = scene.wind.power_curve();
+    let (wind_desc, source, turb) = match (curve, paper_form) {
+        (Some((c, ti)), _) => (
+            format!(
+                "the {} wind power curve, turbulence I = {ti} (factor {:.4})",
+                c.name(),
+                turbulence_factor(ti)
             ),
-            (Wind::None, None) => ("no wind (the scene has none)".into(), 1.0),
-            _ => {
-                return Err(EbmError {
-                    key: "ebm.wind_power".into(),
-                    message: "\"scene\" needs a wind model with a standing-wave power formula (scanlan or none); use \"cigre\"".into(),
-                })
-            }
-        },
+            c.name().to_string(),
+            turbulence_factor(ti),
+        ),
+        (None, Some(p)) => (
+            format!(
+                "the scene's constant-coefficient Scanlan model as a standing-wave input (Y1 = {}, ε = {}, band Q = {}){}",
+                p.y1,
+                p.epsilon,
+                p.band_q,
+                if p.lift_coefficient != 0.0 {
+                    "; its forced C_L term is left out"
+                } else {
+                    ""
+                }
+            ),
+            "paper".to_string(),
+            1.0,
+        ),
+        (None, None) => ("no wind (the scene has none)".into(), "none".to_string(), 1.0),
     };
-    let wind_w_per_m = |y: f64| match opts.wind_power {
-        WindPowerSource::Cigre => cigre_power_w_per_m(y, f, d, opts.turbulence_intensity),
-        WindPowerSource::Scene => scanlan.map_or(0.0, |p| scanlan_power_w_per_m(p, d, y, f)),
-    };
+    let wind_w_per_m = |y: f64| wind_power_w_per_m(scene, y, f);
     let law = &scene.self_damping;
     let damping_w_per_m = |y: f64| damping::power_w_per_m(law, y, f, t_n, m);
 
@@ -334,7 +323,7 @@ pub fn solve(scene: &Scene, opts: &EbmSettings) -> Result<EbmResult, EbmError> {
     );
     let mut stand_ins = damping::stand_ins(law, t_n, scene.conductor.rated_strength_n);
     stand_ins.extend(damper_stand_ins(scene));
-    if let (WindPowerSource::Scene, Some(p)) = (opts.wind_power, scanlan) {
+    if let Some(p) = paper_form {
         stand_ins.extend(p.stand_in());
     }
     Ok(EbmResult {
@@ -348,7 +337,7 @@ pub fn solve(scene: &Scene, opts: &EbmSettings) -> Result<EbmResult, EbmError> {
         self_damping_power_w: l * damping_w_per_m(y),
         damper_power_w: report.iter().map(|r| r.power_w).sum(),
         dampers: report,
-        wind_power_source: opts.wind_power,
+        wind_power_source: source,
         turbulence_factor: turb,
         damper_power_form: opts.damper_power,
         self_damping_law: law_name.into(),

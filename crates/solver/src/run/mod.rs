@@ -7,6 +7,7 @@ pub mod probe;
 pub mod setup;
 pub mod stop;
 pub mod time_loop;
+pub mod wind_power;
 
 pub use outcome::{DamperReport, Outcome, ProbeHistory, Status};
 pub use setup::initial_chain;

@@ -53,6 +53,10 @@ pub struct Outcome {
     pub fatigue: Fatigue,
     /// Span-maximum amplitude without the high-pass, m.
     pub amplitude_max_broadband_m: f64,
+    /// Whether the span-max amplitude lies below the first measured point of the wind power curve
+    /// the force follows, where the curve is extrapolated with its first segment's slope
+    /// (docs/physics.md §3.4): a ranking that rests on it says so. Null without a curve.
+    pub amplitude_below_wind_data: Option<bool>,
     /// Dominant frequency of the last window, ignoring motion below `band_low_hz`, Hz.
     pub frequency_hz: Option<f64>,
     /// Dominant frequency over all frequencies, Hz.
@@ -151,6 +155,7 @@ impl Outcome {
                 f64::NAN,
             ),
             amplitude_max_broadband_m: f64::NAN,
+            amplitude_below_wind_data: None,
             frequency_hz: None,
             frequency_broadband_hz: None,
             frequency_resolution_hz: None,

@@ -216,6 +216,23 @@ pub fn run_loop<B: Body, W: WindForce, P: PointLoads>(
     let ch = body.chain();
     let particles = ch.particles();
     let f = band.map_or(f_ref, |f| f.0);
+    // Below the curve's data the force runs on the extrapolated tail (docs/physics.md §3.4).
+    let below = match &scene.wind {
+        crate::model::wind::Wind::Scanlan(p) => p
+            .power_curve
+            .curve()
+            .map(|c| amp.is_finite() && amp / scene.conductor.diameter_m < c.data_range().0),
+        _ => None,
+    };
+    let mut stand_ins = stand_ins(scene);
+    if let (Some(true), Some((c, _))) = (below, scene.wind.power_curve()) {
+        stand_ins.push(format!(
+            "wind.power_curve = {}: the amplitude is below its first measured point (a = {}), where its power is extrapolated with the first segment's log-log slope {:.2} (docs/physics.md §3.4)",
+            c.name(),
+            c.data_range().0,
+            c.small_amplitude_slope()
+        ));
+    }
     let slope = fatigue::clamp_slope_rad(
         points.next_to_clamps_m(),
         ch.station_m(1),
@@ -233,6 +250,7 @@ pub fn run_loop<B: Body, W: WindForce, P: PointLoads>(
         amplitude_at_dampers_m: points.at_dampers_m().to_vec(),
         fatigue: fatigue::indicators(&scene.conductor, scene.span.tension_n, f, amp, slope),
         amplitude_max_broadband_m: span.y.raw_peak(),
+        amplitude_below_wind_data: below,
         frequency_hz: band.map(|f| f.0),
         frequency_broadband_hz: broadband.map(|f| f.0),
         frequency_resolution_hz: band.map(|f| f.1),
@@ -259,7 +277,7 @@ pub fn run_loop<B: Body, W: WindForce, P: PointLoads>(
         energy_balance_error: books.balance_error(),
         self_damping_mu_per_s: damping.mu_per_s,
         isa: isa.name(),
-        stand_ins: stand_ins(scene),
+        stand_ins,
         amplitude_lateral_m: info.three_d.then(|| span.z.raw_peak()),
         sag_m: info.three_d.then_some(info.sag_m),
         blowout_m: info.three_d.then_some(info.blowout_m),

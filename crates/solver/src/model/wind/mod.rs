@@ -6,11 +6,15 @@
 //! Adding a model: a new file `model/wind/<name>.rs`, a variant in [`Wind`], and one arm in each
 //! `match` below (resolution, [`with_model`], and the accessors).
 
+pub mod power_curve;
 pub mod scanlan;
 pub mod wake;
+pub mod y1_fit;
 
+pub use power_curve::PowerCurve;
 pub use scanlan::{
-    ScanlanBand, ScanlanLiteral, ScanlanParams, SCANLAN_FITTED_EPSILON, SCANLAN_FITTED_Y1,
+    ScanlanBand, ScanlanCurve, ScanlanLiteral, ScanlanParams, WindCurve, SCANLAN_FITTED_EPSILON,
+    SCANLAN_FITTED_Y1,
 };
 pub use wake::{WakeOscillator, WakeParams, WakeSet, CIGRE_LIFT_COEFFICIENT};
 
@@ -60,6 +64,16 @@ impl Wind {
             Wind::WakeOscillator(p) => p.stand_in(),
         }
     }
+    /// The wind power curve the scene's wind follows, with its turbulence intensity: the EBM's
+    /// wind power and the time-domain Scanlan force's target (docs/physics.md §3.4). `None`
+    /// without wind and for the paper's constant-coefficient Scanlan form.
+    pub fn power_curve(&self) -> Option<(PowerCurve, f64)> {
+        match self {
+            Wind::None => None,
+            Wind::Scanlan(p) => p.power_curve.curve().map(|c| (c, p.turbulence_intensity)),
+            Wind::WakeOscillator(p) => Some((p.power_curve, p.turbulence_intensity)),
+        }
+    }
     /// Air density ρ if the model has wind, kg/m³.
     pub fn air_density_kg_m3(&self) -> Option<f64> {
         match self {
@@ -82,6 +96,19 @@ fn speed(ck: &Check, v: Option<f64>) -> Result<f64, SceneError> {
         40.0,
         "0 < speed_mps < 40 m/s",
     )
+}
+
+/// `wind.turbulence_intensity`: 0 ≤ I < 1, default 0 (docs/physics.md §3.4).
+fn turbulence_intensity(ck: &Check, v: Option<f64>) -> Result<f64, SceneError> {
+    let i = ck.finite("wind.turbulence_intensity", v.unwrap_or(0.0))?;
+    if (0.0..1.0).contains(&i) {
+        Ok(i)
+    } else {
+        Err(ck.err(
+            "wind.turbulence_intensity",
+            format!("{i} is out of range: allowed 0 ≤ turbulence_intensity < 1"),
+        ))
+    }
 }
 
 /// Whether a model's raw keys accept `key` (an unknown key is then named with the model it
@@ -186,10 +213,20 @@ pub fn with_model<V: WindVisitor>(
 ) -> V::Output {
     match wind {
         Wind::None => v.visit(NoWind),
-        Wind::Scanlan(p) if p.band_q == 0.0 => {
-            v.visit(ScanlanLiteral::new(p, diameter_m, tributary_m, dt_s))
-        }
-        Wind::Scanlan(p) => v.visit(ScanlanBand::new(p, diameter_m, tributary_m, dt_s, y_init)),
+        Wind::Scanlan(p) => match p.power_curve {
+            WindCurve::Curve(c) => v.visit(ScanlanCurve::new(
+                p,
+                c,
+                diameter_m,
+                tributary_m,
+                dt_s,
+                y_init,
+            )),
+            WindCurve::Paper if p.band_q == 0.0 => {
+                v.visit(ScanlanLiteral::new(p, diameter_m, tributary_m, dt_s))
+            }
+            WindCurve::Paper => v.visit(ScanlanBand::new(p, diameter_m, tributary_m, dt_s, y_init)),
+        },
         Wind::WakeOscillator(p) => v.visit(WakeOscillator::new(
             p,
             diameter_m,

@@ -3,14 +3,19 @@
 //! the force types the time loop runs, and the standing-wave power formula the EBM uses.
 //!
 //! `F/length = ½ρU²D [Y1 (1 − ε y_f²/D²) ẏ_f/U + Y2 y/D + ½C_L sin(ω_st t + φ)]`, where `y_f` is
-//! the displacement passed through a resonator at ω_st (band-limited, the default) or `y`
-//! itself (`band_q = 0`, the paper's literal form).
+//! the displacement passed through a resonator at ω_st (band-limited) or `y` itself (`band_q = 0`,
+//! the paper's literal form). By default Y1 follows a measured wind power curve instead of being
+//! constant: `Y1(Â)` of the local band-passed envelope, ε = 0 (docs/physics.md §3.4); the paper's
+//! constant Y1 and ε are `power_curve = "paper"`.
 
+use super::power_curve::PowerCurve;
+use super::y1_fit::Y1Table;
 use crate::check::{Check, SceneError};
 use crate::kernel::loads::WindForce;
 use num_complex::Complex64 as Complex;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
+use std::sync::Arc;
 
 /// Parameters of the Scanlan-type force (½ρU²D convention), docs/physics.md §3.1.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -33,6 +38,52 @@ pub struct ScanlanParams {
     pub lift_phase_rad: f64,
     /// Quality factor of the band-pass the Y1 term acts on; 0 = the paper's literal form.
     pub band_q: f64,
+    /// The wind power curve Y1 follows (`wind.power_curve`), or the paper's constant Y1 and ε.
+    pub power_curve: WindCurve,
+    /// Longitudinal turbulence intensity I (0 ≤ I < 1): the curve is scaled by
+    /// 1/√(1 + (I/0.09)²) (docs/physics.md §3.4). Default 0.
+    pub turbulence_intensity: f64,
+}
+
+/// What sets the Scanlan force's negative damping: a wind power curve (Y1 of the local envelope,
+/// fitted so that one standing wave takes in the curve's power), or the paper's constant Y1 and ε.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(try_from = "String", into = "String")]
+pub enum WindCurve {
+    /// The paper's eq. 1 with constant Y1 and ε (`power_curve = "paper"`).
+    Paper,
+    /// Y1(Â) fitted to a wind power curve (docs/physics.md §3.4).
+    Curve(PowerCurve),
+}
+
+impl WindCurve {
+    /// The curve, unless the paper's form.
+    pub fn curve(self) -> Option<PowerCurve> {
+        match self {
+            WindCurve::Paper => None,
+            WindCurve::Curve(c) => Some(c),
+        }
+    }
+}
+
+impl TryFrom<String> for WindCurve {
+    type Error = String;
+    fn try_from(s: String) -> Result<Self, String> {
+        if s == "paper" {
+            Ok(WindCurve::Paper)
+        } else {
+            PowerCurve::from_name(&s).map(WindCurve::Curve)
+        }
+    }
+}
+
+impl From<WindCurve> for String {
+    fn from(c: WindCurve) -> String {
+        match c {
+            WindCurve::Paper => "paper".into(),
+            WindCurve::Curve(c) => c.name().into(),
+        }
+    }
 }
 
 /// Y1 and ε of the band-limited Scanlan force fitted to the CIGRE wind-power curve in the ½ρU²D
@@ -45,9 +96,12 @@ impl ScanlanParams {
     pub fn strouhal_frequency_hz(&self, diameter_m: f64) -> f64 {
         self.strouhal * self.speed_mps / diameter_m
     }
-    /// The `stand_ins` line when Y1 and ε are the fitted defaults.
+    /// The `stand_ins` line when the paper's form runs with the fitted Y1 and ε.
     pub fn stand_in(&self) -> Option<String> {
-        (self.y1 == SCANLAN_FITTED_Y1 && self.epsilon == SCANLAN_FITTED_EPSILON).then(|| {
+        (self.power_curve == WindCurve::Paper
+            && self.y1 == SCANLAN_FITTED_Y1
+            && self.epsilon == SCANLAN_FITTED_EPSILON)
+            .then(|| {
             "wind.y1, wind.epsilon: fitted to the CIGRE wind-power curve, not measured (docs/physics.md §3.1)"
                 .to_string()
         })
@@ -55,8 +109,9 @@ impl ScanlanParams {
 }
 
 impl Default for ScanlanParams {
-    /// U = 2 m/s, St = 0.2, ρ = 1.225 kg/m³, the fitted Y1 = 2.26 and ε = 5.45, Y2 = 0, C_L = 0,
-    /// φ = 0, Q = 7.
+    /// U = 2 m/s, St = 0.2, ρ = 1.225 kg/m³, Y1 following the Diana & Falco 1971 curve (the
+    /// paper form's Y1 = 2.26 and ε = 5.45 kept for `power_curve = "paper"`), Y2 = 0, C_L = 0,
+    /// φ = 0, Q = 7, I = 0.
     fn default() -> Self {
         ScanlanParams {
             speed_mps: 2.0,
@@ -68,6 +123,8 @@ impl Default for ScanlanParams {
             lift_coefficient: 0.0,
             lift_phase_rad: 0.0,
             band_q: 7.0,
+            power_curve: WindCurve::Curve(PowerCurve::default()),
+            turbulence_intensity: 0.0,
         }
     }
 }
@@ -88,11 +145,33 @@ pub struct RawScanlan {
     lift_coefficient: Option<f64>,
     lift_phase_rad: Option<f64>,
     band_q: Option<f64>,
+    power_curve: Option<String>,
+    turbulence_intensity: Option<f64>,
 }
 
 /// Resolves and validates the Scanlan keys; every absent key takes its [`Default`].
 pub fn resolve(ck: &Check, w: RawScanlan) -> Result<ScanlanParams, SceneError> {
     let d = ScanlanParams::default();
+    let power_curve = match w.power_curve.as_deref() {
+        None => d.power_curve,
+        Some(name) => {
+            WindCurve::try_from(name.to_string()).map_err(|e| ck.err("wind.power_curve", e))?
+        }
+    };
+    if power_curve != WindCurve::Paper {
+        for (key, given) in [
+            ("wind.y1", w.y1.is_some()),
+            ("wind.epsilon", w.epsilon.is_some()),
+        ] {
+            if given {
+                return Err(ck.err(
+                    key,
+                    "applies to `wind.power_curve = \"paper\"` only: with a wind power curve Y1 follows the curve and ε = 0",
+                ));
+            }
+        }
+    }
+    let turbulence_intensity = super::turbulence_intensity(ck, w.turbulence_intensity)?;
     let p = ScanlanParams {
         speed_mps: super::speed(ck, w.speed_mps)?,
         strouhal: ck.range(
@@ -118,7 +197,15 @@ pub fn resolve(ck: &Check, w: RawScanlan) -> Result<ScanlanParams, SceneError> {
             w.lift_phase_rad.unwrap_or(d.lift_phase_rad),
         )?,
         band_q: ck.non_negative("wind.band_q", w.band_q.unwrap_or(d.band_q))?,
+        power_curve,
+        turbulence_intensity,
     };
+    if p.band_q == 0.0 && power_curve != WindCurve::Paper {
+        return Err(ck.err(
+            "wind.band_q",
+            "0 (the literal form) needs `wind.power_curve = \"paper\"`: a curve-following Y1 reads the band-passed envelope",
+        ));
+    }
     if (p.band_q > 0.0 && p.band_q < 0.5) || p.band_q > 1000.0 {
         return Err(ck.err(
             "wind.band_q",
@@ -149,6 +236,10 @@ pub fn band_response(p: &ScanlanParams, diameter_m: f64, f_hz: f64) -> Complex {
 /// `P/(f³D⁴) = (π²ρY1/(2St)) a² (1 − 3εa²/16)`. The Y2 term is conservative and the
 /// forced C_L term is not a standing-wave self-excitation: neither enters.
 pub fn power_w_per_m(p: &ScanlanParams, diameter_m: f64, y_m: f64, f_hz: f64) -> f64 {
+    if let WindCurve::Curve(c) = p.power_curve {
+        // The curve-following force takes in the curve's power by construction (§3.4).
+        return c.power_w_per_m(y_m, f_hz, diameter_m, p.turbulence_intensity);
+    }
     let h = band_response(p, diameter_m, f_hz);
     let g2 = h.re * h.re + h.im * h.im;
     let a = y_m / diameter_m;
@@ -277,6 +368,94 @@ impl WindForce for ScanlanBand {
             let yf = b0 * (y[i] - ym2[i]) - a1 * yf1[i] - a2 * yf2[i];
             let vf = (yf - yf1[i]) * k.inv_dt;
             out[i] = k.c1 * (1.0 - k.eps_over_d2 * yf * yf) * vf + k.c2 * y[i] + lift;
+            yf2[i] = yf1[i];
+            yf1[i] = yf;
+            ym2[i] = yp[i];
+        }
+    }
+}
+
+/// The curve-following Scanlan force (the default, docs/physics.md §3.4): the band-limited force
+/// with ε = 0 and a negative-damping coefficient Y1(Â) of each particle's band-passed envelope,
+/// `Â² = (y_f² + (ẏ_f/ω_st)²)/D²`, fitted before the loop so that one standing wave of antinode
+/// a takes in exactly `f³D⁴·p(a)` per metre. `ẏ_f` is the two-sample quadrature of the
+/// resonator's own oscillation, `ω (y_f[n] cos Ω − y_f[n−1]) / sin Ω` with Ω = ω_st Δt: exact for
+/// the tone at ω_st, so the envelope has no ripple at 2f and the power no half-step lag.
+pub struct ScanlanCurve {
+    k: ScanlanCoef,
+    b0: f64,
+    a1: f64,
+    a2: f64,
+    /// ω cos Ω / sin Ω and ω / sin Ω of the quadrature.
+    vq_now: f64,
+    vq_before: f64,
+    /// 1/D² and 1/(ω_st D)²: the envelope in diameters.
+    inv_d2: f64,
+    inv_wd2: f64,
+    table: Arc<Y1Table>,
+    yf1: Vec<f64>,
+    yf2: Vec<f64>,
+    ym2: Vec<f64>,
+}
+
+impl ScanlanCurve {
+    /// `y_init` is the initial interior displacement (the filter starts at rest on it); the fit
+    /// for the scene's curve, St, ρ and I is shared between runs ([`Y1Table::shared`]).
+    pub fn new(
+        p: &ScanlanParams,
+        curve: PowerCurve,
+        diameter_m: f64,
+        tributary_m: f64,
+        dt_s: f64,
+        y_init: &[f64],
+    ) -> Self {
+        let mut k = ScanlanCoef::new(p, diameter_m, tributary_m, dt_s);
+        // c1 without Y1: ½ρU²D·ℓ/U.
+        k.c1 = 0.5 * p.air_density_kg_m3 * p.speed_mps * diameter_m * tributary_m;
+        k.eps_over_d2 = 0.0;
+        let w0 = k.omega * dt_s;
+        let alpha = w0.sin() / (2.0 * p.band_q);
+        let a0 = 1.0 + alpha;
+        ScanlanCurve {
+            b0: alpha / a0,
+            a1: -2.0 * w0.cos() / a0,
+            a2: (1.0 - alpha) / a0,
+            vq_now: k.omega * w0.cos() / w0.sin(),
+            vq_before: k.omega / w0.sin(),
+            inv_d2: 1.0 / (diameter_m * diameter_m),
+            inv_wd2: 1.0 / (k.omega * diameter_m).powi(2),
+            table: Y1Table::shared(
+                curve,
+                p.strouhal,
+                p.air_density_kg_m3,
+                p.turbulence_intensity,
+            ),
+            k,
+            yf1: vec![0.0; y_init.len()],
+            yf2: vec![0.0; y_init.len()],
+            ym2: y_init.to_vec(),
+        }
+    }
+}
+
+impl WindForce for ScanlanCurve {
+    const ACTIVE: bool = true;
+    #[inline(always)]
+    fn forces(&mut self, t_s: f64, y: &[f64], yp: &[f64], out: &mut [f64]) {
+        let k = self.k;
+        let (b0, a1, a2) = (self.b0, self.a1, self.a2);
+        let (vq_now, vq_before, inv_d2, inv_wd2) =
+            (self.vq_now, self.vq_before, self.inv_d2, self.inv_wd2);
+        let table = &*self.table;
+        let lift = k.lift(t_s);
+        let n = out.len();
+        let (y, yp) = (&y[..n], &yp[..n]);
+        let (yf1, yf2, ym2) = (&mut self.yf1[..n], &mut self.yf2[..n], &mut self.ym2[..n]);
+        for i in 0..n {
+            let yf = b0 * (y[i] - ym2[i]) - a1 * yf1[i] - a2 * yf2[i];
+            let vf = vq_now * yf - vq_before * yf1[i];
+            let env2 = yf * yf * inv_d2 + vf * vf * inv_wd2;
+            out[i] = k.c1 * table.eval_a2(env2) * vf + k.c2 * y[i] + lift;
             yf2[i] = yf1[i];
             yf1[i] = yf;
             ym2[i] = yp[i];

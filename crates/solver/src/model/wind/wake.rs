@@ -2,6 +2,7 @@
 //! parameter sets, scene keys and their resolution, and the force type the time loop runs — per
 //! particle a van der Pol wake variable q coupled by the conductor's acceleration.
 
+use super::power_curve::PowerCurve;
 use crate::check::{Check, SceneError};
 use crate::kernel::loads::WindForce;
 use crate::rng::splitmix64_unit;
@@ -65,6 +66,11 @@ pub struct WakeParams {
     pub wake_q_amplitude: f64,
     /// Seed of the initial q (splitmix64, the generator of `initial.kind = "random"`).
     pub wake_seed: u64,
+    /// The wind power curve the EBM balances on the same scene (the wake's own power comes from
+    /// its equations; `aeolian wind-power` shows how the two compare), docs/physics.md §3.4.
+    pub power_curve: PowerCurve,
+    /// Longitudinal turbulence intensity of that curve (0 ≤ I < 1).
+    pub turbulence_intensity: f64,
 }
 
 impl WakeParams {
@@ -90,6 +96,8 @@ impl WakeParams {
             gamma,
             wake_q_amplitude: 0.1,
             wake_seed: 7,
+            power_curve: PowerCurve::default(),
+            turbulence_intensity: 0.0,
         }
     }
 }
@@ -131,6 +139,8 @@ pub struct RawWake {
     gamma: Option<f64>,
     wake_q_amplitude: Option<f64>,
     wake_seed: Option<i64>,
+    power_curve: Option<String>,
+    turbulence_intensity: Option<f64>,
 }
 
 /// Resolves the wake keys: the named set, then each coefficient overridden by its own key.
@@ -186,6 +196,10 @@ pub fn resolve(ck: &Check, w: RawWake) -> Result<WakeParams, SceneError> {
         "0 < wake_q_amplitude < 2",
     )?;
     p.wake_seed = ck.seed("wind.wake_seed", w.wake_seed.unwrap_or(p.wake_seed as i64))?;
+    if let Some(name) = w.power_curve.as_deref() {
+        p.power_curve = PowerCurve::from_name(name).map_err(|e| ck.err("wind.power_curve", e))?;
+    }
+    p.turbulence_intensity = super::turbulence_intensity(ck, w.turbulence_intensity)?;
     Ok(p)
 }
 
