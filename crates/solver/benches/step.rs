@@ -3,8 +3,10 @@
 //! straightforward implementation of the same step, measured in the same run. Best of several
 //! repetitions, since these machines are shared and noisy: quote the ratios.
 
+use aeolian_solver::kernel::chain::Chain;
 use aeolian_solver::kernel::chain3::Chain3;
 use aeolian_solver::kernel::loads::NoLoads;
+use aeolian_solver::kernel::loads::WindForce;
 use aeolian_solver::kernel::reference::ReferenceChain;
 use aeolian_solver::kernel::relax::{relax, StaticLoad};
 use aeolian_solver::kernel::{
@@ -12,7 +14,7 @@ use aeolian_solver::kernel::{
     isa::Isa,
     step::advance,
 };
-use aeolian_solver::model::wind::ScanlanBand;
+use aeolian_solver::model::wind::{PowerCurve, ScanlanBand, ScanlanCurve};
 use aeolian_solver::run::initial_chain;
 use aeolian_solver::{model::self_damping as damping, Scene};
 use std::time::Instant;
@@ -46,36 +48,59 @@ fn main() {
     let d = scene.conductor.diameter_m;
     let np = scene.mesh.elements + 1;
 
-    let kernel = |isa: Isa| {
+    // The 2-D kernel with any wind model, the run loop's chunking: a measuring step every 9
+    // steps, as at 16 Hz.
+    let timed = |isa: Isa,
+                 wind: &mut dyn FnMut(
+        &Chain,
+    ) -> Box<
+        dyn FnMut(Isa, &mut Chain, &mut [f64], &Coef, &mut PowerSums, usize, f64),
+    >| {
         let mut ch = initial_chain(&scene);
         let ne = ch.elements();
-        let mut wind = ScanlanBand::new(&wp, d, ch.l0_m, dt, &ch.y[1..ne]);
+        let mut step = wind(&ch);
         let mut fw = vec![0.0; ne - 1];
         let co = Coef::new(dt, mu, ch.mass_kg);
         let mut sums = PowerSums::default();
         let t = Instant::now();
-        // The run loop's chunking: a measuring step every 9 steps, as at 16 Hz.
         let mut done = 0;
         while done < steps {
             let k = 9.min(steps - done);
-            advance(
-                isa,
-                &mut ch,
-                &mut wind,
-                &mut NoLoads,
-                &mut fw,
-                &co,
-                done as f64 * dt,
-                k,
-                true,
-                &mut sums,
-            );
+            step(isa, &mut ch, &mut fw, &co, &mut sums, k, done as f64 * dt);
             done += k;
         }
         let s = t.elapsed().as_secs_f64();
         std::hint::black_box(&ch.y);
         s
     };
+    // Boxing is outside the timed steps: each call advances k steps through `advance`.
+    fn stepper<W: WindForce + 'static>(
+        mut w: W,
+    ) -> Box<dyn FnMut(Isa, &mut Chain, &mut [f64], &Coef, &mut PowerSums, usize, f64)> {
+        Box::new(move |isa, ch, fw, co, sums, k, t0| {
+            advance(isa, ch, &mut w, &mut NoLoads, fw, co, t0, k, true, sums)
+        })
+    }
+    let band = |ch: &Chain| {
+        stepper(ScanlanBand::new(
+            &wp,
+            d,
+            ch.l0_m,
+            dt,
+            &ch.y[1..ch.elements()],
+        ))
+    };
+    let curve = |ch: &Chain| {
+        stepper(ScanlanCurve::new(
+            &wp,
+            PowerCurve::DianaFalco1971,
+            d,
+            ch.l0_m,
+            dt,
+            &ch.y[1..ch.elements()],
+        ))
+    };
+    let kernel = |isa: Isa| timed(isa, &mut |ch: &Chain| band(ch));
 
     let plain = || {
         let ch = initial_chain(&scene);
@@ -201,6 +226,20 @@ fn main() {
         work / t2,
         work / t3,
         t2 / t3
+    );
+    // The curve-following wind (docs/physics.md §3.4) against the band-limited constant-Y1 wind,
+    // interleaved, best of five each.
+    let (mut tb, mut tc) = (f64::INFINITY, f64::INFINITY);
+    for _ in 0..5 {
+        tb = tb.min(timed(isa, &mut |ch: &Chain| band(ch)));
+        tc = tc.min(timed(isa, &mut |ch: &Chain| curve(ch)));
+    }
+    println!(
+        "wind ({}): band-limited constant Y1 {:.3e}, curve-following Y1(A) {:.3e} particle-steps/s: time ratio curve/band {:.3}",
+        isa.name(),
+        work / tb,
+        work / tc,
+        tc / tb
     );
     dampers_ratio();
 }

@@ -393,10 +393,20 @@ pub struct ScanlanCurve {
     inv_d2: f64,
     inv_wd2: f64,
     table: Arc<Y1Table>,
+    /// Y1 of each particle, read from the table every `refresh_steps` steps.
+    y1: Vec<f64>,
+    refresh_steps: u32,
+    since_refresh: u32,
     yf1: Vec<f64>,
     yf2: Vec<f64>,
     ym2: Vec<f64>,
 }
+
+/// How often per period of f_st each particle's Y1 is read afresh from its envelope. For a tone
+/// at ω_st the envelope does not depend on the phase, so reading it 16 times a period follows
+/// every change of amplitude (seconds) while the table look-up, which does not vectorise, stays
+/// out of most steps (docs/physics.md §3.4).
+pub const Y1_READS_PER_PERIOD: f64 = 16.0;
 
 impl ScanlanCurve {
     /// `y_init` is the initial interior displacement (the filter starts at rest on it); the fit
@@ -430,6 +440,9 @@ impl ScanlanCurve {
                 p.air_density_kg_m3,
                 p.turbulence_intensity,
             ),
+            y1: vec![0.0; y_init.len()],
+            refresh_steps: ((2.0 * PI / (w0 * Y1_READS_PER_PERIOD)).floor() as u32).max(1),
+            since_refresh: 0,
             k,
             yf1: vec![0.0; y_init.len()],
             yf2: vec![0.0; y_init.len()],
@@ -451,11 +464,22 @@ impl WindForce for ScanlanCurve {
         let n = out.len();
         let (y, yp) = (&y[..n], &yp[..n]);
         let (yf1, yf2, ym2) = (&mut self.yf1[..n], &mut self.yf2[..n], &mut self.ym2[..n]);
+        let y1 = &mut self.y1[..n];
+        if self.since_refresh == 0 {
+            for i in 0..n {
+                let yf = b0 * (y[i] - ym2[i]) - a1 * yf1[i] - a2 * yf2[i];
+                let vf = vq_now * yf - vq_before * yf1[i];
+                y1[i] = table.eval_a2(yf * yf * inv_d2 + vf * vf * inv_wd2);
+            }
+        }
+        self.since_refresh += 1;
+        if self.since_refresh == self.refresh_steps {
+            self.since_refresh = 0;
+        }
         for i in 0..n {
             let yf = b0 * (y[i] - ym2[i]) - a1 * yf1[i] - a2 * yf2[i];
             let vf = vq_now * yf - vq_before * yf1[i];
-            let env2 = yf * yf * inv_d2 + vf * vf * inv_wd2;
-            out[i] = k.c1 * table.eval_a2(env2) * vf + k.c2 * y[i] + lift;
+            out[i] = k.c1 * y1[i] * vf + k.c2 * y[i] + lift;
             yf2[i] = yf1[i];
             yf1[i] = yf;
             ym2[i] = yp[i];

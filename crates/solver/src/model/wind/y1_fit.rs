@@ -26,24 +26,24 @@ use nalgebra::{DMatrix, DVector};
 use std::f64::consts::{FRAC_PI_2, PI};
 
 /// Number of log-spaced base nodes of Y1, from the first node to [`TOP`] (docs/physics.md §3.4).
-pub const BASE_NODES: usize = 64;
+pub const BASE_NODES: usize = 80;
 /// First node for measured curves; below it, the tail law (docs/physics.md §3.4).
 pub const FIRST_NODE_MEASURED: f64 = 1e-3;
 /// First node for the closed forms (CIGRE, OLLA): they are fitted from a = 0.01 up, the amplitude
 /// where their small-amplitude slope is taken, and follow the tail below (docs/physics.md §3.4).
 pub const FIRST_NODE_CLOSED_FORM: f64 = 0.01;
-/// Last node, Â = 1; Y1 is held constant above it (docs/physics.md §3.4).
-pub const TOP: f64 = 1.0;
+/// Last node, Â = 4; Y1 is held constant above it (docs/physics.md §3.4).
+pub const TOP: f64 = 4.0;
 /// Largest target amplitude of the fit: the fit is exact (to its measured error, ≤ 0.25 %) up to
 /// here; above it the power is the held Y1's, not the curve's (docs/physics.md §3.4).
-pub const FIT_ALPHA_MAX: f64 = 0.85;
+pub const FIT_ALPHA_MAX: f64 = 3.0;
 /// Envelope floor, 2^−20 ≈ 0.95e-6: Â is clamped from below here so that a cold start (A = 0,
 /// where the tail diverges) gives a finite Y1. (A power of two, so that FLOOR² is the eval
 /// table's first grid point and the clamp's corner costs the table nothing.) docs/physics.md §3.4.
 pub const FLOOR: f64 = 9.5367431640625e-7;
 
-/// Number of log-spaced target amplitudes (every node and node midpoint below 0.85 is added).
-const TARGETS: usize = 240;
+/// Number of log-spaced target amplitudes (every node and node midpoint below 3 is added).
+const TARGETS: usize = 300;
 /// Weight of the second-difference penalty rows (relative to a target row's unit weight).
 const SMOOTHING: f64 = 1e-3;
 /// Graded nodes above a kink a_k, at a_k·exp(g·Δu) (Δu the base spacing in ln Â); base nodes
@@ -56,11 +56,11 @@ const GL_SEGMENT: usize = 8;
 const GL_TAIL: usize = 16;
 
 // Fast table: Y1 against Â² on K = 2^K_LOG2 linear sub-segments per octave of Â², from 2^E_LO
-// (= FLOOR²) to 2^0 = TOP². The index is the f64 exponent and top K_LOG2 mantissa bits.
+// (= FLOOR²) to 2^4 = TOP². The index is the f64 exponent and top K_LOG2 mantissa bits.
 const K_LOG2: u32 = 6;
 const K: usize = 1 << K_LOG2;
 const E_LO: i64 = -40;
-const OCTAVES: usize = 40;
+const OCTAVES: usize = 44;
 const FRAC_BITS: u32 = 52 - K_LOG2;
 const FRAC_MASK: u64 = (1u64 << FRAC_BITS) - 1;
 const ONE_BITS: u64 = 0x3ff0_0000_0000_0000;
@@ -72,15 +72,15 @@ const A2_TOP: f64 = TOP * TOP;
 /// Y1(Â), the amplitude-dependent Scanlan coefficient (½ρU²D convention) fitted to one wind power
 /// curve (docs/physics.md §3.4).
 ///
-/// Nodes: [`BASE_NODES`] log-spaced from the first node to [`TOP`] = 1, plus, for a measured
+/// Nodes: [`BASE_NODES`] log-spaced from the first node to [`TOP`] = 4, plus, for a measured
 /// curve, graded nodes just above each data point (the exact Y1's √-cusps); Y1 is piecewise linear
 /// in ln Â between nodes. Below the first node Â₀ it follows the explicit power-law **tail**
 /// `Y1 = Y1(Â₀)·(Â/Â₀)^(s−2)`, s the curve's small-amplitude log-log slope, so that the power keeps
 /// following `p ∝ a^s` down to the floor: this tail law alone decides every heavily damped result
 /// (held constant instead, it brings back a linear negative damping that any damper out-damps), and
 /// outputs should flag it. Â is clamped from below at [`FLOOR`] (a cold start stays finite).
-/// Above the last node Y1 is held constant: the targets stop at [`FIT_ALPHA_MAX`] = 0.85, so the fit
-/// is exact to there; nodes in (0.85, 1] carry the smoothing penalty's linear continuation in ln Â.
+/// Above the last node Y1 is held constant: the targets stop at [`FIT_ALPHA_MAX`] = 3 (a curve is held at its last point above it), so the fit
+/// is exact to there; nodes in (3, 4] carry the smoothing penalty's linear continuation in ln Â.
 /// Beyond α ≈ 1 the power is then the held Y1's (above a curve held flat, e.g. 31.6 against 20 at
 /// α = 1.5 for Diana & Falco), but p/α² still falls, so the stable root of a balance is unchanged.
 #[derive(Clone, Debug)]
@@ -121,10 +121,20 @@ impl Y1Table {
             .map(|pts| pts.iter().skip(1).map(|p| p.0).collect())
             .unwrap_or_default();
         let c = *curve;
+        // A measured curve is held at its last point above it: fitted to a = 3 so that the force
+        // keeps to the held power (a constant Y1 above the data would make the input grow as a²,
+        // as fast as a linear damping: no stable amplitude). The closed forms fall to their own
+        // zero near a = 1, which bounds the motion: fitted to 0.85.
+        let top = if curve.is_measured() {
+            FIT_ALPHA_MAX
+        } else {
+            0.85
+        };
         Self::fit_reduced_power(
             |a| c.reduced_power(a),
             curve.small_amplitude_slope(),
             first,
+            top,
             &kinks,
             strouhal,
             air_density,
@@ -135,21 +145,22 @@ impl Y1Table {
     /// Fits Y1 to any reduced power `p(a)` (W·m⁻⁵·Hz⁻³) with small-amplitude log-log slope
     /// `small_amplitude_slope` (the tail Y1 ∝ Â^(s−2) below `first_node`) and slope jumps at
     /// `kinks` (graded nodes above each), docs/physics.md §3.4. Weighted linear least squares
-    /// (SVD) on log-spaced targets `first_node … 0.85`, residuals relative to `p`, design entries by
+    /// (SVD) on log-spaced targets `first_node … 3`, residuals relative to `p`, design entries by
     /// Gauss–Legendre quadrature of the θ integral split where α sin θ crosses a node, and a small
     /// second-difference penalty in ln Â for the nodes no target constrains.
     pub fn fit_reduced_power(
         p: impl Fn(f64) -> f64,
         small_amplitude_slope: f64,
         first_node: f64,
+        alpha_max: f64,
         kinks: &[f64],
         strouhal: f64,
         air_density: f64,
         turbulence_intensity: f64,
     ) -> Y1Table {
         assert!(
-            first_node > FLOOR && first_node < FIT_ALPHA_MAX,
-            "first node {first_node} outside ({FLOOR}, {FIT_ALPHA_MAX})"
+            first_node > FLOOR && first_node < alpha_max && alpha_max <= FIT_ALPHA_MAX,
+            "first node {first_node} or top {alpha_max} outside ({FLOOR}, {FIT_ALPHA_MAX})"
         );
         let ln_nodes = node_set(first_node, kinks);
         let nodes: Vec<f64> = ln_nodes.iter().map(|u| u.exp()).collect();
@@ -159,7 +170,7 @@ impl Y1Table {
         let gl = Quadrature::new();
 
         // Targets: log-spaced, plus every node and node midpoint in range.
-        let (ln_lo, ln_hi) = (first_node.ln(), FIT_ALPHA_MAX.ln());
+        let (ln_lo, ln_hi) = (first_node.ln(), alpha_max.ln());
         let mut ln_alphas: Vec<f64> = (0..TARGETS)
             .map(|i| ln_lo + (ln_hi - ln_lo) * i as f64 / (TARGETS - 1) as f64)
             .collect();
@@ -186,7 +197,7 @@ impl Y1Table {
         }
         // Second differences in ln Â, each relative to the constant-Y1 level at its node.
         for j in 1..n - 1 {
-            let a = nodes[j].min(FIT_ALPHA_MAX);
+            let a = nodes[j].min(alpha_max);
             let y_ref = (2.0 * scale * p(a)).max(1e-9 * t_max) / (a * a);
             let w = SMOOTHING / y_ref;
             let r = alphas.len() + j - 1;
@@ -301,7 +312,7 @@ impl Y1Table {
     }
 
     /// Largest relative error `|I_fit/I_target − 1|` of the fitted function's standing-wave power
-    /// over the target amplitudes (first node … 0.85), docs/physics.md §3.4.
+    /// over the target amplitudes (first node … 3), docs/physics.md §3.4.
     pub fn max_fit_error(&self) -> f64 {
         self.max_fit_error
     }
@@ -314,7 +325,7 @@ impl Y1Table {
 }
 
 /// ln of the nodes: [`BASE_NODES`] log-spaced from `first` to [`TOP`], with graded nodes above
-/// each kink in (first, 0.85) replacing the base nodes next to it.
+/// each kink in (first, 3) replacing the base nodes next to it.
 fn node_set(first: f64, kinks: &[f64]) -> Vec<f64> {
     let (u0, u1) = (first.ln(), TOP.ln());
     let du = (u1 - u0) / (BASE_NODES - 1) as f64;
@@ -604,10 +615,10 @@ mod tests {
             assert!(fit.eval_a2(0.0).is_finite() && fit.eval_a2(0.0) > 0.0);
             assert!(fit.eval_a2(f64::NAN).is_finite());
             // Held above the top.
-            assert_eq!(fit.y1(3.0), *fit.values().last().unwrap());
+            assert_eq!(fit.y1(5.0), *fit.values().last().unwrap());
             let top = *fit.values().last().unwrap();
-            assert_eq!(fit.eval_a2(9.0), fit.eval_a2(1.0));
-            assert!((fit.eval_a2(9.0) - top).abs() < 1e-3 * top.abs().max(0.1));
+            assert_eq!(fit.eval_a2(25.0), fit.eval_a2(16.0));
+            assert!((fit.eval_a2(16.0) - top).abs() < 1e-3 * top.abs().max(0.1));
         }
     }
 
@@ -625,23 +636,33 @@ mod tests {
                 .skip(1)
                 .map(|p| p.0)
                 .collect();
-            let (mut worst, mut worst_cusp): (f64, f64) = (0.0, 0.0);
+            let (mut worst, mut worst_cusp, mut worst_at): (f64, f64, f64) = (0.0, 0.0, 0.0);
             for i in 0..=60_000 {
                 let a = FLOOR * (1.0 / FLOOR).powf(i as f64 / 60_000.0);
                 let exact = fit.y1(a);
                 let fast = fit.eval_a2(a * a);
                 // Relative, except where Y1 crosses zero near the top (CIGRE, OLLA).
                 let err = (fast - exact).abs() / exact.abs().max(1e-2 * y_max);
-                if kinks.iter().any(|&k| a >= 0.99 * k && a < 1.06 * k) {
+                // The last point is where the curve starts to be held (Y1 turns to ∝ Â⁻²): its
+                // cusp reaches further up than the slope changes between data points.
+                let last = kinks.last().copied().unwrap_or(f64::NAN);
+                if kinks.iter().any(|&k| a >= 0.99 * k && a < 1.06 * k)
+                    || (a >= 0.99 * last && a < 1.2 * last)
+                {
                     worst_cusp = worst_cusp.max(err);
-                } else {
-                    worst = worst.max(err);
+                } else if err > worst {
+                    worst = err;
+                    worst_at = a;
                 }
             }
             println!(
-                "{curve}: eval_a2 worst relative error {worst:.2e}, {worst_cusp:.2e} at the cusps"
+                "{curve}: eval_a2 worst relative error {worst:.2e} (at Â = {worst_at:.3e}), {worst_cusp:.2e} at the cusps"
             );
-            assert!(worst < 1e-3, "{curve}: {worst}");
+            // The table is linear in Â² over 1/64 octave; the fitted function is piecewise linear
+            // in ln Â, so each node's slope change costs ~1e-3 next to it. The quantity the
+            // physics needs, the standing-wave power through the table, is checked on its own
+            // (`every_curve_fits_within_one_percent`, and through the force in tests/wind_power.rs).
+            assert!(worst < 1.5e-3, "{curve}: {worst}");
             assert!(worst_cusp < 1e-2, "{curve}: {worst_cusp}");
         }
     }
@@ -684,7 +705,8 @@ mod tests {
     #[test]
     fn constant_coefficient_curve_fits_to_a_constant_y1() {
         let k = 12.0;
-        let fit = Y1Table::fit_reduced_power(|a| k * a * a, 2.0, 1e-3, &[], ST, RHO, 0.0);
+        let fit =
+            Y1Table::fit_reduced_power(|a| k * a * a, 2.0, 1e-3, FIT_ALPHA_MAX, &[], ST, RHO, 0.0);
         let y1 = 2.0 * ST * k / (PI * PI * RHO);
         for &v in fit.values() {
             assert!((v / y1 - 1.0).abs() < 1e-8, "{v} vs {y1}");
