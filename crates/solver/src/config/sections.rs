@@ -2,12 +2,95 @@
 //! in the order the scene needs them (the step needs the mesh, the mesh the reference frequency).
 
 use super::initial::Initial;
-use super::scene::{DragStart, Mesh, Output, Span, ThreeD, Time};
 use crate::check::{Check, SceneError};
 use crate::model::conductor::Conductor;
 use crate::model::damper::DamperSpec;
 use crate::model::wind::Wind;
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
+
+/// Settings of the 3-D path (x along the span, y vertical with gravity along −y, z lateral
+/// along the wind). Chosen when `span.gravity = true` or `span.dimensions = 3`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ThreeD {
+    /// Self-weight on (`span.gravity`). With it `span.tension_*` is the horizontal tension H of
+    /// the static equilibrium (the everyday-stress convention).
+    pub gravity: bool,
+    /// Standard gravity g, m/s².
+    pub gravity_mps2: f64,
+    /// Drag coefficient C_D of the lateral drag F_z = ½ρU²D·C_D per length (paper eq. 21,
+    /// docs/physics.md §3.3); 0 without wind.
+    pub drag_coefficient: f64,
+    /// Whether the drag is in the static equilibrium the run starts from (`static`) or applied
+    /// suddenly at t = 0 to the span at rest under its weight (`step`, the paper's start).
+    pub drag_start: DragStart,
+    /// Dynamic relaxation stops when the largest residual force on a particle is below this
+    /// fraction of the largest static load on a particle.
+    pub relaxation_tolerance: f64,
+    /// Dynamic relaxation gives up (a failed run) after this many steps, all solves together.
+    pub relaxation_max_steps: u64,
+}
+
+/// When the lateral drag starts acting (docs/physics.md §3.3).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum DragStart {
+    /// Part of the static equilibrium: the run starts blown out, at rest.
+    Static,
+    /// A step at t = 0 on the span at rest under gravity only (what the paper's Example 3 does).
+    Step,
+}
+
+impl ThreeD {
+    /// Lateral drag per unit length of conductor, ½ρU²D·C_D (paper eq. 21), N/m.
+    pub fn drag_n_per_m(&self, wind: &Wind, diameter_m: f64) -> f64 {
+        match (wind.speed_mps(), wind.air_density_kg_m3()) {
+            (Some(u), Some(rho)) => 0.5 * rho * u * u * diameter_m * self.drag_coefficient,
+            _ => 0.0,
+        }
+    }
+}
+
+/// The span between two pinned clamps at equal height.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Span {
+    /// Span length L, m.
+    pub length_m: f64,
+    /// Conductor tension T, N.
+    pub tension_n: f64,
+    /// The same tension as % of the rated tensile strength.
+    pub tension_pct_rts: f64,
+}
+
+/// The particle chain: `elements` equal bars of `element_length_m` (= L / elements).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Mesh {
+    pub element_length_m: f64,
+    pub elements: usize,
+}
+
+/// Time integration.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Time {
+    /// Simulated time, s.
+    pub duration_s: f64,
+    /// Time step Δt, s.
+    pub step_s: f64,
+    /// Explicit stability limit Δx/√(EA/m), s (docs/physics.md §2).
+    pub step_limit_s: f64,
+    /// End the run once the amplitude is steady.
+    pub stop_when_steady: bool,
+    /// A run whose amplitude passes this many diameters is declared diverged.
+    pub divergence_bound_diameters: f64,
+}
+
+/// What is recorded.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Output {
+    /// Positions along the span of the recorded histories, m.
+    pub probes_m: Vec<f64>,
+    /// Sample rate of the recorded histories, Hz.
+    pub history_rate_hz: f64,
+}
 
 /// `[span]` as written.
 #[derive(Deserialize)]

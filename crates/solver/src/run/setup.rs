@@ -10,7 +10,7 @@ use crate::kernel::relax::{relax, StaticLoad};
 use crate::model::damper::Dampers;
 use crate::model::wind::{with_model, WindVisitor};
 use crate::run::outcome::Outcome;
-use crate::run::time_loop::{run_loop, RunOptions};
+use crate::run::time_loop::{run_loop, RunOptions, StaticInfo};
 
 /// The straight chain with the scene's initial disturbance applied (at rest, or for a pulse
 /// moving at the wave speed).
@@ -60,23 +60,6 @@ pub fn initial_chain(scene: &Scene) -> Chain {
         ch.yp.copy_from_slice(&ch.y);
     }
     ch
-}
-
-/// The static state a 3-D run started from (all zero for a plane run).
-#[derive(Clone, Copy, Debug, Default)]
-pub struct StaticInfo {
-    /// Whether the run is on the 3-D path.
-    pub three_d: bool,
-    /// Static mid-span sag, m.
-    pub sag_m: f64,
-    /// Static lateral mid-span displacement, m.
-    pub blowout_m: f64,
-    /// Larger static support tension, N.
-    pub support_tension_n: f64,
-    /// Horizontal tension of the static state, N.
-    pub horizontal_tension_n: f64,
-    /// Relaxation steps and final residual, if a static load was relaxed.
-    pub relaxation: Option<(u64, f64)>,
 }
 
 /// Builds the body and its wind and point loads, then runs `run` with them: the plane chain, or

@@ -13,7 +13,6 @@ use crate::run::observers::{
     EnergyBooks, FrequencyRing, Histories, PointEnvelope, Sampling, SpanEnvelope,
 };
 use crate::run::outcome::{DamperReport, Outcome, Status};
-use crate::run::setup::StaticInfo;
 use crate::run::stop::{Cancel, Divergence, SteadyDetector, StopReason};
 use std::sync::atomic::AtomicBool;
 use std::time::Instant;
@@ -25,6 +24,23 @@ pub struct RunOptions<'a> {
     pub cancel: Option<&'a AtomicBool>,
     /// Force an instruction set (default: the best available).
     pub isa: Option<Isa>,
+}
+
+/// The static state a 3-D run started from (all zero for a plane run).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct StaticInfo {
+    /// Whether the run is on the 3-D path.
+    pub three_d: bool,
+    /// Static mid-span sag, m.
+    pub sag_m: f64,
+    /// Static lateral mid-span displacement, m.
+    pub blowout_m: f64,
+    /// Larger static support tension, N.
+    pub support_tension_n: f64,
+    /// Horizontal tension of the static state, N.
+    pub horizontal_tension_n: f64,
+    /// Relaxation steps and final residual, if a static load was relaxed.
+    pub relaxation: Option<(u64, f64)>,
 }
 
 /// The self-damping rate μ and the step coefficients it sets; an amplitude-dependent law is
