@@ -314,7 +314,15 @@ impl WindForce for ScanlanLiteral {
     }
 }
 
-/// The band-limited Scanlan force (our default, docs/physics.md §3.1 [D]): the Y1 and ε terms act on
+/// (b0, a1, a2) of the resonator at Ω = ω_st·Δt with quality factor Q: the bilinear-transform
+/// band-pass with unit gain and zero phase exactly at ω_st (RBJ form), docs/physics.md §3.1.
+fn band_pass(omega_dt: f64, q: f64) -> (f64, f64, f64) {
+    let alpha = omega_dt.sin() / (2.0 * q);
+    let a0 = 1.0 + alpha;
+    (alpha / a0, -2.0 * omega_dt.cos() / a0, (1.0 - alpha) / a0)
+}
+
+/// The band-limited Scanlan force with constant Y1 and ε (`power_curve = "paper"`, docs/physics.md §3.1 [D]): the Y1 and ε terms act on
 /// `y_f`, the displacement passed through a resonator at ω_st with quality factor Q, so only
 /// motion near f_st is fed energy and lock-in happens there. The resonator is the bilinear-
 /// transform band-pass with unit gain and zero phase exactly at ω_st (RBJ form).
@@ -339,14 +347,12 @@ impl ScanlanBand {
         y_init: &[f64],
     ) -> Self {
         let k = ScanlanCoef::new(p, diameter_m, tributary_m, dt_s);
-        let w0 = k.omega * dt_s;
-        let alpha = w0.sin() / (2.0 * p.band_q);
-        let a0 = 1.0 + alpha;
+        let (b0, a1, a2) = band_pass(k.omega * dt_s, p.band_q);
         ScanlanBand {
             k,
-            b0: alpha / a0,
-            a1: -2.0 * w0.cos() / a0,
-            a2: (1.0 - alpha) / a0,
+            b0,
+            a1,
+            a2,
             yf1: vec![0.0; y_init.len()],
             yf2: vec![0.0; y_init.len()],
             ym2: y_init.to_vec(),
@@ -424,12 +430,11 @@ impl ScanlanCurve {
         k.c1 = 0.5 * p.air_density_kg_m3 * p.speed_mps * diameter_m * tributary_m;
         k.eps_over_d2 = 0.0;
         let w0 = k.omega * dt_s;
-        let alpha = w0.sin() / (2.0 * p.band_q);
-        let a0 = 1.0 + alpha;
+        let (b0, a1, a2) = band_pass(w0, p.band_q);
         ScanlanCurve {
-            b0: alpha / a0,
-            a1: -2.0 * w0.cos() / a0,
-            a2: (1.0 - alpha) / a0,
+            b0,
+            a1,
+            a2,
             vq_now: k.omega * w0.cos() / w0.sin(),
             vq_before: k.omega / w0.sin(),
             inv_d2: 1.0 / (diameter_m * diameter_m),
