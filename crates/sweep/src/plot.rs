@@ -358,6 +358,8 @@ where
     c.configure_mesh()
         .x_desc(x_desc)
         .y_desc(y_desc)
+        .x_label_formatter(&|v| tick(*v))
+        .y_label_formatter(&|v| tick(*v))
         .label_style((FONT, 14))
         .draw()
         .map_err(pe)?;
@@ -376,6 +378,18 @@ where
         .border_style(BLACK)
         .draw()
         .map_err(pe)
+}
+
+/// An axis label: a short decimal, or an exponent for very large or small values.
+fn tick(v: f64) -> String {
+    let a = v.abs();
+    if a != 0.0 && !(1e-3..1e5).contains(&a) {
+        format!("{v:.1e}")
+    } else {
+        let t = format!("{v:.3}");
+        let t = t.trim_end_matches('0').trim_end_matches('.');
+        t.to_string()
+    }
 }
 
 /// ((x min, x max), (y min, y max)) over the finite points of `series` (±∞ when there are none).
