@@ -222,3 +222,45 @@ fn tables_show_the_ebm_amplitude_of_each_runs_scene() {
         assert!(ebm_before(l, paper) > 0.0, "{l}");
     }
 }
+
+/// `aeolian ebm`, `aeolian damper SCENE` and `aeolian wind-power` do not integrate in time: a
+/// scene without `[time]` is accepted by them, and still refused by `aeolian run`.
+#[test]
+fn commands_that_do_not_integrate_need_no_time_table() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join("untimed.toml");
+    std::fs::write(
+        &scene,
+        "[span]\nlength_m = 60.0\ntension_pct_rts = 18.0\n[wind]\nspeed_mps = 2.0\n\
+         [[dampers]]\ntype = \"FR-3\"\nposition_m = 1.0\nmirror = true\n",
+    )
+    .unwrap();
+    let s = scene.to_str().unwrap();
+    let (code, out, err) = ebm(&[s, "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["wind_power_source"], "diana-falco-1971");
+    let cmd = |args: &[&str]| {
+        Command::new(BIN)
+            .args(args)
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .output()
+            .unwrap()
+    };
+    let o = cmd(&["damper", s, "--json"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let o = cmd(&["wind-power", s, "--json"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let w: Value = serde_json::from_slice(&o.stdout).unwrap();
+    // The curve-following force through the prescribed wave takes in the curve's power.
+    for p in w["points"].as_array().unwrap() {
+        let (got, want) = (
+            p["reduced_power"].as_f64().unwrap(),
+            p["curve_reduced_power"].as_f64().unwrap(),
+        );
+        assert!((got / want - 1.0).abs() < 0.02, "{p}");
+    }
+    let o = cmd(&["run", s]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("`time`"));
+}

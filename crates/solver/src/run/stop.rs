@@ -83,3 +83,59 @@ impl Cancel<'_> {
         self.0.is_some_and(|f| f.load(Ordering::Relaxed))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn books(wind_w: f64, dissipated_w: f64) -> EnergyBooks {
+        EnergyBooks {
+            wind_w,
+            dissipated_w,
+            damper_w: 0.0,
+        }
+    }
+
+    #[test]
+    fn steady_needs_three_windows_within_one_percent_and_balanced_books() {
+        let mut s = SteadyDetector::default();
+        let ok = books(1.0, 1.01);
+        assert!(!s.close_window(1.000, &ok, 1.0));
+        assert!(!s.close_window(1.005, &ok, 2.0));
+        assert!(s.close_window(1.009, &ok, 3.0), "three windows within 1 %");
+        assert_eq!(s.since_s, Some(3.0));
+        assert!(s.close_window(1.010, &ok, 4.0));
+        assert_eq!(s.since_s, Some(3.0), "the stretch keeps its start");
+        // Books 3 % apart: not steady, and the stretch restarts.
+        assert!(!s.close_window(1.010, &books(1.0, 1.03), 5.0));
+        assert_eq!(s.since_s, None);
+        // A 2 % jump between windows breaks it too.
+        let mut s = SteadyDetector::default();
+        for (k, a) in [1.0, 1.0, 1.02].iter().enumerate() {
+            assert!(!s.close_window(*a, &ok, k as f64));
+        }
+    }
+
+    #[test]
+    fn divergence_is_a_non_finite_peak_or_one_past_the_bound() {
+        let d = Divergence {
+            bound_m: 0.25,
+            bound_diameters: 10.0,
+        };
+        assert_eq!(d.check(0.2, 1.0, 10), None);
+        assert!(d
+            .check(0.3, 1.0, 10)
+            .unwrap()
+            .contains("passed the bound 10 D"));
+        assert!(d.check(f64::NAN, 1.0, 10).unwrap().contains("non-finite"));
+    }
+
+    #[test]
+    fn energy_books_balance_within_two_percent() {
+        assert!(books(1.0, 0.985).balanced());
+        assert!(!books(1.0, 0.97).balanced());
+        assert!(books(0.0, 0.0).balanced());
+        assert!((books(1.0, 0.5).balance_error() - 0.5).abs() < 1e-15);
+        assert_eq!(books(0.0, 0.0).balance_error(), 0.0);
+    }
+}
