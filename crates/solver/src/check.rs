@@ -118,6 +118,34 @@ impl Check<'_> {
     }
 }
 
+/// Whether a model's raw keys `T` accept `key = value` (a key of another model is then named as
+/// such, not as merely unknown).
+pub fn accepts<T: DeserializeOwned>(key: &str, value: &toml::Value) -> bool {
+    let mut t = toml::Table::new();
+    t.insert(key.to_string(), value.clone());
+    T::deserialize(toml::Value::Table(t)).is_ok()
+}
+
+impl Check<'_> {
+    /// Refuses the first key of `table` that `known` rejects (a typo) with the message serde gives
+    /// for it against the raw keys `T` (which lists them), under `prefix`.
+    pub fn unknown_keys<T: DeserializeOwned>(
+        &self,
+        prefix: &str,
+        table: &toml::Table,
+        known: impl Fn(&str, &toml::Value) -> bool,
+    ) -> Result<(), SceneError> {
+        match table.iter().find(|(k, v)| !known(k, v)) {
+            Some((key, value)) => {
+                let mut t = toml::Table::new();
+                t.insert(key.clone(), value.clone());
+                self.raw::<T>(prefix, t).map(|_| ())
+            }
+            None => Ok(()),
+        }
+    }
+}
+
 /// toml's messages append "in `path`" and a blank line; the key is already named.
 pub fn first_line(message: &str) -> String {
     message.lines().next().unwrap_or_default().to_string()

@@ -2,7 +2,7 @@
 //! (`[self_damping]`, tagged by `law`), their resolution and power formulas, and the equivalent
 //! viscous, mass-proportional rate μ the integrator uses.
 
-use crate::check::{Check, SceneError};
+use crate::check::{accepts, Check, SceneError};
 use serde::{Deserialize, Serialize};
 
 /// Conductor self-damping law (docs/physics.md §4).
@@ -87,26 +87,12 @@ struct RawNone {
     law: Option<String>,
 }
 
-fn accepts<T: serde::de::DeserializeOwned>(key: &str, value: &toml::Value) -> bool {
-    let mut t = toml::Table::new();
-    t.insert(key.to_string(), value.clone());
-    T::deserialize(toml::Value::Table(t)).is_ok()
-}
-
 /// Refuses a `[self_damping]` key that no law has (a typo); run before any other table is
 /// resolved.
 pub fn check_keys(ck: &Check, table: &toml::Table) -> Result<(), SceneError> {
-    let known = |k: &str, v: &toml::Value| {
+    ck.unknown_keys::<RawPaper>("self_damping", table, |k, v| {
         accepts::<RawPaper>(k, v) || accepts::<RawPower>(k, v) || accepts::<RawFoti>(k, v)
-    };
-    match table.iter().find(|(k, v)| !known(k, v)) {
-        Some((key, value)) => {
-            let mut t = toml::Table::new();
-            t.insert(key.clone(), value.clone());
-            ck.raw::<RawPaper>("self_damping", t).map(|_| ())
-        }
-        None => Ok(()),
-    }
+    })
 }
 
 /// Resolves `[self_damping]` (default law `paper`). A key of another law is refused with the

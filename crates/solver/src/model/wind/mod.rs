@@ -18,9 +18,8 @@ pub use scanlan::{
 };
 pub use wake::{WakeOscillator, WakeParams, WakeSet, CIGRE_LIFT_COEFFICIENT};
 
-use crate::check::{Check, SceneError};
+use crate::check::{accepts, Check, SceneError};
 use crate::kernel::loads::{NoWind, WindForce};
-use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 
 /// Wind force model (an enum: one variant per model, each in its own file).
@@ -111,28 +110,12 @@ fn turbulence_intensity(ck: &Check, v: Option<f64>) -> Result<f64, SceneError> {
     }
 }
 
-/// Whether a model's raw keys accept `key` (an unknown key is then named with the model it
-/// belongs to).
-fn accepts<T: DeserializeOwned>(key: &str, value: &toml::Value) -> bool {
-    let mut t = toml::Table::new();
-    t.insert(key.to_string(), value.clone());
-    T::deserialize(toml::Value::Table(t)).is_ok()
-}
-
 /// Refuses a `[wind]` key that no model has (a typo), naming the keys there are; run before any
 /// other table is resolved, as serde would for a flat table.
 pub fn check_keys(ck: &Check, table: &toml::Table) -> Result<(), SceneError> {
-    let known = |k: &str, v: &toml::Value| {
+    ck.unknown_keys::<scanlan::RawScanlan>("wind", table, |k, v| {
         k == "model" || accepts::<scanlan::RawScanlan>(k, v) || accepts::<wake::RawWake>(k, v)
-    };
-    match table.iter().find(|(k, v)| !known(k, v)) {
-        Some((key, value)) => {
-            let mut t = toml::Table::new();
-            t.insert(key.clone(), value.clone());
-            ck.raw::<scanlan::RawScanlan>("wind", t).map(|_| ())
-        }
-        None => Ok(()),
-    }
+    })
 }
 
 /// Resolves `[wind]` (without the 3-D drag keys, which [`crate::config`] takes first): the model
