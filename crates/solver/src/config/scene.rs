@@ -81,6 +81,26 @@ impl Scene {
         file: &str,
         sets: &[(String, String)],
     ) -> Result<Scene, SceneError> {
+        Scene::from_text(text, file, sets, false)
+    }
+
+    /// As [`Scene::from_toml_str`] for the commands that do not integrate in time (`aeolian ebm`,
+    /// `aeolian damper SCENE`, `aeolian wind-power`): a missing `[time]` table is not an error
+    /// (the scene then gets a placeholder duration of 1 s, which those commands never use).
+    pub fn from_toml_str_untimed(
+        text: &str,
+        file: &str,
+        sets: &[(String, String)],
+    ) -> Result<Scene, SceneError> {
+        Scene::from_text(text, file, sets, true)
+    }
+
+    fn from_text(
+        text: &str,
+        file: &str,
+        sets: &[(String, String)],
+        untimed: bool,
+    ) -> Result<Scene, SceneError> {
         let mut doc: toml::Table = text.parse().map_err(|e: toml::de::Error| SceneError {
             file: file.into(),
             key: "(file)".into(),
@@ -93,40 +113,17 @@ impl Scene {
                 message,
             })?;
         }
+        if untimed && !doc.contains_key("time") {
+            let mut time = toml::Table::new();
+            time.insert("duration_s".into(), toml::Value::Float(1.0));
+            doc.insert("time".into(), toml::Value::Table(time));
+        }
         let from = if sets.is_empty() {
             file.to_string()
         } else {
             format!("{file} (with --set)")
         };
         Scene::from_table(doc, &from)
-    }
-
-    /// As [`Scene::from_toml_str`] for the commands that do not integrate in time (`aeolian ebm`,
-    /// `aeolian damper SCENE`, `aeolian wind-power`): a missing `[time]` table is not an error
-    /// (the scene then gets a placeholder duration of 1 s, which those commands never use).
-    pub fn from_toml_str_untimed(
-        text: &str,
-        file: &str,
-        sets: &[(String, String)],
-    ) -> Result<Scene, SceneError> {
-        let needs_time = match text.parse::<toml::Table>() {
-            Ok(doc) => {
-                !doc.contains_key("time") && !sets.iter().any(|(k, _)| k.starts_with("time."))
-            }
-            Err(_) => false,
-        };
-        if !needs_time {
-            return Scene::from_toml_str(text, file, sets);
-        }
-        let mut all = sets.to_vec();
-        all.push(("time.duration_s".into(), "1.0".into()));
-        Scene::from_toml_str(text, file, &all).map_err(|mut e| {
-            e.file = e.file.replace(" (with --set)", "");
-            if !sets.is_empty() {
-                e.file = format!("{} (with --set)", e.file);
-            }
-            e
-        })
     }
 
     /// Resolves and validates a scene from a TOML table (after any overrides).

@@ -12,7 +12,7 @@ use crate::config::stand_ins::damper_stand_ins;
 use crate::config::Scene;
 use crate::model::damper::Complex;
 use crate::model::self_damping::{self as damping, SelfDamping};
-use crate::model::wind::{PowerCurve, ScanlanParams, Wind, WindCurve};
+use crate::model::wind::{ScanlanParams, Wind, WindCurve};
 use serde::Serialize;
 use std::f64::consts::PI;
 
@@ -104,17 +104,7 @@ pub struct EbmResult {
     pub stand_ins: Vec<String>,
 }
 
-/// The CIGRE reduced wind power P_w/(f³D⁴) at a = y_max/D (docs/physics.md §3.4, §5).
-pub fn cigre_reduced_power(a: f64) -> f64 {
-    PowerCurve::Cigre.reduced_power(a)
-}
-
 pub use crate::model::wind::power_curve::turbulence_factor;
-
-/// CIGRE wind power per unit length, W/m, with the turbulence factor (docs/physics.md §5).
-pub fn cigre_power_w_per_m(y_m: f64, f_hz: f64, diameter_m: f64, turbulence_intensity: f64) -> f64 {
-    PowerCurve::Cigre.power_w_per_m(y_m, f_hz, diameter_m, turbulence_intensity)
-}
 
 /// The Scanlan force's band-pass response (see [`crate::model::wind::scanlan::band_response`]).
 pub use crate::model::wind::scanlan::band_response as scanlan_band_response;
@@ -353,8 +343,9 @@ mod tests {
     #[test]
     fn cigre_curve_has_its_published_peak_and_zero() {
         // docs/physics.md §5: peak 15.97 at a = 0.68, zero at a = 1.023.
-        assert!((cigre_reduced_power(0.68) - 15.97).abs() < 0.01);
-        assert!(cigre_reduced_power(1.023).abs() < 0.05);
+        let p = |a: f64| crate::model::wind::PowerCurve::Cigre.reduced_power(a);
+        assert!((p(0.68) - 15.97).abs() < 0.01);
+        assert!(p(1.023).abs() < 0.05);
     }
 
     #[test]

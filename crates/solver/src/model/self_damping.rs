@@ -91,9 +91,18 @@ struct RawNone {
 /// resolved.
 pub fn check_keys(ck: &Check, table: &toml::Table) -> Result<(), SceneError> {
     ck.unknown_keys::<RawPaper>("self_damping", table, |k, v| {
-        accepts::<RawPaper>(k, v) || accepts::<RawPower>(k, v) || accepts::<RawFoti>(k, v)
+        OWNERS.iter().any(|o| (o.1)(k, v))
     })
 }
+
+/// Each law, and whether its raw keys accept a `[self_damping]` key.
+type KeyProbe = fn(&str, &toml::Value) -> bool;
+const OWNERS: [(&str, KeyProbe); 4] = [
+    ("paper", accepts::<RawPaper>),
+    ("power", accepts::<RawPower>),
+    ("foti", accepts::<RawFoti>),
+    ("none", accepts::<RawNone>),
+];
 
 /// Resolves `[self_damping]` (default law `paper`). A key of another law is refused with the
 /// law it belongs to; `tension_n` and `rated_strength_n` give the Foti law's default x0.
@@ -113,12 +122,7 @@ pub fn resolve(
             ))
         }
     };
-    let owners: [(&str, fn(&str, &toml::Value) -> bool); 4] = [
-        ("paper", accepts::<RawPaper>),
-        ("power", accepts::<RawPower>),
-        ("foti", accepts::<RawFoti>),
-        ("none", accepts::<RawNone>),
-    ];
+    let owners = OWNERS;
     // A key of another law: the Foti law's keys are refused under any other law; the paper's
     // and the power law's are ignored under the others, as scene files written for one law
     // and switched with `--set self_damping.law=…` carry them.

@@ -258,7 +258,7 @@ pub fn run_loop<B: Body, W: WindForce, P: PointLoads>(
     Outcome {
         status,
         error,
-        time_s: t_of(step, dt),
+        time_s: step as f64 * dt,
         amplitude_max_m: amp,
         amplitude_max_position_m: ch.station_m(imax + 1),
         amplitude_midspan_m: points.midspan_m(),
@@ -304,8 +304,4 @@ pub fn run_loop<B: Body, W: WindForce, P: PointLoads>(
         histories: histories.probes,
         ..Outcome::unmeasured(scene)
     }
-}
-
-fn t_of(step: u64, dt_s: f64) -> f64 {
-    step as f64 * dt_s
 }

@@ -110,11 +110,18 @@ fn turbulence_intensity(ck: &Check, v: Option<f64>) -> Result<f64, SceneError> {
     }
 }
 
+/// Each model with keys, and whether its raw keys accept a `[wind]` key.
+type KeyProbe = fn(&str, &toml::Value) -> bool;
+const OWNERS: [(&str, KeyProbe); 2] = [
+    ("scanlan", accepts::<scanlan::RawScanlan>),
+    ("wake-oscillator", accepts::<wake::RawWake>),
+];
+
 /// Refuses a `[wind]` key that no model has (a typo), naming the keys there are; run before any
 /// other table is resolved, as serde would for a flat table.
 pub fn check_keys(ck: &Check, table: &toml::Table) -> Result<(), SceneError> {
     ck.unknown_keys::<scanlan::RawScanlan>("wind", table, |k, v| {
-        k == "model" || accepts::<scanlan::RawScanlan>(k, v) || accepts::<wake::RawWake>(k, v)
+        k == "model" || OWNERS.iter().any(|o| (o.1)(k, v))
     })
 }
 
@@ -137,10 +144,7 @@ pub fn resolve(ck: &Check, table: toml::Table) -> Result<Wind, SceneError> {
         }
     };
     // A key of another model is named as such, not as merely unknown.
-    let owners: [(&str, fn(&str, &toml::Value) -> bool); 2] = [
-        ("scanlan", accepts::<scanlan::RawScanlan>),
-        ("wake-oscillator", accepts::<wake::RawWake>),
-    ];
+    let owners = OWNERS;
     if model != "none" {
         for (key, value) in &table {
             let own = owners
