@@ -29,6 +29,13 @@ impl fmt::Display for RunSummary<'_> {
         if let Some(f) = o.strouhal_frequency_hz {
             writeln!(w, "strouhal freq.    {f:.3} Hz")?;
         }
+        writeln!(w, "stop reason       {}", o.stop_reason.name())?;
+        writeln!(
+            w,
+            "amplitude         {} (energy-equivalent antinode 2·√⟨y²⟩ over the span, above {:.2} Hz)",
+            mm(o.amplitude_m),
+            o.band_low_hz
+        )?;
         writeln!(
             w,
             "amplitude max     {} at {:.2} m (zero-to-peak, above {:.2} Hz)",
@@ -37,6 +44,18 @@ impl fmt::Display for RunSummary<'_> {
             o.band_low_hz
         )?;
         writeln!(w, "amplitude mid     {}", mm(o.amplitude_midspan_m))?;
+        if let (Some(n), Some(a), Some(f)) =
+            (o.start_mode, o.start_amplitude_m, o.start_frequency_hz)
+        {
+            writeln!(
+                w,
+                "started on        mode {n} at {} ({f:.3} Hz at that amplitude)",
+                mm(a)
+            )?;
+        }
+        for warning in &o.warnings {
+            writeln!(w, "warning           {warning}")?;
+        }
         for (p, a) in scene.output.probes_m.iter().zip(&o.amplitude_probes_m) {
             writeln!(w, "  probe {p:>8.2} m {}", mm(*a))?;
         }

@@ -21,4 +21,6 @@ pub use check::SceneError;
 pub use config::{parse_value, set_path, Scene};
 pub use ebm::{solve as solve_ebm, Balance, DamperPowerForm, EbmError, EbmResult, EbmSettings};
 pub use model::damper::{catalogue, DamperParams, CATALOGUE_NAMES};
-pub use run::{simulate, simulate_with, Outcome, ProbeHistory, RunOptions, Status};
+pub use run::{
+    simulate, simulate_with, Outcome, ProbeHistory, RunOptions, StartPlan, Status, StopKind,
+};

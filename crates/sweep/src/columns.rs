@@ -91,6 +91,8 @@ pub const COLUMNS: &[Column] = &[
     col("damper_mirror", Bool(|r| Some(r.scene()?.dampers.iter().any(|d| d.mirrored)))),
     // Any damper's parameters are stand-ins (the FR-3 and FR-4 surrogates).
     col("surrogate", Bool(|r| Some(r.scene()?.dampers.iter().any(|d| d.params.surrogate)))),
+    // The primary amplitude: energy-equivalent antinode amplitude 2·√⟨y_f²⟩ (docs/physics.md §2.4).
+    col("amplitude_m", F64(|r| finite(r.outcome()?.amplitude_m))),
     col("amplitude_max_m", F64(|r| Some(r.outcome()?.amplitude_max_m))),
     col("amplitude_max_position_m", F64(|r| Some(r.outcome()?.amplitude_max_position_m))),
     col("amplitude_midspan_m", F64(|r| Some(r.outcome()?.amplitude_midspan_m))),
@@ -104,6 +106,11 @@ pub const COLUMNS: &[Column] = &[
     col("frequency_hz", F64(|r| r.outcome()?.frequency_hz)),
     col("steady", Bool(|r| Some(r.outcome()?.steady))),
     col("steady_time_s", F64(|r| r.outcome()?.steady_time_s)),
+    // "duration", "steady", "decayed", "diverged", "failed" or "cancelled".
+    col("stop_reason", Str(|r| Some(r.outcome()?.stop_reason.name().to_string()))),
+    // The Strouhal (or mode) start: its mode number and antinode amplitude.
+    col("start_mode", I64(|r| r.outcome()?.start_mode.map(|n| n as i64))),
+    col("start_amplitude_m", F64(|r| r.outcome()?.start_amplitude_m)),
     col("time_s", F64(|r| Some(r.outcome()?.time_s))),
     // The outcome's, else the scene's (a panicked run).
     col("dt_s", F64(|r| r.outcome().map(|o| o.dt_s).or_else(|| Some(r.scene()?.time.step_s)))),
@@ -126,6 +133,8 @@ pub const COLUMNS: &[Column] = &[
     col("blowout_m", F64(|r| r.outcome()?.blowout_m)),
     col("support_tension_n", F64(|r| r.outcome()?.support_tension_n)),
     col("stand_ins", StrList(|r| Some(r.outcome()?.stand_ins.clone()))),
+    // What to read the figures with (a run shorter than one window, the start amplitude's floor).
+    col("warnings", StrList(|r| Some(r.outcome()?.warnings.clone()))),
     col("amplitude_below_wind_data", Bool(|r| r.outcome()?.amplitude_below_wind_data)),
     required("wall_s", F64(|r| Some(r.wall_s))),
 ];

@@ -67,6 +67,8 @@ pub struct PaperRow {
     pub damper_position_m: Option<f64>,
     pub wind_speed_mps: Option<f64>,
     pub strouhal_frequency_hz: Option<f64>,
+    /// The primary, energy-equivalent amplitude (docs/physics.md §2.4).
+    pub amplitude_m: Option<f64>,
     pub amplitude_max_m: Option<f64>,
     pub amplitude_midspan_m: Option<f64>,
     /// The first damper's clamp amplitude, m.
@@ -88,6 +90,7 @@ const PAPER_COLUMNS: &[&str] = &[
     "damper_position_m",
     "wind_speed_mps",
     "strouhal_frequency_hz",
+    "amplitude_m",
     "amplitude_max_m",
     "amplitude_midspan_m",
     "amplitude_at_dampers_m",
@@ -116,6 +119,7 @@ pub fn read_paper_rows(dir: &Path) -> Result<Vec<PaperRow>> {
                     damper_position_m: c.f64("damper_position_m", i),
                     wind_speed_mps: c.f64("wind_speed_mps", i),
                     strouhal_frequency_hz: c.f64("strouhal_frequency_hz", i),
+                    amplitude_m: c.f64("amplitude_m", i),
                     amplitude_max_m: c.f64("amplitude_max_m", i),
                     amplitude_midspan_m: c.f64("amplitude_midspan_m", i),
                     amplitude_at_first_damper_m: c
@@ -218,7 +222,7 @@ impl fmt::Display for Tables {
     fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
         writeln!(
             f,
-            "Table III (no damper): zero-to-peak amplitudes in mm; ours the span maximum (antinode)."
+            "Table III (no damper): zero-to-peak amplitudes in mm. Ours: a_eq, the energy-equivalent antinode amplitude (docs/physics.md §2.4), and the span maximum."
         )?;
         writeln!(
             f,
@@ -226,9 +230,10 @@ impl fmt::Display for Tables {
         )?;
         writeln!(
             f,
-            "{:>6} {:>8} {:>9} {:>9} {:>8} {:>9} {:>7} {:>6} {:>6} {:>10}",
+            "{:>6} {:>8} {:>7} {:>9} {:>9} {:>8} {:>9} {:>7} {:>6} {:>6} {:>10}",
             "U m/s",
             "f_st Hz",
+            "a_eq",
             "span max",
             "mid-span",
             "f Hz",
@@ -243,8 +248,9 @@ impl fmt::Display for Tables {
             match self.undamped(u) {
                 Some(r) => writeln!(
                     f,
-                    "{u:>6.1} {:>8.2} {:>9} {:>9} {:>8} {:>9} {:>7.1} {:>6} {paper:>6.1} {:>10}",
+                    "{u:>6.1} {:>8.2} {:>7} {:>9} {:>9} {:>8} {:>9} {:>7.1} {:>6} {paper:>6.1} {:>10}",
                     r.strouhal_frequency_hz.unwrap_or(f64::NAN),
+                    mm(r.amplitude_m),
                     mm(r.amplitude_max_m),
                     mm(r.amplitude_midspan_m),
                     r.frequency_hz
@@ -262,9 +268,10 @@ impl fmt::Display for Tables {
         writeln!(f, "Table IV (U = 2 m/s, one damper x_d from each clamp). FR-3/FR-4 are SURROGATE parameter sets (docs/physics.md §6).")?;
         writeln!(
             f,
-            "{:>6} {:>6} {:>9} {:>9} {:>11} {:>9} {:>6} {:>6} {:>10}",
+            "{:>6} {:>6} {:>7} {:>9} {:>9} {:>11} {:>9} {:>6} {:>6} {:>10}",
             "damper",
             "x_d m",
+            "a_eq",
             "span max",
             "at damper",
             "damper W",
@@ -278,7 +285,8 @@ impl fmt::Display for Tables {
             match self.damped(kind, x) {
                 Some(r) => writeln!(
                     f,
-                    "{kind:>6} {x:>6.1} {:>9} {:>9} {:>11.3e} {:>9} {:>6} {paper:>6.1} {:>10}",
+                    "{kind:>6} {x:>6.1} {:>7} {:>9} {:>9} {:>11.3e} {:>9} {:>6} {paper:>6.1} {:>10}",
+                    mm(r.amplitude_m),
                     mm(r.amplitude_max_m),
                     r.amplitude_at_first_damper_m
                         .map(|v| format!("{:.3}", v * 1e3))

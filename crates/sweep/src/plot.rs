@@ -50,7 +50,7 @@ fn amplitude_series(rows: &[Map<String, Value>]) -> Vec<Series> {
         .filter(|r| {
             r.get("status").and_then(|v| v.as_str()) == Some("ok")
                 && num(r, "wind_speed_mps").is_some()
-                && num(r, "amplitude_max_m").is_some()
+                && num(r, "amplitude_m").is_some()
         })
         .collect();
     // Axis columns other than wind and the damper keys (which damper_type/_position_m cover).
@@ -105,7 +105,7 @@ fn amplitude_series(rows: &[Map<String, Value>]) -> Vec<Series> {
         }
         let pt = (
             num(r, "wind_speed_mps").unwrap(),
-            num(r, "amplitude_max_m").unwrap() * 1e3,
+            num(r, "amplitude_m").unwrap() * 1e3,
         );
         match groups.iter_mut().find(|(l, _)| *l == label) {
             Some((_, s)) => s.points.push(pt),
@@ -146,9 +146,9 @@ pub fn plot(dir: &Path, out_png: &Path, run_id: Option<&str>) -> Result<()> {
             .iter()
             .filter(|r| r.get("status").and_then(|v| v.as_str()) == Some("ok"))
             .max_by(|a, b| {
-                num(a, "amplitude_max_m")
+                num(a, "amplitude_m")
                     .unwrap_or(f64::MIN)
-                    .total_cmp(&num(b, "amplitude_max_m").unwrap_or(f64::MIN))
+                    .total_cmp(&num(b, "amplitude_m").unwrap_or(f64::MIN))
             })
             .unwrap_or(&rows[0]),
     };
@@ -166,7 +166,7 @@ pub fn plot(dir: &Path, out_png: &Path, run_id: Option<&str>) -> Result<()> {
         dir.display(),
         rows.len()
     );
-    let _ = writeln!(txt, "\ntop: steady amplitude, zero-to-peak (mm) against wind speed (m/s), runs with status ok; one line per damper type and position");
+    let _ = writeln!(txt, "\ntop: amplitude a_eq (energy-equivalent antinode, docs/physics.md §2.4, mm) against wind speed (m/s), runs with status ok; one line per damper type and position");
     if series.is_empty() {
         let _ = writeln!(txt, "  (no ok runs with wind)");
     }
@@ -253,7 +253,7 @@ pub fn plot(dir: &Path, out_png: &Path, run_id: Option<&str>) -> Result<()> {
             .map_err(pe)?;
         c.configure_mesh()
             .x_desc("wind speed (m/s)")
-            .y_desc("amplitude, zero-to-peak (mm)")
+            .y_desc("amplitude a_eq, zero-to-peak (mm)")
             .label_style((FONT, 14))
             .draw()
             .map_err(pe)?;

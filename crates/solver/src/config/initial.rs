@@ -1,5 +1,6 @@
-//! How the chain is set in motion (`[initial]`, tagged by `kind`): the paper's impulse, a mode
-//! shape, random displacements or a travelling pulse (docs/physics.md §2).
+//! How the chain is set in motion (`[initial]`, tagged by `kind`): on the wind's own standing wave
+//! at the energy-balance amplitude (the default with wind), the paper's impulse, a mode shape,
+//! random displacements or a travelling pulse (docs/physics.md §2.3).
 
 use crate::check::{Check, SceneError};
 use serde::{Deserialize, Serialize};
@@ -8,6 +9,13 @@ use serde::{Deserialize, Serialize};
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "kebab-case")]
 pub enum Initial {
+    /// The discrete mode whose frequency, stiffened at the start amplitude, lies nearest f_st,
+    /// at `amplitude_m` or, when not given, at the energy-balance amplitude of the same scene
+    /// (docs/physics.md §2.3). The default whenever the scene has wind.
+    Strouhal {
+        #[serde(skip_serializing_if = "Option::is_none", default)]
+        amplitude_m: Option<f64>,
+    },
     /// The paper's: `force_n` on every particle for `duration_s` (docs/physics.md §2).
     Impulse { force_n: f64, duration_s: f64 },
     /// Sine mode shape n with zero-to-peak `amplitude_m`, at rest.
@@ -36,10 +44,30 @@ pub struct RawInitial {
     width_m: Option<f64>,
 }
 
-/// Resolves `[initial]` (default kind `impulse`: 100 N on every particle for 1e-4 s) on a span
-/// of `length_m`.
-pub fn resolve(ck: &Check, r: RawInitial, length_m: f64) -> Result<Initial, SceneError> {
-    match r.kind.as_deref().unwrap_or("impulse") {
+/// Resolves `[initial]` on a span of `length_m`. The default kind is `strouhal` when the scene
+/// has wind (`has_wind`), else `impulse` (100 N on every particle for 1e-4 s).
+pub fn resolve(
+    ck: &Check,
+    r: RawInitial,
+    length_m: f64,
+    has_wind: bool,
+) -> Result<Initial, SceneError> {
+    let default = if has_wind { "strouhal" } else { "impulse" };
+    match r.kind.as_deref().unwrap_or(default) {
+        "strouhal" => {
+            if !has_wind {
+                return Err(ck.err(
+                    "initial.kind",
+                    "\"strouhal\" needs a wind (`wind.speed_mps` > 0) to set f_st; without wind use \"mode\", \"impulse\", \"random\" or \"pulse\"",
+                ));
+            }
+            Ok(Initial::Strouhal {
+                amplitude_m: match r.amplitude_m {
+                    Some(a) => Some(ck.positive("initial.amplitude_m", a)?),
+                    None => None,
+                },
+            })
+        }
         "impulse" => Ok(Initial::Impulse {
             force_n: ck.finite("initial.force_n", r.force_n.unwrap_or(100.0))?,
             duration_s: ck.positive("initial.duration_s", r.duration_s.unwrap_or(1.0e-4))?,
@@ -80,7 +108,7 @@ pub fn resolve(ck: &Check, r: RawInitial, length_m: f64) -> Result<Initial, Scen
         }
         other => Err(ck.err(
             "initial.kind",
-            format!("unknown kind \"{other}\"; known: impulse, mode, random, pulse"),
+            format!("unknown kind \"{other}\"; known: strouhal, impulse, mode, random, pulse"),
         )),
     }
 }

@@ -212,7 +212,7 @@ fn resolve(raw: RawScene, file: &str) -> Result<Scene, SceneError> {
     )?;
     let wind = wind::resolve(&ck, wind_table)?;
     let three_d = sections::three_d(&ck, shape, drag, raw.relaxation, &wind)?;
-    let initial = initial::resolve(&ck, raw.initial, span.length_m)?;
+    let initial = initial::resolve(&ck, raw.initial, span.length_m, wind.speed_mps().is_some())?;
     let f_ref = reference_frequency(&wind, &initial, &cond, span.tension_n, span.length_m);
     let mesh = sections::mesh(&ck, raw.mesh, &span, &cond, f_ref, &initial)?;
     let time = sections::time(&ck, &rt, duration_s, &mesh, &cond, &wind, &initial)?;

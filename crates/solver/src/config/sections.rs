@@ -79,8 +79,11 @@ pub struct Time {
     pub step_limit_s: f64,
     /// End the run once the amplitude is steady.
     pub stop_when_steady: bool,
-    /// A run whose amplitude passes this many diameters is declared diverged.
+    /// A run whose band-passed motion passes this many diameters is declared diverged.
     pub divergence_bound_diameters: f64,
+    /// With `stop_when_steady`, a run whose energy-equivalent amplitude falls window after
+    /// window below this many diameters ends as `decayed` (default 1e-4).
+    pub decay_floor_diameters: f64,
 }
 
 /// What is recorded.
@@ -119,6 +122,7 @@ pub struct RawTime {
     #[serde(default)]
     stop_when_steady: bool,
     divergence_bound_diameters: Option<f64>,
+    decay_floor_diameters: Option<f64>,
 }
 
 /// `[output]` as written.
@@ -417,6 +421,10 @@ pub fn time(
         "time.divergence_bound_diameters",
         rt.divergence_bound_diameters.unwrap_or(10.0),
     )?;
+    let decay_floor_diameters = ck.positive(
+        "time.decay_floor_diameters",
+        rt.decay_floor_diameters.unwrap_or(1.0e-4),
+    )?;
     if let Initial::Impulse { duration_s: d, .. } = *initial {
         if d > duration_s {
             return Err(ck.err(
@@ -431,6 +439,7 @@ pub fn time(
         step_limit_s,
         stop_when_steady: rt.stop_when_steady,
         divergence_bound_diameters,
+        decay_floor_diameters,
     })
 }
 

@@ -5,12 +5,14 @@ pub mod observers;
 pub mod outcome;
 pub mod probe;
 pub mod setup;
+pub mod start;
 pub mod stop;
 pub mod time_loop;
 pub mod wind_power;
 
-pub use outcome::{DamperReport, Outcome, ProbeHistory, Status};
+pub use outcome::{DamperReport, Outcome, ProbeHistory, Status, StopKind};
 pub use setup::initial_chain;
+pub use start::StartPlan;
 pub use time_loop::RunOptions;
 
 /// Runs one scene.

@@ -9,7 +9,8 @@ use crate::kernel::chain::Chain;
 use crate::kernel::coef::PowerSums;
 use crate::kernel::isa::Isa;
 use crate::run::outcome::ProbeHistory;
-use crate::run::probe::{dominant_frequency, Envelope, Ring};
+use crate::run::probe::{dominant_frequency, Envelope, Peaks, Ring};
+use crate::run::start::StartPlan;
 
 /// Stations (fractions of the span) sampled for the frequency estimate besides the probes:
 /// irrational-looking, so no standing wave has a node at all of them.
@@ -68,46 +69,61 @@ impl Sampling {
     }
 }
 
-/// The envelope of every interior particle's displacement (and, in 3-D, its lateral one).
+/// The envelope of every interior particle's displacement (and, in 3-D, its lateral one), and
+/// the energy-equivalent amplitude of the band-passed transverse motion.
 pub struct SpanEnvelope {
     /// Transverse (y).
     pub y: Envelope,
     /// Lateral (z); no channels in 2-D.
     pub z: Envelope,
+    elements: usize,
 }
 
 impl SpanEnvelope {
-    /// Starts on the body's current state.
-    pub fn new<B: Body>(body: &B, plan: &Sampling) -> SpanEnvelope {
+    /// Starts on the body's current state: on a standing-wave start (`start.frequency_hz`) the
+    /// transverse filters start in that wave's steady state.
+    pub fn new<B: Body>(body: &B, plan: &Sampling, start: &StartPlan, dt_s: f64) -> SpanEnvelope {
         let ne = body.chain().elements();
         let lateral: &[f64] = if B::LATERAL {
             &body.lateral()[1..ne]
         } else {
             &[]
         };
+        let ch = body.chain();
+        let mut y = Envelope::new(&ch.y[1..ne], plan.band_low_hz, plan.envelope_rate_hz);
+        if let Some(f) = start.frequency_hz {
+            y.start_on_wave(&ch.y[1..ne], &ch.yp[1..ne], dt_s, f);
+        }
         SpanEnvelope {
-            y: Envelope::new(
-                &body.chain().y[1..ne],
-                plan.band_low_hz,
-                plan.envelope_rate_hz,
-            ),
+            y,
             z: Envelope::new(lateral, plan.band_low_hz, plan.envelope_rate_hz),
+            elements: ne,
         }
     }
-    /// Samples the body; returns the largest raw magnitude seen in the window so far, NaN if any
-    /// displacement is not finite.
-    pub fn sample<B: Body>(&mut self, isa: Isa, body: &B) -> f64 {
+    /// Samples the body; returns the largest magnitudes of this sample (raw NaN if any
+    /// displacement is not finite), transverse and lateral together.
+    pub fn sample<B: Body>(&mut self, isa: Isa, body: &B) -> Peaks {
         let ne = body.chain().elements();
-        let peak = self.y.sample_with(isa, &body.chain().y[1..ne]);
+        let p = self.y.sample_with(isa, &body.chain().y[1..ne]);
         if !B::LATERAL {
-            return peak;
+            return p;
         }
         let pz = self.z.sample_with(isa, &body.lateral()[1..ne]);
-        if peak.is_finite() && pz.is_finite() {
-            peak.max(pz)
-        } else {
-            f64::NAN
+        Peaks {
+            raw: if p.raw.is_finite() && pz.raw.is_finite() {
+                p.raw.max(pz.raw)
+            } else {
+                f64::NAN
+            },
+            band: p.band.max(pz.band),
         }
+    }
+    /// The energy-equivalent antinode amplitude of the last closed window, a_eq = 2·√⟨y_f²⟩:
+    /// the band-passed transverse displacement squared, averaged over the window and over the
+    /// span (Σ over the interior particles / elements, the trapezoidal mean with the pinned ends);
+    /// for one standing wave its antinode amplitude (docs/physics.md §2.4), m.
+    pub fn amplitude_eq_m(&self) -> f64 {
+        2.0 * (self.y.band_mean_square_sum / self.elements as f64).sqrt()
     }
     /// Ends the window: the amplitudes of its last closed window are then readable.
     pub fn close_window(&mut self) {
@@ -127,8 +143,9 @@ pub struct PointEnvelope {
 }
 
 impl PointEnvelope {
-    /// The points of `scene` on `chain`, starting on its current state.
-    pub fn new(scene: &Scene, chain: &Chain, plan: &Sampling) -> PointEnvelope {
+    /// The points of `scene` on `chain`, starting on its current state (on a standing-wave
+    /// start, in that wave's steady state).
+    pub fn new(scene: &Scene, chain: &Chain, plan: &Sampling, start: &StartPlan) -> PointEnvelope {
         let ne = chain.elements();
         let probes = &scene.output.probes_m;
         let stations_m: Vec<f64> = probes
@@ -140,8 +157,19 @@ impl PointEnvelope {
             .collect();
         let mut buf = vec![0.0; stations_m.len()];
         sample_at(chain, &stations_m, &mut buf);
+        let mut env = Envelope::new(&buf, plan.band_low_hz, plan.envelope_rate_hz);
+        if let Some(f) = start.frequency_hz {
+            let prev: Vec<f64> = stations_m
+                .iter()
+                .map(|&s| {
+                    let (i, w) = chain.locate(s);
+                    chain.yp[i] * (1.0 - w) + chain.yp[i + 1] * w
+                })
+                .collect();
+            env.start_on_wave(&buf, &prev, scene.time.step_s, f);
+        }
         PointEnvelope {
-            env: Envelope::new(&buf, plan.band_low_hz, plan.envelope_rate_hz),
+            env,
             stations_m,
             buf,
             probes: probes.len(),

@@ -17,6 +17,38 @@ pub enum Status {
     Failed,
 }
 
+/// What ended a run: the `stop_reason` of the summary and the runs table.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum StopKind {
+    /// It ran to `time.duration_s`.
+    Duration,
+    /// It became steady (with `time.stop_when_steady`).
+    Steady,
+    /// Its amplitude fell below `time.decay_floor_diameters` (with `time.stop_when_steady`).
+    Decayed,
+    /// It diverged.
+    Diverged,
+    /// It could not start (see [`Status::Failed`]).
+    Failed,
+    /// It was cancelled.
+    Cancelled,
+}
+
+impl StopKind {
+    /// The name written in the summary and the runs table.
+    pub fn name(self) -> &'static str {
+        match self {
+            StopKind::Duration => "duration",
+            StopKind::Steady => "steady",
+            StopKind::Decayed => "decayed",
+            StopKind::Diverged => "diverged",
+            StopKind::Failed => "failed",
+            StopKind::Cancelled => "cancelled",
+        }
+    }
+}
+
 /// A decimated displacement history at one probe.
 #[derive(Clone, Debug, Serialize)]
 pub struct ProbeHistory {
@@ -27,17 +59,23 @@ pub struct ProbeHistory {
     pub z_m: Vec<f64>,
 }
 
-/// Everything a run reports. Amplitudes are zero-to-peak over the last envelope window; the
-/// `band` values ignore motion below `band_low_hz` (the slow swinging of low span modes), the
-/// `broadband` ones do not.
+/// Everything a run reports. Amplitudes are over the last envelope window; the `band` values
+/// ignore motion below `band_low_hz` (the slow swinging of low span modes), the `broadband`
+/// ones do not. `amplitude_m` is the primary figure (docs/physics.md §2.4).
 #[derive(Clone, Debug, Serialize)]
 pub struct Outcome {
     pub status: Status,
+    /// What ended the run.
+    pub stop_reason: StopKind,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub error: Option<String>,
     /// Simulated time reached, s.
     pub time_s: f64,
-    /// Span-maximum (antinode) steady amplitude in the band, m.
+    /// Energy-equivalent antinode amplitude a_eq = 2·√⟨y_f²⟩ over the span and the last window
+    /// (band-passed): for one standing wave its antinode amplitude, for a mixture the single
+    /// wave with the same energy — what the energy balance predicts (docs/physics.md §2.4), m.
+    pub amplitude_m: f64,
+    /// Span-maximum zero-to-peak amplitude in the band (the worst point), m.
     pub amplitude_max_m: f64,
     /// Where along the span that maximum is, m.
     pub amplitude_max_position_m: f64,
@@ -53,7 +91,7 @@ pub struct Outcome {
     pub fatigue: Fatigue,
     /// Span-maximum amplitude without the high-pass, m.
     pub amplitude_max_broadband_m: f64,
-    /// Whether the span-max amplitude lies below the first measured point of the wind power curve
+    /// Whether `amplitude_m` lies below the first measured point of the wind power curve
     /// the force follows, where the curve is extrapolated with its first segment's slope
     /// (docs/physics.md §3.4): a ranking that rests on it says so. Null without a curve.
     pub amplitude_below_wind_data: Option<bool>,
@@ -99,6 +137,15 @@ pub struct Outcome {
     pub isa: &'static str,
     /// Inputs that rest on a stand-in or a guessed coefficient.
     pub stand_ins: Vec<String>,
+    /// What the figures should be read with: a run shorter than one window, how the start
+    /// amplitude was chosen.
+    pub warnings: Vec<String>,
+    /// The mode the run was started on (Strouhal and mode starts).
+    pub start_mode: Option<usize>,
+    /// The start's antinode amplitude, m (Strouhal and mode starts).
+    pub start_amplitude_m: Option<f64>,
+    /// The start mode's free frequency at that amplitude, measured on the chain, Hz.
+    pub start_frequency_hz: Option<f64>,
     /// 3-D runs: span maximum of the zero-to-peak lateral (z) envelope over the last window,
     /// broadband (the lateral motion is a low-frequency swing), m. Null for a plane run.
     pub amplitude_lateral_m: Option<f64>,
@@ -129,8 +176,6 @@ pub struct DamperReport {
     pub surrogate: bool,
 }
 
-/// Run-time options that are not part of the physics.
-
 impl Outcome {
     /// The figures a scene fixes before any motion is computed, with every measured figure
     /// unmeasured (NaN, null in JSON) and the status `ok`: what a run starts from and what a
@@ -139,8 +184,10 @@ impl Outcome {
         let f_ref = scene.reference_frequency_hz();
         Outcome {
             status: Status::Ok,
+            stop_reason: StopKind::Duration,
             error: None,
             time_s: 0.0,
+            amplitude_m: f64::NAN,
             amplitude_max_m: f64::NAN,
             amplitude_max_position_m: f64::NAN,
             amplitude_midspan_m: f64::NAN,
@@ -180,6 +227,10 @@ impl Outcome {
             self_damping_mu_per_s: 0.0,
             isa: "",
             stand_ins: vec![],
+            warnings: vec![],
+            start_mode: None,
+            start_amplitude_m: None,
+            start_frequency_hz: None,
             amplitude_lateral_m: None,
             sag_m: None,
             blowout_m: None,
@@ -195,6 +246,7 @@ impl Outcome {
     pub fn failed(scene: &Scene, error: String) -> Outcome {
         Outcome {
             status: Status::Failed,
+            stop_reason: StopKind::Failed,
             error: Some(error),
             ..Outcome::unmeasured(scene)
         }

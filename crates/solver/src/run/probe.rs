@@ -32,19 +32,35 @@ impl HighPass {
     }
 }
 
+/// The largest magnitudes one envelope sample saw.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Peaks {
+    /// Largest |raw value|; NaN if any value is not finite.
+    pub raw: f64,
+    /// Largest |band-passed value|.
+    pub band: f64,
+}
+
 /// Zero-to-peak envelope of several channels over a window: (max − min)/2 of the raw signal and
-/// of its high-passed ("band") version.
+/// of its high-passed ("band") version, and the mean square of the band-passed signal.
 pub struct Envelope {
     hp: HighPass,
+    sample_interval_s: f64,
     /// Filter states per channel: input n−1, n−2; stage-1 output n−1, n−2; stage-2 output n−1, n−2.
     st: [Vec<f64>; 6],
     band_max: Vec<f64>,
     band_min: Vec<f64>,
     raw_max: Vec<f64>,
     raw_min: Vec<f64>,
+    /// Σ of the squared band-passed values per channel over the open window.
+    band_sq: Vec<f64>,
+    samples: u64,
     /// Amplitudes of the last closed window.
     pub band_amp: Vec<f64>,
     pub raw_amp: Vec<f64>,
+    /// Σ over the channels of each one's mean squared band-passed value over the last closed
+    /// window, m².
+    pub band_mean_square_sum: f64,
 }
 
 impl Envelope {
@@ -55,19 +71,57 @@ impl Envelope {
         let z = || vec![0.0; n];
         let mut e = Envelope {
             hp: HighPass::new(fc_hz, fs_hz),
+            sample_interval_s: 1.0 / fs_hz,
             st: [init.to_vec(), init.to_vec(), z(), z(), z(), z()],
             band_max: z(),
             band_min: z(),
             raw_max: z(),
             raw_min: z(),
+            band_sq: z(),
+            samples: 0,
             band_amp: z(),
             raw_amp: z(),
+            band_mean_square_sum: 0.0,
         };
         e.reset();
         e
     }
 
+    /// Puts each channel's filter in the steady state of the harmonic past
+    /// x(t) = A cos ωt + B sin ωt through its current value `y0` (t = 0) and its value `y_prev`
+    /// one step `dt_s` earlier, at `f_hz`: a run started on a standing wave then has no filter
+    /// start-up in its first window (docs/physics.md §2.4).
+    pub fn start_on_wave(&mut self, y0: &[f64], y_prev: &[f64], dt_s: f64, f_hz: f64) {
+        use num_complex::Complex64 as C;
+        let h = self.hp;
+        let w = 2.0 * std::f64::consts::PI * f_hz;
+        let delta = self.sample_interval_s;
+        let z1 = C::from_polar(1.0, -w * delta);
+        let hz = (h.b0 + h.b1 * z1 + h.b2 * z1 * z1) / (1.0 + h.a1 * z1 + h.a2 * z1 * z1);
+        let (s, c) = (w * dt_s).sin_cos();
+        for i in 0..y0.len() {
+            let a = y0[i];
+            let b = if s.abs() > 1e-300 {
+                (a * c - y_prev[i]) / s
+            } else {
+                0.0
+            };
+            // x(t) = Re{X e^{jωt}}, X = A − jB; stage k multiplies X by H^k.
+            let x = C::new(a, -b);
+            let at = |v: C, lag: f64| (v * C::from_polar(1.0, -w * lag)).re;
+            let (m, o) = (x * hz, x * hz * hz);
+            self.st[0][i] = at(x, 0.0);
+            self.st[1][i] = at(x, delta);
+            self.st[2][i] = at(m, 0.0);
+            self.st[3][i] = at(m, delta);
+            self.st[4][i] = at(o, 0.0);
+            self.st[5][i] = at(o, delta);
+        }
+    }
+
     fn reset(&mut self) {
+        self.band_sq.fill(0.0);
+        self.samples = 0;
         self.band_max.fill(f64::NEG_INFINITY);
         self.band_min.fill(f64::INFINITY);
         self.raw_max.fill(f64::NEG_INFINITY);
@@ -75,19 +129,19 @@ impl Envelope {
     }
 
     /// Feeds one sample per channel with the loop compiled for `isa`. Returns the largest
-    /// |value| seen (NaN if any is not finite), which the caller uses to detect divergence.
-    pub fn sample_with(&mut self, isa: crate::kernel::isa::Isa, v: &[f64]) -> f64 {
+    /// magnitudes seen, which the caller uses to detect divergence.
+    pub fn sample_with(&mut self, isa: crate::kernel::isa::Isa, v: &[f64]) -> Peaks {
         #[inline(always)]
-        fn body(e: &mut Envelope, v: &[f64]) -> f64 {
+        fn body(e: &mut Envelope, v: &[f64]) -> Peaks {
             e.sample(v)
         }
         let e = self;
-        isa_dispatch!(isa, body [] (e: &mut Envelope, v: &[f64]) -> f64)
+        isa_dispatch!(isa, body [] (e: &mut Envelope, v: &[f64]) -> Peaks)
     }
 
     /// Feeds one sample per channel (see [`Envelope::sample_with`]).
     #[inline(always)]
-    pub fn sample(&mut self, v: &[f64]) -> f64 {
+    pub fn sample(&mut self, v: &[f64]) -> Peaks {
         let h = self.hp;
         let n = v.len();
         let [x1, x2, m1, m2, o1, o2] = &mut self.st;
@@ -99,18 +153,21 @@ impl Envelope {
             &mut o1[..n],
             &mut o2[..n],
         );
-        let (bmax, bmin, rmax, rmin) = (
+        let (bmax, bmin, rmax, rmin, sq) = (
             &mut self.band_max[..n],
             &mut self.band_min[..n],
             &mut self.raw_max[..n],
             &mut self.raw_min[..n],
+            &mut self.band_sq[..n],
         );
+        self.samples += 1;
         // The largest |x| as the largest magnitude bit pattern: an integer max, which vectorises
         // where a float max or a finiteness flag would keep the loop scalar; ±∞ and NaN have
         // the largest patterns, so one reduction also detects them.
         const ABS: u64 = !(1u64 << 63);
         const INF: u64 = 0x7FF0_0000_0000_0000;
         let mut max_bits = 0u64;
+        let mut band_bits = 0u64;
         for i in 0..n {
             let x = v[i];
             let m = h.b0 * x + h.b1 * x1[i] + h.b2 * x2[i] - h.a1 * m1[i] - h.a2 * m2[i];
@@ -125,17 +182,24 @@ impl Envelope {
             bmin[i] = bmin[i].min(o);
             rmax[i] = rmax[i].max(x);
             rmin[i] = rmin[i].min(x);
+            sq[i] += o * o;
             max_bits = max_bits.max(x.to_bits() & ABS);
+            band_bits = band_bits.max(o.to_bits() & ABS);
         }
-        if max_bits >= INF {
-            f64::NAN
-        } else {
-            f64::from_bits(max_bits)
+        Peaks {
+            raw: if max_bits >= INF {
+                f64::NAN
+            } else {
+                f64::from_bits(max_bits)
+            },
+            band: f64::from_bits(band_bits.min(INF)),
         }
     }
 
     /// Closes the window: stores each channel's amplitudes and starts a new window.
     pub fn close_window(&mut self) {
+        let samples = self.samples.max(1) as f64;
+        self.band_mean_square_sum = self.band_sq.iter().sum::<f64>() / samples;
         for i in 0..self.band_amp.len() {
             self.band_amp[i] = 0.5 * (self.band_max[i] - self.band_min[i]).max(0.0);
             self.raw_amp[i] = 0.5 * (self.raw_max[i] - self.raw_min[i]).max(0.0);
@@ -304,10 +368,48 @@ mod envelope_tests {
         let mut v = [
             0.5, -3.25, 2.0, 0.0, -0.0, 1e-300, 3.0, -1.0, 0.25, 0.125, 2.5,
         ];
-        assert_eq!(e.sample(&v), 3.25);
+        assert_eq!(e.sample(&v).raw, 3.25);
         for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
             v[9] = bad;
-            assert!(e.sample(&v).is_nan(), "{bad}");
+            assert!(e.sample(&v).raw.is_nan(), "{bad}");
         }
+    }
+}
+
+#[cfg(test)]
+mod wave_start_tests {
+    use super::*;
+
+    /// A sine that has always been there reads its own amplitude and mean square in the first
+    /// window when the filters start on it, and not when they start at rest.
+    #[test]
+    fn filters_started_on_the_wave_have_no_start_up() {
+        let (f, fs, a, fc) = (15.3, 64.0 * 15.3 * 1.07, 1.0e-3, 1.53);
+        let dt = 1.0 / fs;
+        let x = |t: f64| a * (2.0 * std::f64::consts::PI * f * t).cos();
+        let run = |on_wave: bool| {
+            let mut e = Envelope::new(&[x(0.0)], fc, fs);
+            if on_wave {
+                e.start_on_wave(&[x(0.0)], &[x(-dt)], dt, f);
+            }
+            for k in 1..=(fs * 1.0) as usize {
+                e.sample(&[x(k as f64 * dt)]);
+            }
+            e.close_window();
+            (
+                e.band_amp[0],
+                2.0 * (2.0 * e.band_mean_square_sum).sqrt() / 2.0,
+            )
+        };
+        let (amp, eq) = run(true);
+        // |H| of the 4th-order high-pass a decade above its corner is 1 − 5e-9.
+        assert!((amp / a - 1.0).abs() < 1e-3, "amplitude {amp:e}");
+        // √2·rms of a sine over 1 s (15.3 periods): within 1/(4π·15.3) of the amplitude.
+        assert!((eq / a - 1.0).abs() < 0.006, "√2 rms {eq:e}");
+        let (amp_rest, _) = run(false);
+        assert!(
+            amp_rest / a - 1.0 > 0.05,
+            "at rest the start-up shows: {amp_rest:e}"
+        );
     }
 }

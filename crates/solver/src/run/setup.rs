@@ -10,11 +10,18 @@ use crate::kernel::relax::{relax, StaticLoad};
 use crate::model::damper::Dampers;
 use crate::model::wind::{with_model, WindVisitor};
 use crate::run::outcome::Outcome;
+use crate::run::start::{self, StartPlan};
 use crate::run::time_loop::{run_loop, RunOptions, StaticInfo};
 
 /// The straight chain with the scene's initial disturbance applied (at rest, or for a pulse
-/// moving at the wave speed).
+/// moving at the wave speed), as [`start::plan`] chooses it.
 pub fn initial_chain(scene: &Scene) -> Chain {
+    initial_chain_on(scene, &start::plan(scene))
+}
+
+/// The straight chain set on `plan`: a mode as a displacement at rest or, with
+/// `plan.as_velocity`, as a velocity from the straight state (y_{−1} = −a·sin(ωΔt)·φ).
+pub fn initial_chain_on(scene: &Scene, plan: &StartPlan) -> Chain {
     let c = &scene.conductor;
     let mut ch = Chain::new(
         scene.span.length_m,
@@ -26,14 +33,22 @@ pub fn initial_chain(scene: &Scene) -> Chain {
     let n = ch.elements();
     let l = scene.span.length_m;
     let dt = scene.time.step_s;
-    match scene.initial {
-        Initial::Impulse { .. } => {}
-        Initial::Mode { mode, amplitude_m } => {
-            for i in 1..n {
-                ch.y[i] =
-                    amplitude_m * (mode as f64 * std::f64::consts::PI * ch.station_m(i) / l).sin();
+    if let (Some(mode), Some(f)) = (plan.mode, plan.frequency_hz) {
+        let a = plan.amplitude_m;
+        let lag = -(2.0 * std::f64::consts::PI * f * dt).sin();
+        for i in 1..n {
+            let phi = (mode as f64 * std::f64::consts::PI * ch.station_m(i) / l).sin();
+            if plan.as_velocity {
+                ch.yp[i] = lag * a * phi;
+            } else {
+                ch.y[i] = a * phi;
+                ch.yp[i] = a * phi;
             }
         }
+        return ch;
+    }
+    match scene.initial {
+        Initial::Impulse { .. } | Initial::Mode { .. } | Initial::Strouhal { .. } => {}
         Initial::Random { amplitude_m, seed } => {
             // splitmix64: a fixed, documented generator, so a seed means the same start forever.
             let mut s = seed;
@@ -66,21 +81,22 @@ pub fn initial_chain(scene: &Scene) -> Chain {
 /// the 3-D chain on its static equilibrium (found by dynamic relaxation when there is a static
 /// load: gravity, or drag with `drag_start = "static"`).
 pub fn start(scene: &Scene, opts: RunOptions) -> Outcome {
+    let plan = start::plan(scene);
     if scene.three_d.is_none() {
-        let chain = initial_chain(scene);
+        let chain = initial_chain_on(scene, &plan);
         let info = StaticInfo::default();
         let trib = chain.l0_m;
-        return with_body(scene, chain, trib, info, opts);
+        return with_body(scene, chain, trib, info, opts, plan);
     }
-    match static_3d(scene) {
-        Ok((body, trib, info)) => with_body(scene, body, trib, info, opts),
+    match static_3d(scene, &plan) {
+        Ok((body, trib, info)) => with_body(scene, body, trib, info, opts, plan),
         Err(e) => Outcome::failed(scene, e),
     }
 }
 
 /// The 3-D body on its static state, with the scene's initial disturbance as a displacement
 /// from it; the tributary length of a particle; the static figures.
-fn static_3d(scene: &Scene) -> Result<(Chain3, f64, StaticInfo), String> {
+fn static_3d(scene: &Scene, plan: &StartPlan) -> Result<(Chain3, f64, StaticInfo), String> {
     let td = scene.three_d.as_ref().expect("3-D scene");
     let c = &scene.conductor;
     let drag = td.drag_n_per_m(&scene.wind, c.diameter_m);
@@ -94,7 +110,7 @@ fn static_3d(scene: &Scene) -> Result<(Chain3, f64, StaticInfo), String> {
     } else {
         0.0
     };
-    let start = initial_chain(scene);
+    let start = initial_chain_on(scene, plan);
     let mut body = Chain3::from_chain(Chain::new(
         scene.span.length_m,
         scene.mesh.elements,
@@ -154,6 +170,7 @@ fn with_body<B: Body>(
     tributary_m: f64,
     info: StaticInfo,
     opts: RunOptions,
+    plan: StartPlan,
 ) -> Outcome {
     let ne = body.chain().elements();
     let y_init: Vec<f64> = body.chain().y[1..ne].to_vec();
@@ -168,6 +185,7 @@ fn with_body<B: Body>(
             body,
             opts,
             info,
+            plan,
         },
     )
 }
@@ -177,6 +195,7 @@ struct Runner<'a, B: Body> {
     body: B,
     opts: RunOptions<'a>,
     info: StaticInfo,
+    plan: StartPlan,
 }
 
 impl<B: Body> WindVisitor for Runner<'_, B> {
@@ -184,7 +203,9 @@ impl<B: Body> WindVisitor for Runner<'_, B> {
     fn visit<W: WindForce>(self, wind: W) -> Outcome {
         let s = self.scene;
         if s.dampers.is_empty() {
-            run_loop(s, self.body, wind, NoLoads, self.opts, self.info)
+            run_loop(
+                s, self.body, wind, NoLoads, self.opts, self.info, &self.plan,
+            )
         } else {
             let dampers = Dampers::new(
                 &s.dampers,
@@ -192,7 +213,9 @@ impl<B: Body> WindVisitor for Runner<'_, B> {
                 s.time.step_s,
                 s.reference_frequency_hz(),
             );
-            run_loop(s, self.body, wind, dampers, self.opts, self.info)
+            run_loop(
+                s, self.body, wind, dampers, self.opts, self.info, &self.plan,
+            )
         }
     }
 }

@@ -1,7 +1,8 @@
-//! The stopping rules of the time loop, each a separate type: divergence, the steady test and
-//! cancellation; [`StopReason`] says which ended a run.
+//! The stopping rules of the time loop, each a separate type: divergence, the steady test, the
+//! decay test and cancellation; [`StopReason`] says which ended a run.
 
 use crate::run::observers::EnergyBooks;
+use crate::run::probe::Peaks;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 /// Why a run ended.
@@ -11,35 +12,78 @@ pub enum StopReason {
     Duration,
     /// It became steady with `time.stop_when_steady`.
     Steady,
+    /// Its amplitude fell window after window below `time.decay_floor_diameters`, with
+    /// `time.stop_when_steady`.
+    Decayed,
     /// It diverged: the cause.
     Diverged(String),
     /// It was cancelled: when.
     Cancelled(String),
 }
 
-/// Divergence: a displacement that is not finite, or an amplitude past the bound.
+/// Divergence judged by growth of the vibration, not by a bound on a swing: a displacement that
+/// is not finite, band-passed motion (the aeolian band, above f_ref/10) past the bound, or a
+/// displacement past a twentieth of the span. A sagged span's slow swing, which the band-pass
+/// removes, is not divergence (docs/physics.md §2.4).
 #[derive(Clone, Copy, Debug)]
 pub struct Divergence {
-    /// The bound, m.
+    /// The bound on the band-passed motion, m.
     pub bound_m: f64,
     /// The same in diameters (for the message).
     pub bound_diameters: f64,
+    /// The bound on any displacement, m (a twentieth of the span).
+    pub gross_bound_m: f64,
 }
 
 impl Divergence {
-    /// The cause, if `peak_m` (the envelope's running peak, NaN for non-finite) diverged.
-    pub fn check(&self, peak_m: f64, t_s: f64, step: u64) -> Option<String> {
-        if !peak_m.is_finite() {
+    /// The cause, if the envelope sample's `peaks` diverged.
+    pub fn check(&self, peaks: Peaks, t_s: f64, step: u64) -> Option<String> {
+        if !peaks.raw.is_finite() {
             return Some(format!(
                 "non-finite displacement at t = {t_s:.4} s (step {step})"
             ));
         }
-        (peak_m > self.bound_m).then(|| {
+        if peaks.band > self.bound_m {
+            return Some(format!(
+                "band-passed amplitude {:.4e} m passed the bound {} D = {:.4e} m at t = {t_s:.4} s (time.divergence_bound_diameters)",
+                peaks.band, self.bound_diameters, self.bound_m
+            ));
+        }
+        (peaks.raw > self.gross_bound_m).then(|| {
             format!(
-                "amplitude {peak_m:.4e} m passed the bound {} D = {:.4e} m at t = {t_s:.4} s",
-                self.bound_diameters, self.bound_m
+                "displacement {:.4e} m passed a twentieth of the span ({:.4e} m) at t = {t_s:.4} s",
+                peaks.raw, self.gross_bound_m
             )
         })
+    }
+}
+
+/// The decay test: the window amplitude fell in each of the last two windows and is below the
+/// floor (`time.decay_floor_diameters` × D).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct DecayDetector {
+    /// The floor, m.
+    pub floor_m: f64,
+    last: Option<f64>,
+    falls: u32,
+}
+
+impl DecayDetector {
+    /// A detector with the floor `floor_m`.
+    pub fn new(floor_m: f64) -> DecayDetector {
+        DecayDetector {
+            floor_m,
+            ..DecayDetector::default()
+        }
+    }
+    /// Takes a closed window's amplitude; returns whether the run has decayed.
+    pub fn close_window(&mut self, amplitude_m: f64) -> bool {
+        match self.last {
+            Some(prev) if amplitude_m < prev => self.falls += 1,
+            _ => self.falls = 0,
+        }
+        self.last = Some(amplitude_m);
+        self.falls >= 2 && amplitude_m < self.floor_m
     }
 }
 
@@ -117,17 +161,46 @@ mod tests {
     }
 
     #[test]
-    fn divergence_is_a_non_finite_peak_or_one_past_the_bound() {
+    fn divergence_is_non_finite_band_motion_past_the_bound_or_a_gross_displacement() {
         let d = Divergence {
             bound_m: 0.25,
             bound_diameters: 10.0,
+            gross_bound_m: 15.0,
         };
-        assert_eq!(d.check(0.2, 1.0, 10), None);
+        let p = |raw: f64, band: f64| Peaks { raw, band };
+        assert_eq!(d.check(p(0.2, 0.2), 1.0, 10), None);
+        // A slow swing of 0.3 m with little band-passed motion is not divergence.
+        assert_eq!(d.check(p(0.3, 0.02), 1.0, 10), None);
         assert!(d
-            .check(0.3, 1.0, 10)
+            .check(p(0.3, 0.3), 1.0, 10)
             .unwrap()
             .contains("passed the bound 10 D"));
-        assert!(d.check(f64::NAN, 1.0, 10).unwrap().contains("non-finite"));
+        assert!(d
+            .check(p(16.0, 0.0), 1.0, 10)
+            .unwrap()
+            .contains("twentieth"));
+        assert!(d
+            .check(p(f64::NAN, 0.0), 1.0, 10)
+            .unwrap()
+            .contains("non-finite"));
+    }
+
+    #[test]
+    fn decay_needs_two_falling_windows_below_the_floor() {
+        let mut d = DecayDetector::new(1.0e-6);
+        assert!(!d.close_window(5e-7), "one window is no trend");
+        assert!(!d.close_window(4e-7));
+        assert!(d.close_window(3e-7), "two falls below the floor");
+        let mut d = DecayDetector::new(1.0e-6);
+        for a in [4e-6, 2e-6, 1.5e-6] {
+            assert!(!d.close_window(a), "above the floor");
+        }
+        assert!(d.close_window(0.9e-6));
+        // A rise restarts the count.
+        let mut d = DecayDetector::new(1.0e-6);
+        for a in [5e-7, 4e-7, 4.5e-7, 4.4e-7] {
+            assert!(!d.close_window(a));
+        }
     }
 
     #[test]

@@ -12,8 +12,9 @@ use crate::model::self_damping;
 use crate::run::observers::{
     EnergyBooks, FrequencyRing, Histories, PointEnvelope, Sampling, SpanEnvelope,
 };
-use crate::run::outcome::{DamperReport, Outcome, Status};
-use crate::run::stop::{Cancel, Divergence, SteadyDetector, StopReason};
+use crate::run::outcome::{DamperReport, Outcome, Status, StopKind};
+use crate::run::start::StartPlan;
+use crate::run::stop::{Cancel, DecayDetector, Divergence, SteadyDetector, StopReason};
 use std::sync::atomic::AtomicBool;
 use std::time::Instant;
 
@@ -52,14 +53,12 @@ struct Damping<'a> {
 }
 
 impl Damping<'_> {
-    /// μ at the start: the law at f_ref (for an amplitude-dependent law, at the initial
-    /// amplitude or 0.1 D).
-    fn initial(scene: &Scene, f_ref_hz: f64) -> Damping<'_> {
+    /// μ at the start: the law at f_ref (for an amplitude-dependent law, at the start
+    /// amplitude, or 0.1 D for the impulse).
+    fn initial<'a>(scene: &'a Scene, f_ref_hz: f64, start: &StartPlan) -> Damping<'a> {
         let y0 = match scene.initial {
-            Initial::Mode { amplitude_m, .. }
-            | Initial::Random { amplitude_m, .. }
-            | Initial::Pulse { amplitude_m, .. } => amplitude_m,
             Initial::Impulse { .. } => 0.1 * scene.conductor.diameter_m,
+            _ => start.amplitude_m,
         };
         let mut d = Damping {
             scene,
@@ -78,7 +77,7 @@ impl Damping<'_> {
             self.scene.conductor.mass_kg_per_m,
         )
     }
-    /// The new μ after a window of span-max amplitude `amp_m`, if the law depends on it.
+    /// The new μ after a window of antinode amplitude `amp_m`, if the law depends on it.
     fn update(&mut self, amp_m: f64) -> Option<f64> {
         if !self_damping::amplitude_dependent(&self.scene.self_damping) {
             return None;
@@ -88,8 +87,8 @@ impl Damping<'_> {
     }
 }
 
-/// Runs `scene` on `body` with `wind` and `loads` to its end: the duration, steadiness (with
-/// `time.stop_when_steady`), divergence or cancellation.
+/// Runs `scene` on `body` (set on `start`) with `wind` and `loads` to its end: the duration,
+/// steadiness or decay (with `time.stop_when_steady`), divergence or cancellation.
 pub fn run_loop<B: Body, W: WindForce, P: PointLoads>(
     scene: &Scene,
     mut body: B,
@@ -97,6 +96,7 @@ pub fn run_loop<B: Body, W: WindForce, P: PointLoads>(
     mut loads: P,
     opts: RunOptions,
     info: StaticInfo,
+    start: &StartPlan,
 ) -> Outcome {
     let isa = opts
         .isa
@@ -107,26 +107,29 @@ pub fn run_loop<B: Body, W: WindForce, P: PointLoads>(
     let plan = Sampling::new(scene, f_ref);
     let ne = body.chain().elements();
 
-    let mut damping = Damping::initial(scene, f_ref);
+    let mut damping = Damping::initial(scene, f_ref, start);
     let mut coef = Coef::new(dt, damping.mu_per_s, body.chain().mass_kg);
     loads.set_coef(&coef);
     let mut fw = vec![0.0; ne - 1];
     let mut sums = PowerSums::default();
 
     // Observers.
-    let mut span = SpanEnvelope::new(&body, &plan);
-    let mut points = PointEnvelope::new(scene, body.chain(), &plan);
+    let mut span = SpanEnvelope::new(&body, &plan, start, dt);
+    let mut points = PointEnvelope::new(scene, body.chain(), &plan, start);
     let mut freq = FrequencyRing::new(scene, &plan);
     let mut histories = Histories::new::<B>(scene, &plan);
     histories.record(&body, 0.0);
     let mut books = EnergyBooks::default();
 
     // Stopping rules.
+    let d = scene.conductor.diameter_m;
     let divergence = Divergence {
-        bound_m: scene.time.divergence_bound_diameters * scene.conductor.diameter_m,
+        bound_m: scene.time.divergence_bound_diameters * d,
         bound_diameters: scene.time.divergence_bound_diameters,
+        gross_bound_m: scene.span.length_m / 20.0,
     };
     let mut steady = SteadyDetector::default();
+    let mut decay = DecayDetector::new(scene.time.decay_floor_diameters * d);
     let cancel = Cancel(opts.cancel);
 
     // The paper's start-up impulse: a point load on every particle for its first steps.
@@ -201,8 +204,9 @@ pub fn run_loop<B: Body, W: WindForce, P: PointLoads>(
         closed_any = true;
         books = EnergyBooks::of(&sums);
         sums = PowerSums::default();
-        let amp = span.y.band_peak().0;
+        let amp = span.amplitude_eq_m();
         let steady_now = steady.close_window(amp, &books, t);
+        let decayed = decay.close_window(amp);
         if let Some(mu) = damping.update(amp) {
             coef = Coef::new(dt, mu, body.chain().mass_kg);
             loads.set_coef(&coef);
@@ -213,6 +217,9 @@ pub fn run_loop<B: Body, W: WindForce, P: PointLoads>(
         if scene.time.stop_when_steady && steady_now {
             break StopReason::Steady;
         }
+        if scene.time.stop_when_steady && decayed {
+            break StopReason::Decayed;
+        }
     };
     let wall_s = started.elapsed().as_secs_f64();
     if !closed_any {
@@ -220,13 +227,25 @@ pub fn run_loop<B: Body, W: WindForce, P: PointLoads>(
         points.close_window();
         books = EnergyBooks::of(&sums);
     }
-    let (status, error) = match reason {
-        StopReason::Duration | StopReason::Steady => (Status::Ok, None),
-        StopReason::Diverged(e) => (Status::Diverged, Some(e)),
-        StopReason::Cancelled(e) => (Status::Cancelled, Some(e)),
+    let (status, stop_reason, error) = match reason {
+        StopReason::Duration => (Status::Ok, StopKind::Duration, None),
+        StopReason::Steady => (Status::Ok, StopKind::Steady, None),
+        StopReason::Decayed => (Status::Ok, StopKind::Decayed, None),
+        StopReason::Diverged(e) => (Status::Diverged, StopKind::Diverged, Some(e)),
+        StopReason::Cancelled(e) => (Status::Cancelled, StopKind::Cancelled, Some(e)),
     };
+    let mut warnings: Vec<String> = start.note.iter().cloned().collect();
+    if !closed_any && status == Status::Ok {
+        warnings.push(format!(
+            "the run ({:.4} s) is shorter than one measuring window ({:.4} s: 20 periods of f_ref and one wave round trip 2L/c): its amplitudes are over the whole run and cannot show whether it is steady; run at least {:.4} s for one window, three for the steady test",
+            step as f64 * dt,
+            plan.window_s,
+            plan.window_s
+        ));
+    }
 
     let (amp, imax) = span.y.band_peak();
+    let amplitude_eq = span.amplitude_eq_m();
     let band = freq.dominant(plan.band_low_hz);
     let broadband = freq.dominant(0.0);
     let ch = body.chain();
@@ -234,10 +253,9 @@ pub fn run_loop<B: Body, W: WindForce, P: PointLoads>(
     let f = band.map_or(f_ref, |f| f.0);
     // Below the curve's data the force runs on the extrapolated tail (docs/physics.md §3.4).
     let below = match &scene.wind {
-        crate::model::wind::Wind::Scanlan(p) => p
-            .power_curve
-            .curve()
-            .map(|c| amp.is_finite() && amp / scene.conductor.diameter_m < c.data_range().0),
+        crate::model::wind::Wind::Scanlan(p) => p.power_curve.curve().map(|c| {
+            amplitude_eq.is_finite() && amplitude_eq / scene.conductor.diameter_m < c.data_range().0
+        }),
         _ => None,
     };
     let mut stand_ins = stand_ins(scene);
@@ -257,8 +275,10 @@ pub fn run_loop<B: Body, W: WindForce, P: PointLoads>(
     );
     Outcome {
         status,
+        stop_reason,
         error,
         time_s: step as f64 * dt,
+        amplitude_m: amplitude_eq,
         amplitude_max_m: amp,
         amplitude_max_position_m: ch.station_m(imax + 1),
         amplitude_midspan_m: points.midspan_m(),
@@ -294,6 +314,10 @@ pub fn run_loop<B: Body, W: WindForce, P: PointLoads>(
         self_damping_mu_per_s: damping.mu_per_s,
         isa: isa.name(),
         stand_ins,
+        warnings,
+        start_mode: start.mode,
+        start_amplitude_m: start.mode.map(|_| start.amplitude_m),
+        start_frequency_hz: start.frequency_hz,
         amplitude_lateral_m: info.three_d.then(|| span.z.raw_peak()),
         sag_m: info.three_d.then_some(info.sag_m),
         blowout_m: info.three_d.then_some(info.blowout_m),
