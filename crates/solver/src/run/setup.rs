@@ -13,6 +13,18 @@ use crate::run::outcome::Outcome;
 use crate::run::start::{self, StartPlan};
 use crate::run::time_loop::{run_loop, RunOptions, StaticInfo};
 
+/// The scene's straight chain at rest: its span, mesh, tension, EA and mass.
+pub fn straight_chain(scene: &Scene) -> Chain {
+    let c = &scene.conductor;
+    Chain::new(
+        scene.span.length_m,
+        scene.mesh.elements,
+        scene.span.tension_n,
+        c.axial_stiffness_n(),
+        c.mass_kg_per_m,
+    )
+}
+
 /// The straight chain with the scene's initial disturbance applied (at rest, or for a pulse
 /// moving at the wave speed), as [`start::plan`] chooses it.
 pub fn initial_chain(scene: &Scene) -> Chain {
@@ -22,14 +34,7 @@ pub fn initial_chain(scene: &Scene) -> Chain {
 /// The straight chain set on `plan`: a mode as a displacement at rest or, with
 /// `plan.as_velocity`, as a velocity from the straight state (y_{−1} = −a·sin(ωΔt)·φ).
 pub fn initial_chain_on(scene: &Scene, plan: &StartPlan) -> Chain {
-    let c = &scene.conductor;
-    let mut ch = Chain::new(
-        scene.span.length_m,
-        scene.mesh.elements,
-        scene.span.tension_n,
-        c.axial_stiffness_n(),
-        c.mass_kg_per_m,
-    );
+    let mut ch = straight_chain(scene);
     let n = ch.elements();
     let l = scene.span.length_m;
     let dt = scene.time.step_s;
@@ -111,13 +116,7 @@ fn static_3d(scene: &Scene, plan: &StartPlan) -> Result<(Chain3, f64, StaticInfo
         0.0
     };
     let start = initial_chain_on(scene, plan);
-    let mut body = Chain3::from_chain(Chain::new(
-        scene.span.length_m,
-        scene.mesh.elements,
-        scene.span.tension_n,
-        c.axial_stiffness_n(),
-        c.mass_kg_per_m,
-    ));
+    let mut body = Chain3::from_chain(straight_chain(scene));
     let l = scene.span.length_m;
     let mut info = StaticInfo {
         three_d: true,

@@ -11,6 +11,7 @@ use crate::kernel::coef::{Coef, PowerSums};
 use crate::kernel::isa::Isa;
 use crate::kernel::loads::{NoLoads, NoWind};
 use crate::kernel::step::advance;
+use crate::run::setup::straight_chain;
 use std::f64::consts::PI;
 
 /// The start a run is set on: which mode, at what amplitude and frequency, and how.
@@ -55,14 +56,7 @@ fn nearest_linear_mode(f_hz: f64, elements: usize, dx_m: f64, c_mps: f64) -> usi
 /// no wind and no damping: the time between the first and last of four downward zero crossings
 /// of the modal coordinate Σ y_i sin(nπx_i/L), linearly interpolated, Hz.
 pub fn stiffened_frequency_hz(scene: &Scene, n: usize, amplitude_m: f64) -> f64 {
-    let c = &scene.conductor;
-    let mut ch = Chain::new(
-        scene.span.length_m,
-        scene.mesh.elements,
-        scene.span.tension_n,
-        c.axial_stiffness_n(),
-        c.mass_kg_per_m,
-    );
+    let mut ch = straight_chain(scene);
     let ne = ch.elements();
     let l = scene.span.length_m;
     let shape: Vec<f64> = (0..=ne)
