@@ -53,7 +53,7 @@ fn nearest_linear_mode(f_hz: f64, elements: usize, dx_m: f64, c_mps: f64) -> usi
 }
 
 /// The free frequency of mode `n` at antinode `amplitude_m` on the scene's straight chain, with
-/// no wind and no damping: the time between the first and last of four downward zero crossings
+/// no wind and no damping: the time between the first and last of the downward zero crossings (four, three periods apart)
 /// of the modal coordinate Σ y_i sin(nπx_i/L), linearly interpolated, Hz.
 pub fn stiffened_frequency_hz(scene: &Scene, n: usize, amplitude_m: f64) -> f64 {
     let mut ch = straight_chain(scene);
@@ -69,7 +69,7 @@ pub fn stiffened_frequency_hz(scene: &Scene, n: usize, amplitude_m: f64) -> f64 
     let dt = scene.time.step_s;
     let f_lin = discrete_frequency_hz(n, ne, ch.l0_m, scene.wave_speed_mps());
     let stride = ((1.0 / (64.0 * f_lin * dt)).floor() as usize).max(1);
-    let samples = ((4.6 / f_lin) / (stride as f64 * dt)).ceil() as usize;
+    let samples = ((3.4 / f_lin) / (stride as f64 * dt)).ceil() as usize;
     let co = Coef::new(dt, 0.0, ch.mass_kg);
     let mut fw = vec![0.0; ne - 1];
     let mut sums = PowerSums::default();
