@@ -110,8 +110,8 @@ impl fmt::Display for RunSummary<'_> {
         )?;
         writeln!(
             w,
-            "run               {} steps in {:.2} s, {:.3e} particle-steps/s ({})",
-            o.steps, o.wall_s, o.particle_steps_per_s, o.isa
+            "run               {} steps in {:.2} s, {:.3e} particle-steps/s ({}, axial model {})",
+            o.steps, o.wall_s, o.particle_steps_per_s, o.isa, o.axial_model
         )?;
         for s in &o.stand_ins {
             writeln!(w, "stand-in          {s}")?;

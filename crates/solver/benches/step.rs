@@ -1,18 +1,19 @@
 //! `make bench`: particle-steps per second of the time loop on the paper's case (300 elements of
-//! 1 m, Δt = 1e-4 s, band-limited Scanlan wind, the paper's damping), against a plain,
+//! 1 m, Δt = 1e-4 s, band-limited Scanlan wind, the paper's damping; 30 000 steps, short so that
+//! the best of many repetitions is one the shared machine did not interrupt), against a plain,
 //! straightforward implementation of the same step, measured in the same run. Best of several
 //! repetitions, since these machines are shared and noisy: quote the ratios.
 
 use aeolian_solver::kernel::chain::Chain;
 use aeolian_solver::kernel::chain3::Chain3;
-use aeolian_solver::kernel::loads::NoLoads;
 use aeolian_solver::kernel::loads::WindForce;
+use aeolian_solver::kernel::loads::{NoLoads, NoWind};
 use aeolian_solver::kernel::reference::ReferenceChain;
 use aeolian_solver::kernel::relax::{relax, StaticLoad};
 use aeolian_solver::kernel::{
     coef::{Coef, PowerSums},
     isa::Isa,
-    step::advance,
+    step::{advance, advance_unfused},
 };
 use aeolian_solver::model::wind::{PowerCurve, ScanlanBand, ScanlanCurve};
 use aeolian_solver::run::initial_chain;
@@ -32,7 +33,7 @@ fn main() {
         &[("initial.kind".into(), "\"random\"".into())],
     )
     .expect("paper scene");
-    let steps = 200_000usize;
+    let steps = 30_000usize;
     let dt = scene.time.step_s;
     let f_st = scene.strouhal_frequency_hz().unwrap();
     let mu = damping::mass_proportional_rate(
@@ -79,6 +80,14 @@ fn main() {
     ) -> Box<dyn FnMut(Isa, &mut Chain, &mut [f64], &Coef, &mut PowerSums, usize, f64)> {
         Box::new(move |isa, ch, fw, co, sums, k, t0| {
             advance(isa, ch, &mut w, &mut NoLoads, fw, co, t0, k, true, sums)
+        })
+    }
+    // The kernel before the fused step (square root and divide on every instruction set).
+    fn unfused<W: WindForce + 'static>(
+        mut w: W,
+    ) -> Box<dyn FnMut(Isa, &mut Chain, &mut [f64], &Coef, &mut PowerSums, usize, f64)> {
+        Box::new(move |isa, ch, fw, co, sums, k, t0| {
+            advance_unfused(isa, ch, &mut w, &mut NoLoads, fw, co, t0, k, true, sums)
         })
     }
     let band = |ch: &Chain| {
@@ -135,7 +144,7 @@ fn main() {
     };
 
     let work = (np * steps) as f64;
-    let t_plain = best_of(3, plain);
+    let t_plain = best_of(9, plain);
     println!("paper case: {} particles, {steps} steps, dt = {dt:e} s, band-limited scanlan wind, paper damping", np);
     println!(
         "{:<22} {:>14} {:>10}",
@@ -147,22 +156,57 @@ fn main() {
         work / t_plain,
         1.0
     );
+    // The bare step (no wind) and the step with the band-limited wind, per instruction set,
+    // interleaved, best of five each; the wind's extra cost is its share of the bare step's time.
+    let bare = |isa: Isa| timed(isa, &mut |_: &Chain| stepper(NoWind));
+    let bare_unfused = |isa: Isa| timed(isa, &mut |_: &Chain| unfused(NoWind));
+    let wind_unfused = |isa: Isa| {
+        timed(isa, &mut |ch: &Chain| {
+            unfused(ScanlanBand::new(
+                &wp,
+                d,
+                ch.l0_m,
+                dt,
+                &ch.y[1..ch.elements()],
+            ))
+        })
+    };
+    println!(
+        "{:<22} {:>14} {:>10} {:>16} {:>10}",
+        "kernel", "with wind", "vs plain", "bare (no wind)", "wind cost"
+    );
     for isa in [Isa::Baseline, Isa::Avx2, Isa::Avx512] {
         if !isa.available() {
-            println!(
-                "{:<22} {:>14} {:>10}",
-                format!("kernel {}", isa.name()),
-                "n/a",
-                "-"
-            );
+            println!("{:<22} {:>14}", format!("kernel {}", isa.name()), "n/a");
             continue;
         }
-        let t = best_of(5, || kernel(isa));
+        let (mut tw, mut tb, mut uw, mut ub) =
+            (f64::INFINITY, f64::INFINITY, f64::INFINITY, f64::INFINITY);
+        for _ in 0..15 {
+            tw = tw.min(kernel(isa));
+            tb = tb.min(bare(isa));
+            if isa != Isa::Baseline {
+                uw = uw.min(wind_unfused(isa));
+                ub = ub.min(bare_unfused(isa));
+            }
+        }
+        if isa != Isa::Baseline {
+            println!(
+                "{:<22} {:>14.3e} {:>10.2} {:>16.3e} {:>9.1}%",
+                format!("{} sqrt/div (before)", isa.name()),
+                work / uw,
+                t_plain / uw,
+                work / ub,
+                100.0 * (uw / ub - 1.0)
+            );
+        }
         println!(
-            "{:<22} {:>14.3e} {:>10.2}",
+            "{:<22} {:>14.3e} {:>10.2} {:>16.3e} {:>9.1}%",
             format!("kernel {}", isa.name()),
-            work / t,
-            t_plain / t
+            work / tw,
+            t_plain / tw,
+            work / tb,
+            100.0 * (tw / tb - 1.0)
         );
     }
     println!("(detected: {})", Isa::detect().name());
@@ -216,7 +260,7 @@ fn main() {
     };
     let isa = Isa::detect();
     let (mut t2, mut t3) = (f64::INFINITY, f64::INFINITY);
-    for _ in 0..5 {
+    for _ in 0..15 {
         t2 = t2.min(kernel(isa));
         t3 = t3.min(kernel3(isa));
     }
@@ -230,7 +274,7 @@ fn main() {
     // The curve-following wind (docs/physics.md §3.4) against the band-limited constant-Y1 wind,
     // interleaved, best of five each.
     let (mut tb, mut tc) = (f64::INFINITY, f64::INFINITY);
-    for _ in 0..5 {
+    for _ in 0..15 {
         tb = tb.min(timed(isa, &mut |ch: &Chain| band(ch)));
         tc = tc.min(timed(isa, &mut |ch: &Chain| curve(ch)));
     }

@@ -353,17 +353,18 @@ fn wind_input_equals_self_damping_at_steady_state() {
 }
 
 #[test]
-fn every_instruction_set_gives_bit_identical_results() {
-    let s = Scene::from_toml_str(
-        "[span]\nlength_m = 50.0\ntension_pct_rts = 18.0\n[mesh]\nelement_length_m = 0.5\n[time]\nduration_s = 2.0\n[wind]\nspeed_mps = 3.0\n[initial]\nkind = \"random\"\n",
-        "isa.toml",
-        &[],
-    )
-    .unwrap();
-    let runs: Vec<_> = [Isa::Baseline, Isa::Avx2, Isa::Avx512]
-        .into_iter()
-        .filter(|i| i.available())
-        .map(|isa| {
+fn the_fma_instruction_sets_give_bit_identical_results_and_the_baseline_agrees() {
+    // AVX2 (with FMA) and AVX-512 run the fused step (explicit FMAs, Newton 1/√): bit for bit
+    // the same histories, on the plane kernel, the 3-D kernel and the string tier. The baseline
+    // without FMA runs the square-root-and-divide step: the same to round-off, not bit for bit.
+    for (span_extra, extra) in [
+        ("", ""),
+        ("", "[model]\naxial = \"quasi-static\"\n"),
+        ("gravity = true\n", ""),
+    ] {
+        let text = format!("[span]\n{span_extra}length_m = 50.0\ntension_pct_rts = 18.0\n[mesh]\nelement_length_m = 0.5\n[time]\nduration_s = 2.0\n[wind]\nspeed_mps = 3.0\n[initial]\nkind = \"random\"\n{extra}");
+        let s = Scene::from_toml_str(&text, "isa.toml", &[]).unwrap_or_else(|e| panic!("{e}"));
+        let run = |isa: Isa| {
             simulate_with(
                 &s,
                 RunOptions {
@@ -371,18 +372,48 @@ fn every_instruction_set_gives_bit_identical_results() {
                     ..Default::default()
                 },
             )
-        })
-        .collect();
-    for r in &runs[1..] {
+        };
+        let base = run(Isa::Baseline);
         assert_eq!(
-            r.histories[0].y_m, runs[0].histories[0].y_m,
-            "{} differs from {}",
-            r.isa, runs[0].isa
+            base.isa, "baseline-nofma",
+            "{:?} ({span_extra}{extra})",
+            base.error
         );
-        assert_eq!(
-            r.amplitude_max_m.to_bits(),
-            runs[0].amplitude_max_m.to_bits()
-        );
+        let fused: Vec<_> = [Isa::Avx2, Isa::Avx512]
+            .into_iter()
+            .filter(|i| i.available())
+            .map(run)
+            .collect();
+        for r in &fused[1..] {
+            assert_eq!(
+                r.histories[0].y_m, fused[0].histories[0].y_m,
+                "{} differs from {} ({extra})",
+                r.isa, fused[0].isa
+            );
+            assert_eq!(
+                r.amplitude_max_m.to_bits(),
+                fused[0].amplitude_max_m.to_bits()
+            );
+        }
+        let scale = base.histories[0]
+            .y_m
+            .iter()
+            .fold(0.0f64, |m, v| m.max(v.abs()));
+        for r in &fused {
+            let worst = r.histories[0]
+                .y_m
+                .iter()
+                .zip(&base.histories[0].y_m)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0f64, f64::max);
+            // Round-off grows through 2 s of a randomly started span; 1e-9 of the peak is
+            // far above round-off (1e-16) and far below any modelling difference.
+            assert!(
+                worst <= 1e-9 * scale,
+                "{} against baseline: {worst:e} of {scale:e} ({extra})",
+                r.isa
+            );
+        }
     }
 }
 

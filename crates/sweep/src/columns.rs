@@ -127,6 +127,8 @@ pub const COLUMNS: &[Column] = &[
     col("support_tension_n", F64(|r| r.outcome()?.support_tension_n)),
     col("stand_ins", StrList(|r| Some(r.outcome()?.stand_ins.clone()))),
     col("amplitude_below_wind_data", Bool(|r| r.outcome()?.amplitude_below_wind_data)),
+    // The axial model that ran ("dynamic" or "quasi-static", `model.axial`): the outcome's, else the scene's.
+    col("axial_model", Str(|r| r.outcome().map(|o| o.axial_model.to_string()).or_else(|| Some(r.scene()?.model.axial.name().to_string())))),
     required("wall_s", F64(|r| Some(r.wall_s))),
 ];
 

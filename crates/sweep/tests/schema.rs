@@ -67,6 +67,7 @@ const OLD_STANDARD: &[(&str, T, bool)] = &[
     ("support_tension_n", T::F64, true),
     ("stand_ins", T::StrList, true),
     ("amplitude_below_wind_data", T::Bool, true),
+    ("axial_model", T::Str, true),
     ("wall_s", T::F64, false),
 ];
 

@@ -6,6 +6,7 @@
 //! models, `[[dampers]]` by the damper spec, `[initial]` and `[ebm]` here in `config/`, and the
 //! span, mesh, time, output and 3-D keys by [`super::sections`].
 
+use super::axial::{self, ModelSettings, RawModel};
 use super::ebm_settings::{self, EbmSettings, RawEbm};
 use super::initial::{self, Initial, RawInitial};
 use super::sections::{self, RawMesh, RawOutput, RawRelaxation, RawSpan, RawTime};
@@ -43,6 +44,8 @@ struct RawScene {
     ebm: RawEbm,
     #[serde(default)]
     relaxation: RawRelaxation,
+    #[serde(default)]
+    model: RawModel,
 }
 
 /// A fully resolved, validated scene: every default filled in. Its JSON form is canonical
@@ -66,6 +69,10 @@ pub struct Scene {
     /// whose canonical JSON (and so its run id) is what it was before the 3-D path existed.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub three_d: Option<ThreeD>,
+    /// `[model]`: the axial model (`model.axial`, config/axial.rs). Left out of the canonical JSON
+    /// when default (auto, resolved to dynamic), so run ids of earlier scenes do not change.
+    #[serde(default, skip_serializing_if = "ModelSettings::is_default")]
+    pub model: ModelSettings,
 }
 
 impl Scene {
@@ -215,7 +222,25 @@ fn resolve(raw: RawScene, file: &str) -> Result<Scene, SceneError> {
     let initial = initial::resolve(&ck, raw.initial, span.length_m)?;
     let f_ref = reference_frequency(&wind, &initial, &cond, span.tension_n, span.length_m);
     let mesh = sections::mesh(&ck, raw.mesh, &span, &cond, f_ref, &initial)?;
-    let time = sections::time(&ck, &rt, duration_s, &mesh, &cond, &wind, &initial)?;
+    let model = axial::resolve(
+        &ck,
+        raw.model,
+        &axial::SceneKind {
+            three_d: three_d.is_some(),
+            gravity: three_d.as_ref().is_some_and(|t| t.gravity),
+            drag_coefficient: three_d.as_ref().map_or(0.0, |t| t.drag_coefficient),
+            wind: &wind,
+            initial: &initial,
+        },
+    )?;
+    let tier = axial::tier_step(
+        model.axial,
+        mesh.element_length_m,
+        &cond,
+        span.tension_n,
+        f_ref,
+    );
+    let time = sections::time(&ck, &rt, duration_s, &mesh, &cond, &wind, &initial, &tier)?;
     let self_damping =
         self_damping::resolve(&ck, raw.self_damping, span.tension_n, cond.rated_strength_n)?;
     let ebm = ebm_settings::resolve(&ck, raw.ebm)?;
@@ -240,5 +265,6 @@ fn resolve(raw: RawScene, file: &str) -> Result<Scene, SceneError> {
         dampers,
         ebm,
         three_d,
+        model,
     })
 }

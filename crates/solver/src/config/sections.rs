@@ -75,7 +75,8 @@ pub struct Time {
     pub duration_s: f64,
     /// Time step Δt, s.
     pub step_s: f64,
-    /// Explicit stability limit Δx/√(EA/m), s (docs/physics.md §2).
+    /// Explicit stability limit of the axial tier that runs, s: Δx/√(EA/m) (dynamic) or
+    /// Δx/√(T/m) (string tier) (docs/physics.md §2).
     pub step_limit_s: f64,
     /// End the run once the amplitude is steady.
     pub stop_when_steady: bool,
@@ -369,8 +370,10 @@ pub fn mesh(
     })
 }
 
-/// Resolves `[time]`: the step (default 0.8 of the explicit limit; a given step above it is
-/// refused with both numbers), the wake oscillator's own step limit and the run's size.
+/// Resolves `[time]`: the step (default and limit from the axial tier, `tier`: 0.8 of the
+/// explicit limit for the dynamic one; a given step above the limit is refused with both
+/// numbers), the wake oscillator's own step limit and the run's size.
+#[allow(clippy::too_many_arguments)]
 pub fn time(
     ck: &Check,
     rt: &RawTime,
@@ -379,18 +382,19 @@ pub fn time(
     cond: &Conductor,
     wind: &Wind,
     initial: &Initial,
+    tier: &super::axial::TierStep,
 ) -> Result<Time, SceneError> {
     let dx = mesh.element_length_m;
-    let step_limit_s = dx / cond.axial_wave_speed_mps();
+    let step_limit_s = tier.limit_s;
     let step_s = match rt.step_s {
         Some(v) => {
             let v = ck.positive("time.step_s", v)?;
             if v > step_limit_s {
-                return Err(ck.err("time.step_s", format!("{v:e} s is above the stability limit Δx/√(EA/m) = {step_limit_s:e} s (Δx = {dx} m): allowed 0 < step_s ≤ {step_limit_s:e}")));
+                return Err(ck.err("time.step_s", format!("{v:e} s is above the stability limit {} = {step_limit_s:e} s (Δx = {dx} m): allowed 0 < step_s ≤ {step_limit_s:e}", tier.formula)));
             }
             v
         }
-        None => 0.8 * step_limit_s,
+        None => tier.default_s,
     };
     if let Wind::WakeOscillator(p) = &wind {
         // The wake equation is integrated by the same explicit central difference: it needs

@@ -13,6 +13,9 @@ pub struct Chain {
     /// Bar forces N·e, one per element (scratch of pass 1).
     pub fx: Vec<f64>,
     pub fy: Vec<f64>,
+    /// 1/l of every bar at the last step: the warm start of the fused kernel's Newton reciprocal
+    /// square root (`kernel/step.rs`). [`Chain::sync_lengths`] sets it exactly.
+    pub rinv: Vec<f64>,
     /// Rest length of every bar l0 (= Δx: the straight pretensioned span is the reference), m.
     pub l0_m: f64,
     /// Pretension T0, N.
@@ -42,10 +45,20 @@ impl Chain {
             y,
             fx: vec![0.0; elements],
             fy: vec![0.0; elements],
+            rinv: vec![1.0 / dx; elements],
             l0_m: dx,
             tension_n,
             k_n_per_m: ea_n / dx,
             mass_kg: mass_kg_per_m * dx,
+        }
+    }
+
+    /// Sets the fused kernel's warm start (1/l of every bar) exactly from the positions at step n:
+    /// call it after moving particles by more than a step's motion (a start shape).
+    pub fn sync_lengths(&mut self) {
+        for j in 0..self.elements() {
+            let (dx, dy) = (self.x[j + 1] - self.x[j], self.y[j + 1] - self.y[j]);
+            self.rinv[j] = 1.0 / (dx * dx + dy * dy).sqrt();
         }
     }
 

@@ -212,7 +212,7 @@ pub fn step3<W: WindForce, const MEASURE: bool>(
 
 impl Stepped for Chain3 {
     #[inline(always)]
-    fn step<W: WindForce, const MEASURE: bool>(
+    fn step<W: WindForce, const MEASURE: bool, const FMA: bool>(
         &mut self,
         wind: &mut W,
         fw: &mut [f64],

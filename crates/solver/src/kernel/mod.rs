@@ -14,3 +14,4 @@ pub mod loads;
 pub mod reference;
 pub mod relax;
 pub mod step;
+pub mod string;

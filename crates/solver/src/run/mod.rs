@@ -6,6 +6,7 @@ pub mod outcome;
 pub mod probe;
 pub mod setup;
 pub mod stop;
+pub mod tier;
 pub mod time_loop;
 pub mod wind_power;
 

@@ -97,6 +97,8 @@ pub struct Outcome {
     pub self_damping_mu_per_s: f64,
     /// Instruction set of the step.
     pub isa: &'static str,
+    /// The axial model that ran: `dynamic` or `quasi-static` (`model.axial`, the string tier).
+    pub axial_model: &'static str,
     /// Inputs that rest on a stand-in or a guessed coefficient.
     pub stand_ins: Vec<String>,
     /// 3-D runs: span maximum of the zero-to-peak lateral (z) envelope over the last window,
@@ -179,6 +181,7 @@ impl Outcome {
             energy_balance_error: 0.0,
             self_damping_mu_per_s: 0.0,
             isa: "",
+            axial_model: scene.model.axial.name(),
             stand_ins: vec![],
             amplitude_lateral_m: None,
             sag_m: None,

@@ -59,6 +59,7 @@ pub fn initial_chain(scene: &Scene) -> Chain {
     if !matches!(scene.initial, Initial::Pulse { .. }) {
         ch.yp.copy_from_slice(&ch.y);
     }
+    ch.sync_lengths();
     ch
 }
 
@@ -66,6 +67,11 @@ pub fn initial_chain(scene: &Scene) -> Chain {
 /// the 3-D chain on its static equilibrium (found by dynamic relaxation when there is a static
 /// load: gravity, or drag with `drag_start = "static"`).
 pub fn start(scene: &Scene, opts: RunOptions) -> Outcome {
+    // The string tier (`model.axial = "quasi-static"`, run/tier.rs): transverse motion only.
+    if scene.model.axial == crate::config::AxialModel::QuasiStatic {
+        let (body, trib) = crate::run::tier::string_body(scene);
+        return with_body(scene, body, trib, StaticInfo::default(), opts);
+    }
     if scene.three_d.is_none() {
         let chain = initial_chain(scene);
         let info = StaticInfo::default();

@@ -369,15 +369,43 @@ impl WindForce for ScanlanBand {
         let lift = k.lift(t_s);
         let n = out.len();
         let (y, yp) = (&y[..n], &yp[..n]);
-        let (yf1, yf2, ym2) = (&mut self.yf1[..n], &mut self.yf2[..n], &mut self.ym2[..n]);
-        for i in 0..n {
-            let yf = b0 * (y[i] - ym2[i]) - a1 * yf1[i] - a2 * yf2[i];
-            let vf = (yf - yf1[i]) * k.inv_dt;
-            out[i] = k.c1 * (1.0 - k.eps_over_d2 * yf * yf) * vf + k.c2 * y[i] + lift;
-            yf2[i] = yf1[i];
-            yf1[i] = yf;
-            ym2[i] = yp[i];
-        }
+        band_loop(
+            (y, yp),
+            out,
+            (&mut self.yf1[..n], &mut self.yf2[..n], &mut self.ym2[..n]),
+            (b0, a1, a2),
+            &k,
+            lift,
+        );
+    }
+}
+
+/// The loop of [`ScanlanBand`] on slices, so the compiler knows they do not overlap and
+/// vectorises it.
+#[inline(always)]
+fn band_loop(
+    (y, yp): (&[f64], &[f64]),
+    out: &mut [f64],
+    (yf1, yf2, ym2): (&mut [f64], &mut [f64], &mut [f64]),
+    (b0, a1, a2): (f64, f64, f64),
+    k: &ScanlanCoef,
+    lift: f64,
+) {
+    let n = out.len();
+    let (y, yp, yf1, yf2, ym2) = (
+        &y[..n],
+        &yp[..n],
+        &mut yf1[..n],
+        &mut yf2[..n],
+        &mut ym2[..n],
+    );
+    for i in 0..n {
+        let yf = b0 * (y[i] - ym2[i]) - a1 * yf1[i] - a2 * yf2[i];
+        let vf = (yf - yf1[i]) * k.inv_dt;
+        out[i] = k.c1 * (1.0 - k.eps_over_d2 * yf * yf) * vf + k.c2 * y[i] + lift;
+        yf2[i] = yf1[i];
+        yf1[i] = yf;
+        ym2[i] = yp[i];
     }
 }
 
@@ -481,13 +509,42 @@ impl WindForce for ScanlanCurve {
         if self.since_refresh == self.refresh_steps {
             self.since_refresh = 0;
         }
-        for i in 0..n {
-            let yf = b0 * (y[i] - ym2[i]) - a1 * yf1[i] - a2 * yf2[i];
-            let vf = vq_now * yf - vq_before * yf1[i];
-            out[i] = k.c1 * y1[i] * vf + k.c2 * y[i] + lift;
-            yf2[i] = yf1[i];
-            yf1[i] = yf;
-            ym2[i] = yp[i];
-        }
+        curve_loop(
+            (y, yp, &*y1),
+            out,
+            (yf1, yf2, ym2),
+            (b0, a1, a2, vq_now, vq_before),
+            &k,
+            lift,
+        );
+    }
+}
+
+/// The per-step loop of [`ScanlanCurve`] on slices (see [`band_loop`]).
+#[inline(always)]
+fn curve_loop(
+    (y, yp, y1): (&[f64], &[f64], &[f64]),
+    out: &mut [f64],
+    (yf1, yf2, ym2): (&mut [f64], &mut [f64], &mut [f64]),
+    (b0, a1, a2, vq_now, vq_before): (f64, f64, f64, f64, f64),
+    k: &ScanlanCoef,
+    lift: f64,
+) {
+    let n = out.len();
+    let (y, yp, y1, yf1, yf2, ym2) = (
+        &y[..n],
+        &yp[..n],
+        &y1[..n],
+        &mut yf1[..n],
+        &mut yf2[..n],
+        &mut ym2[..n],
+    );
+    for i in 0..n {
+        let yf = b0 * (y[i] - ym2[i]) - a1 * yf1[i] - a2 * yf2[i];
+        let vf = vq_now * yf - vq_before * yf1[i];
+        out[i] = k.c1 * y1[i] * vf + k.c2 * y[i] + lift;
+        yf2[i] = yf1[i];
+        yf1[i] = yf;
+        ym2[i] = yp[i];
     }
 }

@@ -1,0 +1,208 @@
+//! The string tier (`model.axial = "quasi-static"`, docs/physics.md §2.1): the transverse degrees
+//! of freedom only, with one tension along the span updated every step from the current stretched
+//! length (Kirchhoff–Carrier),
+//!
+//! `H(t) = H0 + (EA_eff/L)·(ℓ − L)`,  `F_i = H(t)·(y_{i+1} − 2y_i + y_{i−1})/Δx`,
+//!
+//! where ℓ is the arc length of the chain on its fixed stations and EA_eff is EA on a taut span
+//! (EA/(1 + λ²/12) with Irvine's λ² where the span sags). The axial motion is taken as
+//! quasi-static: it follows the stretch at once, so the axial waves, which bound the step of the
+//! full particle chain, are gone, and the step is bounded by the transverse wave,
+//! Δt ≤ Δx/√(H/m) ([`string_step_limit_s`]).
+//!
+//! The state is a plane [`Chain`] whose x stays on the stations (x = xp), so the dampers, the wind
+//! models, the probes and the envelopes use it exactly as on the particle chain.
+
+use crate::kernel::body::Body;
+use crate::kernel::chain::Chain;
+use crate::kernel::coef::{Coef, PowerSums};
+use crate::kernel::loads::WindForce;
+use crate::kernel::step::Stepped;
+
+/// Lanes of the stretch sum: fixed, so the order of the additions (and so the result) is the
+/// same on every instruction set, while the sum vectorises.
+const LANES: usize = 8;
+
+/// The string-tier body.
+#[derive(Clone, Debug)]
+pub struct StringChain {
+    /// Positions (x on the stations, never moved), y at steps n and n−1, mass, spacing.
+    pub c: Chain,
+    /// Static horizontal tension H0, N.
+    pub h0_n: f64,
+    /// EA_eff / L, N/m.
+    pub k_span_n_per_m: f64,
+    /// The tension of the last step, H(t), N.
+    pub tension_n: f64,
+}
+
+impl StringChain {
+    /// The string tier on the stations of `c` (its y, yp are the start), static tension
+    /// `c.tension_n`, effective axial stiffness `ea_eff_n`.
+    pub fn new(c: Chain, ea_eff_n: f64) -> StringChain {
+        let span = c.l0_m * c.elements() as f64;
+        let mut s = StringChain {
+            h0_n: c.tension_n,
+            k_span_n_per_m: ea_eff_n / span,
+            tension_n: c.tension_n,
+            c,
+        };
+        s.tension_n = s.tension_at_n();
+        s
+    }
+
+    /// Stretch ℓ − L of the chain at step n, m: Σ (√(Δx² + Δy²) − Δx), summed as
+    /// Δy²/(√(Δx² + Δy²) + Δx) (no cancellation) in fixed lanes.
+    pub fn stretch_m(&self) -> f64 {
+        stretch(&self.c.y, self.c.l0_m)
+    }
+
+    /// H(t) = H0 + (EA_eff/L)(ℓ − L) at step n, N.
+    pub fn tension_at_n(&self) -> f64 {
+        self.h0_n + self.k_span_n_per_m * self.stretch_m()
+    }
+
+    /// Energy: kinetic (velocity (y_n − y_{n−1})/Δt), plus the string's potential
+    /// H0 (ℓ − L) + ½ (EA_eff/L)(ℓ − L)², the mean of the two levels, J.
+    pub fn energy_j(&self, dt_s: f64) -> f64 {
+        let ne = self.c.elements();
+        let mut e = 0.0;
+        for i in 1..ne {
+            let v = (self.c.y[i] - self.c.yp[i]) / dt_s;
+            e += 0.5 * self.c.mass_kg * v * v;
+        }
+        let pot = |s: f64| self.h0_n * s + 0.5 * self.k_span_n_per_m * s * s;
+        e + 0.5 * (pot(stretch(&self.c.y, self.c.l0_m)) + pot(stretch(&self.c.yp, self.c.l0_m)))
+    }
+}
+
+/// Σ_j (√(Δx² + Δy_j²) − Δx) over the bars of `y`, in [`LANES`] fixed lanes.
+#[inline(always)]
+fn stretch(y: &[f64], dx: f64) -> f64 {
+    let ne = y.len() - 1;
+    let dx2 = dx * dx;
+    let mut acc = [0.0f64; LANES];
+    let (ya, yb) = (&y[..ne], &y[1..ne + 1]);
+    let chunks = ne / LANES;
+    for k in 0..chunks {
+        for l in 0..LANES {
+            let j = k * LANES + l;
+            let d = yb[j] - ya[j];
+            let d2 = d * d;
+            acc[l] += d2 / ((dx2 + d2).sqrt() + dx);
+        }
+    }
+    for j in chunks * LANES..ne {
+        let d = yb[j] - ya[j];
+        let d2 = d * d;
+        acc[j % LANES] += d2 / ((dx2 + d2).sqrt() + dx);
+    }
+    // Pairwise, in a fixed order.
+    let mut w = LANES;
+    while w > 1 {
+        w /= 2;
+        for l in 0..w {
+            acc[l] += acc[l + w];
+        }
+    }
+    acc[0]
+}
+
+/// Stability limit of the string tier's central difference, s: the highest chain mode of a string
+/// under H has ω < 2√(H/m)/Δx, and the scheme needs ω·Δt ≤ 2, so Δt ≤ Δx/√(H/m).
+pub fn string_step_limit_s(element_length_m: f64, transverse_wave_speed_mps: f64) -> f64 {
+    element_length_m / transverse_wave_speed_mps
+}
+
+/// One step of the string tier: the tension from the stretch at step n (pass 1), the wind, then
+/// the update of every interior particle (pass 2). Point loads come after, from the caller.
+#[inline(always)]
+pub fn string_step<W: WindForce, const MEASURE: bool>(
+    s: &mut StringChain,
+    wind: &mut W,
+    fw: &mut [f64],
+    co: &Coef,
+    t_s: f64,
+    sums: &mut PowerSums,
+) {
+    let ch = &mut s.c;
+    let ne = ch.elements();
+    let n = ne - 1;
+    let tension = s.h0_n + s.k_span_n_per_m * stretch(&ch.y, ch.l0_m);
+    s.tension_n = tension;
+    if W::ACTIVE {
+        wind.forces(t_s, &ch.y[1..ne], &ch.yp[1..ne], &mut fw[..n]);
+    }
+    let g = tension / ch.l0_m;
+    let (a, b, c) = (co.a, co.b, co.c);
+    let (yl, y, yr) = (&ch.y[..n], &ch.y[1..ne], &ch.y[2..ne + 1]);
+    let yp = &mut ch.yp[1..ne];
+    let fw = &fw[..n];
+    let half_inv_dt = 0.5 / co.dt_s;
+    let (mut pw, mut pd) = (0.0, 0.0);
+    for i in 0..n {
+        let mut f = g * ((yr[i] - y[i]) - (y[i] - yl[i]));
+        if W::ACTIVE {
+            f += fw[i];
+        }
+        let yn = a * f + b * y[i] - c * yp[i];
+        if MEASURE {
+            let vy = (yn - yp[i]) * half_inv_dt;
+            if W::ACTIVE {
+                pw += fw[i] * vy;
+            }
+            pd += vy * vy;
+        }
+        yp[i] = yn;
+    }
+    if MEASURE {
+        sums.wind_w += pw;
+        sums.self_damping_w += pd * co.mu_per_s * co.mass_kg;
+        sums.samples += 1;
+    }
+    std::mem::swap(&mut ch.y, &mut ch.yp);
+}
+
+impl Stepped for StringChain {
+    #[inline(always)]
+    fn step<W: WindForce, const MEASURE: bool, const FMA: bool>(
+        &mut self,
+        wind: &mut W,
+        fw: &mut [f64],
+        co: &Coef,
+        t_s: f64,
+        sums: &mut PowerSums,
+    ) {
+        // No fused multiply-adds: the same arithmetic on every instruction set.
+        string_step::<W, MEASURE>(self, wind, fw, co, t_s, sums)
+    }
+    #[inline(always)]
+    fn plane(&mut self) -> &mut Chain {
+        &mut self.c
+    }
+}
+
+impl Body for StringChain {
+    const LATERAL: bool = false;
+    fn chain(&self) -> &Chain {
+        &self.c
+    }
+    fn chain_mut(&mut self) -> &mut Chain {
+        &mut self.c
+    }
+    fn lateral(&self) -> &[f64] {
+        &[]
+    }
+    fn z_at(&self, _s_m: f64) -> f64 {
+        0.0
+    }
+}
+
+/// Irvine's λ² of a span of length `span_m` under horizontal tension `h_n`, weight per length
+/// `w_n_per_m` and axial stiffness `ea_n`: (wL/H)² · L/(H L_e/EA) with L_e ≈ L (1 + 8 (d/L)²),
+/// d = wL²/(8H) the parabolic sag.
+pub fn irvine_lambda2(span_m: f64, h_n: f64, w_n_per_m: f64, ea_n: f64) -> f64 {
+    let d = w_n_per_m * span_m * span_m / (8.0 * h_n);
+    let le = span_m * (1.0 + 8.0 * (d / span_m).powi(2));
+    (w_n_per_m * span_m / h_n).powi(2) * span_m * ea_n / (h_n * le)
+}

@@ -1,0 +1,36 @@
+//! The string tier's body for a scene (`model.axial = "quasi-static"`, kernel/string.rs): the
+//! plane start chain of [`initial_chain`] on its stations, under the span's tension, with the
+//! effective axial stiffness EA_eff: EA on a taut span, EA/(1 + λ²/12) (Irvine's λ²) when the scene
+//! has gravity (docs/physics.md §2.1).
+
+use crate::config::Scene;
+use crate::kernel::string::{irvine_lambda2, StringChain};
+use crate::run::setup::initial_chain;
+
+/// EA_eff of the scene, N.
+pub fn effective_axial_stiffness_n(scene: &Scene) -> f64 {
+    let c = &scene.conductor;
+    let ea = c.axial_stiffness_n();
+    match &scene.three_d {
+        Some(t) if t.gravity => {
+            let l2 = irvine_lambda2(
+                scene.span.length_m,
+                scene.span.tension_n,
+                c.mass_kg_per_m * t.gravity_mps2,
+                ea,
+            );
+            ea / (1.0 + l2 / 12.0)
+        }
+        _ => ea,
+    }
+}
+
+/// The string-tier body and the tributary length of a particle, m.
+pub fn string_body(scene: &Scene) -> (StringChain, f64) {
+    let ch = initial_chain(scene);
+    let trib = ch.l0_m;
+    (
+        StringChain::new(ch, effective_axial_stiffness_n(scene)),
+        trib,
+    )
+}
