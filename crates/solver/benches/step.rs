@@ -286,6 +286,7 @@ fn main() {
         tc / tb
     );
     dampers_ratio();
+    string_tier_ratio();
 }
 
 /// Whole-run speed with and without two dampers (FR-3 mirrored at 1 m), from `simulate`.
@@ -314,5 +315,39 @@ pub fn dampers_ratio() {
     println!(
         "whole run, 20 s: bare {b:.3e}, two dampers {d:.3e} particle-steps/s: ratio {:.3}",
         d / b
+    );
+}
+
+/// The string tier (`model.axial = "quasi-static"`) against the dynamic tier on the same steady
+/// wind run (the tier-agreement test's: 50 m at 18 % RTS, U = 2 m/s, mode 14 at 10 mm, 40 s, each
+/// tier with its default mesh and step), through `simulate`, interleaved, best of three each.
+pub fn string_tier_ratio() {
+    let run = |axial: &str| {
+        let s = Scene::from_toml_str(
+            &format!("[span]\nlength_m = 50.0\ntension_pct_rts = 18.0\n[model]\naxial = \"{axial}\"\n[time]\nduration_s = 40.0\n[wind]\nspeed_mps = 2.0\n[initial]\nkind = \"mode\"\nmode = 14\namplitude_m = 0.01\n"),
+            "tier.toml",
+            &[],
+        )
+        .unwrap();
+        aeolian_solver::simulate(&s)
+    };
+    let (mut d, mut q) = (f64::INFINITY, f64::INFINITY);
+    let (mut od, mut oq) = (None, None);
+    for _ in 0..3 {
+        let a = run("dynamic");
+        let b = run("quasi-static");
+        d = d.min(a.wall_s);
+        q = q.min(b.wall_s);
+        od = Some(a);
+        oq = Some(b);
+    }
+    let (od, oq) = (od.unwrap(), oq.unwrap());
+    println!(
+        "string tier, 40 s steady wind run: dynamic {d:.3} s ({} steps, {:.2} mm), quasi-static {q:.3} s ({} steps, {:.2} mm): wall-time ratio {:.1}",
+        od.steps,
+        1e3 * od.amplitude_max_m,
+        oq.steps,
+        1e3 * oq.amplitude_max_m,
+        d / q
     );
 }

@@ -51,8 +51,7 @@ impl StringChain {
         s
     }
 
-    /// Stretch ℓ − L of the chain at step n, m: Σ (√(Δx² + Δy²) − Δx), summed as
-    /// Δy²/(√(Δx² + Δy²) + Δx) (no cancellation) in fixed lanes.
+    /// Stretch ℓ − L of the chain at step n, m: Σ (√(Δx² + Δy²) − Δx) (see [`stretch`]).
     pub fn stretch_m(&self) -> f64 {
         stretch(&self.c.y, self.c.l0_m)
     }
@@ -76,28 +75,38 @@ impl StringChain {
     }
 }
 
-/// Σ_j (√(Δx² + Δy_j²) − Δx) over the bars of `y`, in [`LANES`] fixed lanes.
+/// Σ_j (√(Δx² + Δy_j²) − Δx) over the bars of `y`, in [`LANES`] fixed lanes, by the series
+/// Δx (s²/2 − s⁴/8 + s⁶/16) in the slope s = Δy/Δx: its first neglected term, 5s⁸/128, is below
+/// 4e-10 of the sum for slopes up to 0.1 (aeolian slopes are below 0.01), and it needs no square
+/// root or division.
 #[inline(always)]
 fn stretch(y: &[f64], dx: f64) -> f64 {
     let ne = y.len() - 1;
-    let dx2 = dx * dx;
+    let inv_dx2 = 1.0 / (dx * dx);
+    let term = |a: f64, b: f64| {
+        let d = b - a;
+        let s2 = d * d * inv_dx2;
+        s2 * (0.5 - s2 * (0.125 - s2 * 0.0625))
+    };
+    lane_sum(&y[..ne], &y[1..ne + 1], term) * dx
+}
+
+/// Σ_i f(a_i, b_i) in [`LANES`] fixed lanes, added pairwise at the end: the same order (and so
+/// the same result) on every instruction set, and it vectorises.
+#[inline(always)]
+fn lane_sum(a: &[f64], b: &[f64], f: impl Fn(f64, f64) -> f64) -> f64 {
+    let n = a.len().min(b.len());
+    let (a, b) = (&a[..n], &b[..n]);
     let mut acc = [0.0f64; LANES];
-    let (ya, yb) = (&y[..ne], &y[1..ne + 1]);
-    let chunks = ne / LANES;
-    for k in 0..chunks {
+    for (ca, cb) in a.chunks_exact(LANES).zip(b.chunks_exact(LANES)) {
         for l in 0..LANES {
-            let j = k * LANES + l;
-            let d = yb[j] - ya[j];
-            let d2 = d * d;
-            acc[l] += d2 / ((dx2 + d2).sqrt() + dx);
+            acc[l] += f(ca[l], cb[l]);
         }
     }
-    for j in chunks * LANES..ne {
-        let d = yb[j] - ya[j];
-        let d2 = d * d;
-        acc[j % LANES] += d2 / ((dx2 + d2).sqrt() + dx);
+    let tail = n - n % LANES;
+    for (l, (&x, &y)) in a[tail..].iter().zip(&b[tail..]).enumerate() {
+        acc[l] += f(x, y);
     }
-    // Pairwise, in a fixed order.
     let mut w = LANES;
     while w > 1 {
         w /= 2;
@@ -106,6 +115,35 @@ fn stretch(y: &[f64], dx: f64) -> f64 {
         }
     }
     acc[0]
+}
+
+/// Pass 2 on slices: y_{n+1} of every interior particle over y_{n−1} (`yp`), and on a measuring
+/// step the central velocity into `v`.
+#[inline(always)]
+fn update(
+    g: f64,
+    [yl, y, yr, fw]: [&[f64]; 4],
+    yp: &mut [f64],
+    v: &mut [f64],
+    co: &Coef,
+    wind: bool,
+    measure: bool,
+) {
+    let n = yp.len();
+    let (yl, y, yr, fw, v) = (&yl[..n], &y[..n], &yr[..n], &fw[..n], &mut v[..n]);
+    let (a, b, c) = (co.a, co.b, co.c);
+    let half_inv_dt = 0.5 / co.dt_s;
+    for i in 0..n {
+        let mut f = g * ((yr[i] - y[i]) - (y[i] - yl[i]));
+        if wind {
+            f += fw[i];
+        }
+        let yn = a * f + b * y[i] - c * yp[i];
+        if measure {
+            v[i] = (yn - yp[i]) * half_inv_dt;
+        }
+        yp[i] = yn;
+    }
 }
 
 /// Stability limit of the string tier's central difference, s: the highest chain mode of a string
@@ -134,28 +172,26 @@ pub fn string_step<W: WindForce, const MEASURE: bool>(
         wind.forces(t_s, &ch.y[1..ne], &ch.yp[1..ne], &mut fw[..n]);
     }
     let g = tension / ch.l0_m;
-    let (a, b, c) = (co.a, co.b, co.c);
     let (yl, y, yr) = (&ch.y[..n], &ch.y[1..ne], &ch.y[2..ne + 1]);
-    let yp = &mut ch.yp[1..ne];
-    let fw = &fw[..n];
-    let half_inv_dt = 0.5 / co.dt_s;
-    let (mut pw, mut pd) = (0.0, 0.0);
-    for i in 0..n {
-        let mut f = g * ((yr[i] - y[i]) - (y[i] - yl[i]));
-        if W::ACTIVE {
-            f += fw[i];
-        }
-        let yn = a * f + b * y[i] - c * yp[i];
-        if MEASURE {
-            let vy = (yn - yp[i]) * half_inv_dt;
-            if W::ACTIVE {
-                pw += fw[i] * vy;
-            }
-            pd += vy * vy;
-        }
-        yp[i] = yn;
-    }
+    // On a measuring step the central velocity of every particle goes into the bar scratch
+    // `fy` (unused by this tier), and the power sums are lane sums over it.
+    update(
+        g,
+        [yl, y, yr, &fw[..n]],
+        &mut ch.yp[1..ne],
+        &mut ch.fy[..n],
+        co,
+        W::ACTIVE,
+        MEASURE,
+    );
     if MEASURE {
+        let v = &ch.fy[..n];
+        let pw = if W::ACTIVE {
+            lane_sum(&fw[..n], v, |f, v| f * v)
+        } else {
+            0.0
+        };
+        let pd = lane_sum(v, v, |v, _| v * v);
         sums.wind_w += pw;
         sums.self_damping_w += pd * co.mu_per_s * co.mass_kg;
         sums.samples += 1;
