@@ -25,6 +25,8 @@ bench:
 	$(CARGO) bench -p aeolian-solver --bench step
 	$(CARGO) bench -p aeolian-sweep --bench sweep
 
-## Long studies, out of the default test set: speed against error over element length.
+## Long studies, out of the default test set: speed against error over element length, and the
+## axial tiers' speed-against-error map (`python3 scripts/tier_study.py $(BIN) --quick` for minutes).
 study: build
 	python3 scripts/mesh_study.py $(BIN)
+	python3 scripts/tier_study.py $(BIN)

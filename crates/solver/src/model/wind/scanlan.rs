@@ -377,6 +377,7 @@ impl WindForce for ScanlanBand {
             &k,
             lift,
         );
+        std::mem::swap(&mut self.yf1, &mut self.yf2);
     }
 }
 
@@ -403,8 +404,8 @@ fn band_loop(
         let yf = b0 * (y[i] - ym2[i]) - a1 * yf1[i] - a2 * yf2[i];
         let vf = (yf - yf1[i]) * k.inv_dt;
         out[i] = k.c1 * (1.0 - k.eps_over_d2 * yf * yf) * vf + k.c2 * y[i] + lift;
-        yf2[i] = yf1[i];
-        yf1[i] = yf;
+        // The newest y_f over the oldest; the caller swaps the two arrays.
+        yf2[i] = yf;
         ym2[i] = yp[i];
     }
 }
@@ -517,6 +518,7 @@ impl WindForce for ScanlanCurve {
             &k,
             lift,
         );
+        std::mem::swap(&mut self.yf1, &mut self.yf2);
     }
 }
 
@@ -543,8 +545,8 @@ fn curve_loop(
         let yf = b0 * (y[i] - ym2[i]) - a1 * yf1[i] - a2 * yf2[i];
         let vf = vq_now * yf - vq_before * yf1[i];
         out[i] = k.c1 * y1[i] * vf + k.c2 * y[i] + lift;
-        yf2[i] = yf1[i];
-        yf1[i] = yf;
+        // The newest y_f over the oldest; the caller swaps the two arrays.
+        yf2[i] = yf;
         ym2[i] = yp[i];
     }
 }

@@ -1,0 +1,98 @@
+#!/usr/bin/env python3
+"""`make study` (second part): the speed-against-error map of the axial tiers (docs/performance.md).
+
+For plane and sagged spans (300 m at 18 % RTS, 200 m at 25 %, 500 m at 15 %) at three wind speeds,
+each tier (`model.axial = "dynamic"` and `"quasi-static"`) at two mesh sizes (λ/10 and λ/20 at
+f_st), against the most complete model on the same scene (3-D, gravity, dynamic axial, the
+finest mesh, λ/40): steady span-max amplitude error, frequency error, wall time, and the `auto`
+choice that follows (the string tier for a kind of scene where every row of it is within 1 % in
+amplitude and frequency). Every run starts on the Strouhal mode at 10 mm and runs until steady or
+`--duration` s. The sagged runs have `wind.drag_coefficient = 0` (the string tier models the
+vertical plane only, so the lateral drag is left out of every sagged run, the reference's
+included).
+
+    python3 scripts/tier_study.py target/release/aeolian [--quick] [--duration S]
+
+`--quick`: one wind speed (2 m/s), the λ/10 mesh only and a λ/20 reference: minutes, not hours.
+"""
+import json
+import math
+import subprocess
+import sys
+
+args = [a for a in sys.argv[1:] if not a.startswith("--")]
+BIN = args[0] if args else "target/release/aeolian"
+QUICK = "--quick" in sys.argv
+DURATION = 300.0
+if "--duration" in sys.argv:
+    DURATION = float(sys.argv[sys.argv.index("--duration") + 1])
+
+RTS, MASS, D, ST = 128_100.0, 1.688, 0.03, None  # the paper's LGJ-500/45
+SPANS = [(300.0, 18.0), (200.0, 25.0), (500.0, 15.0)]
+WINDS = [2.0] if QUICK else [1.5, 2.0, 3.0]
+MESHES = [10] if QUICK else [10, 20]
+REF_MESH = 20 if QUICK else 40
+
+
+def scene(length, pct, u, sagged, axial, per_wavelength, mode, f_st):
+    c = math.sqrt(pct / 100.0 * RTS / MASS)
+    dx = c / f_st / per_wavelength
+    span = f"length_m = {length}\ntension_pct_rts = {pct}\n" + ("gravity = true\n" if sagged else "")
+    wind = f"speed_mps = {u}\n" + ("drag_coefficient = 0.0\n" if sagged else "")
+    return (
+        f'[conductor]\npreset = "LGJ-500/45-paper"\n[span]\n{span}[mesh]\nelement_length_m = {dx:.6f}\n'
+        f'[time]\nduration_s = {DURATION}\nstop_when_steady = true\n[wind]\n{wind}'
+        f'[model]\naxial = "{axial}"\n[initial]\nkind = "mode"\nmode = {mode}\namplitude_m = 0.01\n'
+    )
+
+
+def run(text):
+    path = "target/tier_study.toml"
+    open(path, "w").write(text)
+    p = subprocess.run([BIN, "run", path, "--json"], capture_output=True, text=True, check=False)
+    try:
+        return json.loads(p.stdout)
+    except json.JSONDecodeError:
+        return {"status": "error", "error": p.stderr.strip()}
+
+
+def strouhal(u):
+    # f_st from the solver itself (a run of one step's worth).
+    o = run(scene(300.0, 18.0, u, False, "dynamic", 10, 1, 10.0).replace(f"duration_s = {DURATION}", "duration_s = 0.001"))
+    return o["strouhal_frequency_hz"]
+
+
+rows = []
+auto = {}
+for length, pct in SPANS:
+    c = math.sqrt(pct / 100.0 * RTS / MASS)
+    for u in WINDS:
+        f_st = strouhal(u)
+        mode = max(1, round(2.0 * length * f_st / c))
+        ref = run(scene(length, pct, u, True, "dynamic", REF_MESH, mode, f_st))
+        for sagged in [False, True]:
+            kind = ("sagged" if sagged else "plane", length, pct)
+            for axial in ["dynamic", "quasi-static"]:
+                for n in MESHES:
+                    o = run(scene(length, pct, u, sagged, axial, n, mode, f_st))
+                    ok = o.get("status") == "ok" and ref.get("status") == "ok"
+                    ea = 100 * (o["amplitude_max_m"] / ref["amplitude_max_m"] - 1) if ok else float("nan")
+                    ef = 100 * (o["frequency_hz"] / ref["frequency_hz"] - 1) if ok and o.get("frequency_hz") else float("nan")
+                    rows.append((kind[0], length, pct, u, f_st, axial, n, o.get("dt_s", float("nan")),
+                                 1e3 * o.get("amplitude_max_m", float("nan")), ea, o.get("frequency_hz") or float("nan"), ef,
+                                 o.get("wall_s", float("nan")), o.get("steady"), 1e3 * ref.get("amplitude_max_m", float("nan")),
+                                 ref.get("wall_s", float("nan")), o.get("status"), ref.get("status")))
+                    if axial == "quasi-static":
+                        within = ok and abs(ea) <= 1.0 and abs(ef) <= 1.0
+                        auto[kind] = auto.get(kind, True) and within
+                    print(rows[-1], file=sys.stderr, flush=True)
+
+print(f"| span | L (m) | % RTS | U (m/s) | f_st (Hz) | tier | λ/Δx | Δt (s) | status | amplitude (mm) | vs reference | frequency (Hz) | vs reference | wall (s) | steady | reference | reference (mm) | reference wall (s) |")
+print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+for r in rows:
+    print(f"| {r[0]} | {r[1]:.0f} | {r[2]:.0f} | {r[3]} | {r[4]:.1f} | {r[5]} | {r[6]} | {r[7]:.2e} | {r[16]} | {r[8]:.2f} | {r[9]:+.2f} % | {r[10]:.3f} | {r[11]:+.3f} % | {r[12]:.1f} | {r[13]} | {r[17]} | {r[14]:.2f} | {r[15]:.1f} |")
+print()
+print("| span | L (m) | % RTS | `auto` |")
+print("|---|---|---|---|")
+for (kind, length, pct), within in auto.items():
+    print(f"| {kind} | {length:.0f} | {pct:.0f} | {'quasi-static' if within else 'dynamic'} |")
