@@ -5,9 +5,10 @@
 //! is within 1 % of the reference for that kind of scene, else the dynamic one).
 //!
 //! The tier sets the step's stability limit and default: Δx/√(EA/m) and 0.8 of it for the dynamic
-//! tier; Δx/√(T/m) (the transverse wave) for the string tier, whose default step is the smaller
-//! of 0.8 of that limit and a 60th of the period at the frequency of interest (the central
-//! difference's time-dispersion error (πfΔt)²/6 stays below 0.05 % there).
+//! tier; Δx/√(T/m) (the transverse wave) for the string tier, whose default step is the smallest
+//! of 0.8 of that limit and a 60th of the period at the frequency of interest and at the highest
+//! clamp-held frequency of any damper (the central difference's time-dispersion error
+//! (πfΔt)²/6 stays below 0.05 % there).
 
 use super::initial::Initial;
 use crate::check::{Check, SceneError};
@@ -134,13 +135,16 @@ pub struct TierStep {
     pub formula: &'static str,
 }
 
-/// The stability limit and default step of `axial` on elements of `dx` m.
+/// The stability limit and default step of `axial` on elements of `dx` m; `damper_max_hz` is the
+/// highest clamp-held frequency of the scene's dampers, which the string tier's default step also
+/// resolves with 60 steps a period (the damper's own time stepping and power books need it).
 pub fn tier_step(
     axial: AxialModel,
     dx: f64,
     cond: &Conductor,
     tension_n: f64,
     f_ref_hz: f64,
+    damper_max_hz: Option<f64>,
 ) -> TierStep {
     match axial {
         AxialModel::Dynamic => {
@@ -156,7 +160,9 @@ pub fn tier_step(
             let limit_s = crate::kernel::string::string_step_limit_s(dx, c_t);
             TierStep {
                 limit_s,
-                default_s: (0.8 * limit_s).min(1.0 / (60.0 * f_ref_hz)),
+                default_s: (0.8 * limit_s)
+                    .min(1.0 / (60.0 * f_ref_hz))
+                    .min(damper_max_hz.map_or(f64::INFINITY, |f| 1.0 / (60.0 * f))),
                 formula: "Δx/√(T/m) (string tier)",
             }
         }

@@ -222,6 +222,13 @@ fn resolve(raw: RawScene, file: &str) -> Result<Scene, SceneError> {
     let initial = initial::resolve(&ck, raw.initial, span.length_m)?;
     let f_ref = reference_frequency(&wind, &initial, &cond, span.tension_n, span.length_m);
     let mesh = sections::mesh(&ck, raw.mesh, &span, &cond, f_ref, &initial)?;
+    let dampers: Vec<DamperSpec> = raw
+        .dampers
+        .into_iter()
+        .enumerate()
+        .map(|(i, d)| damper_spec::resolve(d, i, span.length_m, file))
+        .collect::<Result<Vec<_>, _>>()?
+        .concat();
     let model = axial::resolve(
         &ck,
         raw.model,
@@ -239,19 +246,16 @@ fn resolve(raw: RawScene, file: &str) -> Result<Scene, SceneError> {
         &cond,
         span.tension_n,
         f_ref,
+        dampers
+            .iter()
+            .map(|d| d.params.max_resonance_hz())
+            .fold(None, |m: Option<f64>, f| Some(m.map_or(f, |m| m.max(f)))),
     );
     let time = sections::time(&ck, &rt, duration_s, &mesh, &cond, &wind, &initial, &tier)?;
     let self_damping =
         self_damping::resolve(&ck, raw.self_damping, span.tension_n, cond.rated_strength_n)?;
     let ebm = ebm_settings::resolve(&ck, raw.ebm)?;
     let output = sections::output(&ck, raw.output, &span, &time)?;
-    let dampers: Vec<DamperSpec> = raw
-        .dampers
-        .into_iter()
-        .enumerate()
-        .map(|(i, d)| damper_spec::resolve(d, i, span.length_m, file))
-        .collect::<Result<Vec<_>, _>>()?
-        .concat();
     sections::check_damper_steps(&ck, &dampers, time.step_s, f_ref)?;
     Ok(Scene {
         conductor: cond,
