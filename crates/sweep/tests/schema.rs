@@ -72,6 +72,7 @@ const OLD_STANDARD: &[(&str, T, bool)] = &[
     ("stand_ins", T::StrList, true),
     ("warnings", T::StrList, true),
     ("amplitude_below_wind_data", T::Bool, true),
+    ("axial_model", T::Str, true),
     ("wall_s", T::F64, false),
 ];
 

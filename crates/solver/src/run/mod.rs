@@ -7,6 +7,7 @@ pub mod probe;
 pub mod setup;
 pub mod start;
 pub mod stop;
+pub mod tier;
 pub mod time_loop;
 pub mod wind_power;
 

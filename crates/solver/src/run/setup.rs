@@ -79,6 +79,7 @@ pub fn initial_chain_on(scene: &Scene, plan: &StartPlan) -> Chain {
     if !matches!(scene.initial, Initial::Pulse { .. }) {
         ch.yp.copy_from_slice(&ch.y);
     }
+    ch.sync_lengths();
     ch
 }
 
@@ -87,6 +88,11 @@ pub fn initial_chain_on(scene: &Scene, plan: &StartPlan) -> Chain {
 /// load: gravity, or drag with `drag_start = "static"`).
 pub fn start(scene: &Scene, opts: RunOptions) -> Outcome {
     let plan = start::plan(scene);
+    // The string tier (`model.axial = "quasi-static"`, run/tier.rs): transverse motion only.
+    if scene.model.axial == crate::config::AxialModel::QuasiStatic {
+        let (body, trib) = crate::run::tier::string_body(scene, &plan);
+        return with_body(scene, body, trib, StaticInfo::default(), opts, plan);
+    }
     if scene.three_d.is_none() {
         let chain = initial_chain_on(scene, &plan);
         let info = StaticInfo::default();
