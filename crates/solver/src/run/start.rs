@@ -66,7 +66,12 @@ pub fn stiffened_frequency_hz(scene: &Scene, n: usize, amplitude_m: f64) -> f64 
         ch.y[i] = amplitude_m * shape[i];
     }
     ch.yp.copy_from_slice(&ch.y);
-    let dt = scene.time.step_s;
+    // The particle chain with its bars, at a step within its own limit (the string tier's step
+    // is longer than the bars allow).
+    let dt = scene
+        .time
+        .step_s
+        .min(0.8 * ch.l0_m / scene.conductor.axial_wave_speed_mps());
     let f_lin = discrete_frequency_hz(n, ne, ch.l0_m, scene.wave_speed_mps());
     let stride = ((1.0 / (64.0 * f_lin * dt)).floor() as usize).max(1);
     let samples = ((3.4 / f_lin) / (stride as f64 * dt)).ceil() as usize;
