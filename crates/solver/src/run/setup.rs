@@ -50,6 +50,7 @@ pub fn initial_chain_on(scene: &Scene, plan: &StartPlan) -> Chain {
                 ch.yp[i] = a * phi;
             }
         }
+        ch.sync_lengths();
         return ch;
     }
     match scene.initial {

@@ -66,6 +66,7 @@ pub fn stiffened_frequency_hz(scene: &Scene, n: usize, amplitude_m: f64) -> f64 
         ch.y[i] = amplitude_m * shape[i];
     }
     ch.yp.copy_from_slice(&ch.y);
+    ch.sync_lengths();
     // The particle chain with its bars, at a step within its own limit (the string tier's step
     // is longer than the bars allow).
     let dt = scene
