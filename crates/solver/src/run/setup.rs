@@ -91,7 +91,7 @@ pub fn start(scene: &Scene, opts: RunOptions) -> Outcome {
     let plan = start::plan(scene);
     // The string tier (`model.axial = "quasi-static"`, run/tier.rs): transverse motion only.
     if scene.model.axial == crate::config::AxialModel::QuasiStatic {
-        let (body, trib) = crate::run::tier::string_body(scene, &plan);
+        let (body, trib) = crate::run::tier::string_body_on(scene, &plan);
         return with_body(scene, body, trib, StaticInfo::default(), opts, plan);
     }
     if scene.three_d.is_none() {

@@ -26,8 +26,14 @@ pub fn effective_axial_stiffness_n(scene: &Scene) -> f64 {
     }
 }
 
+/// The string-tier body set on the scene's own start ([`crate::run::start::plan`]), and the
+/// tributary length of a particle, m.
+pub fn string_body(scene: &Scene) -> (StringChain, f64) {
+    string_body_on(scene, &crate::run::start::plan(scene))
+}
+
 /// The string-tier body set on `plan`, and the tributary length of a particle, m.
-pub fn string_body(scene: &Scene, plan: &StartPlan) -> (StringChain, f64) {
+pub fn string_body_on(scene: &Scene, plan: &StartPlan) -> (StringChain, f64) {
     let ch = initial_chain_on(scene, plan);
     let trib = ch.l0_m;
     (
