@@ -40,6 +40,10 @@ pub struct Column {
     /// False for the columns every row has (`run_id`, `status`, `wall_s`).
     pub nullable: bool,
     pub get: Get,
+    /// The scene key whose sweep axis this column also holds (`dampers.type` for
+    /// `damper_type`): such an axis gets no column of its own, and a row without a resolved
+    /// scene (an invalid run) takes the axis value here, so no row loses its point.
+    pub axis: Option<&'static str>,
 }
 
 /// A nullable column.
@@ -48,6 +52,17 @@ const fn col(name: &'static str, get: Get) -> Column {
         name,
         nullable: true,
         get,
+        axis: None,
+    }
+}
+
+/// A nullable column that also holds the sweep axis of scene key `path`.
+const fn axis_col(name: &'static str, path: &'static str, get: Get) -> Column {
+    Column {
+        name,
+        nullable: true,
+        get,
+        axis: Some(path),
     }
 }
 
@@ -57,7 +72,17 @@ const fn required(name: &'static str, get: Get) -> Column {
         name,
         nullable: false,
         get,
+        axis: None,
     }
+}
+
+/// The standard column that holds the sweep axis of scene key `path`, if one does: one named
+/// for it (`wind.speed_mps` → `wind_speed_mps`) or one that names it as its axis.
+pub fn standard_column_of(path: &str) -> Option<&'static Column> {
+    let name = crate::spec::column_name(path);
+    COLUMNS
+        .iter()
+        .find(|c| c.axis == Some(path) || c.name == name)
 }
 
 /// `Some(v)` for a finite `v`, else a null.
@@ -68,7 +93,10 @@ fn finite(v: f64) -> Option<f64> {
 use Get::*;
 
 /// The standard columns, in order (the axis columns and [`JSON_COLUMNS`] follow). Scene columns
-/// are null for an invalid run, outcome columns for an invalid or panicked one.
+/// are null for an invalid run (except those that hold a sweep axis: they keep the point's
+/// value); the results (amplitudes, frequency, powers, strains, verdicts: [`RunRow::ok`]) are
+/// null for every run whose status is not "ok", so no failed run reads as a good one; what the
+/// solver did before it stopped (`time_s`, `steps`, `dt_s`) is kept.
 #[rustfmt::skip]
 pub const COLUMNS: &[Column] = &[
     required("run_id", Str(|r| Some(r.run_id.clone()))),
@@ -76,14 +104,14 @@ pub const COLUMNS: &[Column] = &[
     required("status", Str(|r| Some(r.status.clone()))),
     col("error", Str(|r| r.error.clone())),
     col("grid", Str(|r| r.grid.clone())),
-    col("wind_speed_mps", F64(|r| r.scene()?.wind.speed_mps())),
+    axis_col("wind_speed_mps", "wind.speed_mps", F64(|r| r.scene()?.wind.speed_mps())),
     // The solver's, else the scene's (a panicked run).
     col("strouhal_frequency_hz", F64(|r| r.outcome().and_then(|o| o.strouhal_frequency_hz).or_else(|| r.scene()?.strouhal_frequency_hz()))),
-    col("span_length_m", F64(|r| Some(r.scene()?.span.length_m))),
-    col("tension_pct_rts", F64(|r| Some(r.scene()?.span.tension_pct_rts))),
+    axis_col("span_length_m", "span.length_m", F64(|r| Some(r.scene()?.span.length_m))),
+    axis_col("tension_pct_rts", "span.tension_pct_rts", F64(|r| Some(r.scene()?.span.tension_pct_rts))),
     col("tension_n", F64(|r| Some(r.scene()?.span.tension_n))),
     // Distinct damper types joined by "+" ("none" without dampers).
-    col("damper_type", Str(|r| r.damper_type())),
+    axis_col("damper_type", "dampers.type", Str(|r| r.damper_type())),
     // The first (not mirrored) damper's distance from the left clamp.
     col("damper_position_m", F64(|r| r.scene()?.dampers.iter().find(|d| !d.mirrored).map(|d| d.position_m))),
     // Dampers on the span, mirrored copies included.
@@ -91,19 +119,19 @@ pub const COLUMNS: &[Column] = &[
     col("damper_mirror", Bool(|r| Some(r.scene()?.dampers.iter().any(|d| d.mirrored)))),
     // Any damper's parameters are stand-ins (the FR-3 and FR-4 surrogates).
     col("surrogate", Bool(|r| Some(r.scene()?.dampers.iter().any(|d| d.params.surrogate)))),
-    col("amplitude_max_m", F64(|r| Some(r.outcome()?.amplitude_max_m))),
-    col("amplitude_max_position_m", F64(|r| Some(r.outcome()?.amplitude_max_position_m))),
-    col("amplitude_midspan_m", F64(|r| Some(r.outcome()?.amplitude_midspan_m))),
-    col("amplitude_max_broadband_m", F64(|r| Some(r.outcome()?.amplitude_max_broadband_m))),
-    col("amplitude_probes_m", F64List(|r| Some(r.outcome()?.amplitude_probes_m.clone()))),
+    col("amplitude_max_m", F64(|r| Some(r.ok()?.amplitude_max_m))),
+    col("amplitude_max_position_m", F64(|r| Some(r.ok()?.amplitude_max_position_m))),
+    col("amplitude_midspan_m", F64(|r| Some(r.ok()?.amplitude_midspan_m))),
+    col("amplitude_max_broadband_m", F64(|r| Some(r.ok()?.amplitude_max_broadband_m))),
+    col("amplitude_probes_m", F64List(|r| Some(r.ok()?.amplitude_probes_m.clone()))),
     // Non-finite values stored as NaN (as the column was first read from the outcome's JSON).
     col("amplitude_at_dampers_m", F64List(|r| {
-        let a = &r.outcome()?.amplitude_at_dampers_m;
+        let a = &r.ok()?.amplitude_at_dampers_m;
         Some(a.iter().map(|&x| finite(x).unwrap_or(f64::NAN)).collect())
     })),
-    col("frequency_hz", F64(|r| r.outcome()?.frequency_hz)),
-    col("steady", Bool(|r| Some(r.outcome()?.steady))),
-    col("steady_time_s", F64(|r| r.outcome()?.steady_time_s)),
+    col("frequency_hz", F64(|r| r.ok()?.frequency_hz)),
+    col("steady", Bool(|r| Some(r.ok()?.steady))),
+    col("steady_time_s", F64(|r| r.ok()?.steady_time_s)),
     col("time_s", F64(|r| Some(r.outcome()?.time_s))),
     // The outcome's, else the scene's (a panicked run).
     col("dt_s", F64(|r| r.outcome().map(|o| o.dt_s).or_else(|| Some(r.scene()?.time.step_s)))),
@@ -111,22 +139,22 @@ pub const COLUMNS: &[Column] = &[
     col("elements", I64(|r| Some(r.scene()?.mesh.elements as i64))),
     col("particles", I64(|r| Some(r.outcome()?.particles as i64))),
     col("steps", I64(|r| Some(r.outcome()?.steps as i64))),
-    col("wind_power_w", F64(|r| Some(r.outcome()?.wind_power_w))),
-    col("self_damping_power_w", F64(|r| Some(r.outcome()?.self_damping_power_w))),
-    col("damper_power_w", F64(|r| finite(r.outcome()?.damper_power_w))),
-    col("energy_balance_error", F64(|r| Some(r.outcome()?.energy_balance_error))),
+    col("wind_power_w", F64(|r| Some(r.ok()?.wind_power_w))),
+    col("self_damping_power_w", F64(|r| Some(r.ok()?.self_damping_power_w))),
+    col("damper_power_w", F64(|r| finite(r.ok()?.damper_power_w))),
+    col("energy_balance_error", F64(|r| Some(r.ok()?.energy_balance_error))),
     // Fatigue indicators at the support clamp (docs/physics.md §7; the solver's `fatigue`).
-    col("bending_amplitude_pp_m", F64(|r| finite(r.outcome()?.fatigue.bending_amplitude_pp_m))),
-    col("bending_strain_pp", F64(|r| finite(r.outcome()?.fatigue.bending_strain_pp))),
-    col("bending_stress_pa", F64(|r| finite(r.outcome()?.fatigue.bending_stress_pa))),
-    col("within_endurance_limit", Bool(|r| r.outcome()?.fatigue.within_endurance_limit)),
+    col("bending_amplitude_pp_m", F64(|r| finite(r.ok()?.fatigue.bending_amplitude_pp_m))),
+    col("bending_strain_pp", F64(|r| finite(r.ok()?.fatigue.bending_strain_pp))),
+    col("bending_stress_pa", F64(|r| finite(r.ok()?.fatigue.bending_stress_pa))),
+    col("within_endurance_limit", Bool(|r| r.ok()?.fatigue.within_endurance_limit)),
     // 3-D runs only (null for a plane run).
-    col("amplitude_lateral_m", F64(|r| r.outcome()?.amplitude_lateral_m)),
-    col("sag_m", F64(|r| r.outcome()?.sag_m)),
-    col("blowout_m", F64(|r| r.outcome()?.blowout_m)),
-    col("support_tension_n", F64(|r| r.outcome()?.support_tension_n)),
+    col("amplitude_lateral_m", F64(|r| r.ok()?.amplitude_lateral_m)),
+    col("sag_m", F64(|r| r.ok()?.sag_m)),
+    col("blowout_m", F64(|r| r.ok()?.blowout_m)),
+    col("support_tension_n", F64(|r| r.ok()?.support_tension_n)),
     col("stand_ins", StrList(|r| Some(r.outcome()?.stand_ins.clone()))),
-    col("amplitude_below_wind_data", Bool(|r| r.outcome()?.amplitude_below_wind_data)),
+    col("amplitude_below_wind_data", Bool(|r| r.ok()?.amplitude_below_wind_data)),
     required("wall_s", F64(|r| Some(r.wall_s))),
 ];
 
@@ -205,6 +233,33 @@ impl Get {
 }
 
 impl Column {
+    /// The column of `rows`: its getter's values; a row without a resolved scene takes the
+    /// value of the axis this column holds ([`Column::axis`]), if its point has one.
+    fn array(&self, rows: &[&RunRow]) -> ArrayRef {
+        let Some(path) = self.axis else {
+            return self.get.array(rows);
+        };
+        fn point<'a>(r: &'a RunRow, path: &str) -> Option<&'a toml::Value> {
+            r.scene().is_none().then(|| r.point.get(path)).flatten()
+        }
+        match self.get {
+            F64(f) => f64_array(rows.iter().map(|r| {
+                f(r).or_else(|| {
+                    point(r, path).and_then(|v| v.as_float().or_else(|| v.as_integer().map(|i| i as f64)))
+                })
+            })),
+            Str(f) => str_array(rows.iter().map(|r| {
+                f(r).or_else(|| {
+                    point(r, path).map(|v| match v {
+                        toml::Value::String(s) => s.clone(),
+                        other => other.to_string(),
+                    })
+                })
+            })),
+            _ => self.get.array(rows),
+        }
+    }
+
     /// The column's Arrow field.
     pub fn field(&self) -> Field {
         Field::new(self.name, self.get.data_type(), self.nullable)
@@ -280,7 +335,7 @@ pub fn runs_batch(
 ) -> Result<RecordBatch> {
     let cols: Vec<ArrayRef> = COLUMNS
         .iter()
-        .map(|c| c.get.array(rows))
+        .map(|c| c.array(rows))
         .chain(
             axes.iter()
                 .enumerate()

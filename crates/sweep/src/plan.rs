@@ -19,6 +19,9 @@ pub struct Planned {
     pub point: Point,
     /// The resolved scene, or why the point is not a valid scene (it becomes an "invalid" row).
     pub scene: Result<Scene, SceneError>,
+    /// For an invalid point: its scene document (the base with the point's keys set) as JSON,
+    /// stored in its row's `scene_json`.
+    pub input_json: Option<String>,
 }
 
 /// How an axis's values are stored in its runs column.
@@ -56,16 +59,17 @@ impl Plan {
     pub fn new(sweep: &Sweep, standard_columns: &[&str]) -> Result<Plan, SweepError> {
         precheck(sweep)?;
         let points = expand(sweep);
-        let resolved: Vec<(String, Result<Scene, SceneError>)> =
+        let resolved: Vec<Resolved> =
             points.par_iter().map(|p| resolve_point(sweep, p)).collect();
         let mut runs = Vec::new();
         let mut by_id: HashMap<String, ()> = HashMap::new();
-        for (p, (id, scene)) in points.iter().zip(resolved) {
+        for (p, (id, scene, input_json)) in points.iter().zip(resolved) {
             if by_id.insert(id.clone(), ()).is_none() {
                 runs.push(Planned {
                     run_id: id,
                     point: p.clone(),
                     scene,
+                    input_json,
                 });
             }
         }
@@ -92,7 +96,10 @@ fn point_doc(sweep: &Sweep, p: &Point) -> Result<toml::Table, String> {
     Ok(doc)
 }
 
-fn resolve_point(sweep: &Sweep, p: &Point) -> (String, Result<Scene, SceneError>) {
+/// A point's run id, its scene (or why it is none) and, for an invalid point, its document.
+type Resolved = (String, Result<Scene, SceneError>, Option<String>);
+
+fn resolve_point(sweep: &Sweep, p: &Point) -> Resolved {
     let from = format!("{} ({})", sweep.file, describe(p));
     let doc = match point_doc(sweep, p) {
         Ok(d) => d,
@@ -106,13 +113,18 @@ fn resolve_point(sweep: &Sweep, p: &Point) -> (String, Result<Scene, SceneError>
                     key: "(set)".into(),
                     message: m,
                 }),
+                None,
             );
         }
     };
     let doc_json = serde_json::to_string(&doc).unwrap_or_default();
     match Scene::from_table(doc, &from) {
-        Ok(s) => (short_hash(&s.canonical_json()), Ok(s)),
-        Err(e) => (short_hash(&format!("invalid\n{doc_json}")), Err(e)),
+        Ok(s) => (short_hash(&s.canonical_json()), Ok(s), None),
+        Err(e) => (
+            short_hash(&format!("invalid\n{doc_json}")),
+            Err(e),
+            Some(doc_json),
+        ),
     }
 }
 
@@ -211,7 +223,10 @@ fn axis_columns(sweep: &Sweep, standard: &[&str]) -> Vec<AxisColumn> {
     let mut out = Vec::new();
     for path in sweep.axis_paths() {
         let name = column_name(&path);
-        if standard.contains(&name.as_str()) {
+        // Stored once: in the standard column that holds it.
+        if standard.contains(&name.as_str())
+            || crate::columns::standard_column_of(&path).is_some()
+        {
             continue;
         }
         let values: Vec<&toml::Value> = sweep

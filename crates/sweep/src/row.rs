@@ -27,7 +27,11 @@ pub struct RunRow {
     pub wall_s: f64,
     /// One per axis column, in the plan's order.
     pub axes: Vec<Option<toml::Value>>,
-    /// The scene's canonical JSON.
+    /// The grid point's values by scene key (the standard columns that hold an axis read an
+    /// invalid run's value here).
+    pub point: std::collections::BTreeMap<String, toml::Value>,
+    /// The scene's canonical JSON; for an invalid run, the scene document as the point gave it
+    /// (unresolved), so the row still says what was asked for.
     pub scene_json: Option<String>,
     /// The outcome as JSON, timings removed.
     pub outcome_json: Option<String>,
@@ -41,6 +45,11 @@ impl RunRow {
     /// The solver's outcome, if the run finished.
     pub fn outcome(&self) -> Option<&Outcome> {
         self.outcome.as_ref()
+    }
+    /// The outcome of a run whose status is "ok": the results columns read only this, so a
+    /// diverged or failed run has null amplitudes, strains and verdicts, never a stale 0.
+    pub fn ok(&self) -> Option<&Outcome> {
+        self.outcome().filter(|_| self.status == "ok")
     }
     /// Distinct damper types in order, joined by "+" ("none" without dampers).
     pub fn damper_type(&self) -> Option<String> {
@@ -89,6 +98,7 @@ fn base_row(p: &Planned, axes: &[AxisColumn], grid_label: Option<&str>) -> RunRo
             .iter()
             .map(|a| p.point.values.get(&a.path).cloned())
             .collect(),
+        point: p.point.values.clone(),
         scene_json: None,
         outcome_json: None,
     }
@@ -105,6 +115,7 @@ pub fn invalid_row(p: &Planned, axes: &[AxisColumn], grid_label: Option<&str>) -
     let mut r = base_row(p, axes, grid_label);
     r.status = "invalid".into();
     r.error = p.scene.as_ref().err().map(|e| e.to_string());
+    r.scene_json = p.input_json.clone();
     r
 }
 

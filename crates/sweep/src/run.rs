@@ -33,6 +33,31 @@ pub struct SweepOptions {
     pub force: bool,
 }
 
+/// A run whose status is not "ok", as the end-of-sweep summary lists it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Failure {
+    pub run_id: String,
+    pub status: String,
+    /// The first line of its error.
+    pub error: String,
+}
+
+impl Failure {
+    fn new(run_id: &str, status: &str, error: Option<&str>) -> Failure {
+        Failure {
+            run_id: run_id.to_string(),
+            status: status.to_string(),
+            error: error
+                .and_then(|e| e.lines().next())
+                .unwrap_or("")
+                .to_string(),
+        }
+    }
+}
+
+/// At most this many failed runs are listed in the summary (the runs table has them all).
+const LISTED_FAILURES: usize = 20;
+
 /// What a sweep did.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SweepReport {
@@ -50,6 +75,8 @@ pub struct SweepReport {
     pub ran: usize,
     /// Runs of this shard in the dataset whose status is not "ok", stored now or before.
     pub failed: usize,
+    /// Those runs, sorted by run id: run id, status, error (its first line).
+    pub failures: Vec<Failure>,
     /// True if runs were left undone (Ctrl-C, `--fail-fast`): a rerun finishes them.
     pub cancelled: bool,
     /// True if Ctrl-C stopped it.
@@ -102,6 +129,19 @@ impl fmt::Display for SweepReport {
             self.wall_s,
             self.out_dir.display()
         )?;
+        if !self.failures.is_empty() {
+            write!(f, "\nfailed runs ({}):", self.failures.len())?;
+            for x in self.failures.iter().take(LISTED_FAILURES) {
+                write!(f, "\n  {} {}: {}", x.run_id, x.status, x.error)?;
+            }
+            if self.failures.len() > LISTED_FAILURES {
+                write!(
+                    f,
+                    "\n  ... and {} more (the runs table's `status` and `error` columns)",
+                    self.failures.len() - LISTED_FAILURES
+                )?;
+            }
+        }
         if !self.quarantined.is_empty() {
             write!(
                 f,
@@ -262,10 +302,13 @@ pub fn run_sweep(sweep_path: &Path, opts: &SweepOptions) -> Result<SweepReport> 
         .iter()
         .filter(|p| stored.contains_key(&p.run_id))
         .count();
-    let failed_before = mine
+    let failures_before: Vec<Failure> = mine
         .iter()
-        .filter(|p| stored.get(&p.run_id).is_some_and(|s| s != "ok"))
-        .count();
+        .filter_map(|p| {
+            let s = stored.get(&p.run_id)?;
+            (s.status != "ok").then(|| Failure::new(&p.run_id, &s.status, s.error.as_deref()))
+        })
+        .collect();
     let todo: Vec<&Planned> = mine
         .iter()
         .copied()
@@ -367,6 +410,9 @@ pub fn run_sweep(sweep_path: &Path, opts: &SweepOptions) -> Result<SweepReport> 
     let w = writer
         .join()
         .map_err(|_| anyhow::anyhow!("the store's writer thread panicked"))??;
+    let mut failures = failures_before;
+    failures.extend(w.failures);
+    failures.sort_by(|a, b| a.run_id.cmp(&b.run_id));
     Ok(SweepReport {
         name: sweep.name.clone(),
         shard,
@@ -374,7 +420,8 @@ pub fn run_sweep(sweep_path: &Path, opts: &SweepOptions) -> Result<SweepReport> 
         total: mine.len(),
         skipped,
         ran: w.ran,
-        failed: failed_before + w.failed,
+        failed: failures.len(),
+        failures,
         cancelled: w.ran < todo.len(),
         interrupted: flags.interrupted.load(Ordering::SeqCst),
         out_dir,
@@ -388,7 +435,7 @@ pub fn run_sweep(sweep_path: &Path, opts: &SweepOptions) -> Result<SweepReport> 
 
 struct WriterStats {
     ran: usize,
-    failed: usize,
+    failures: Vec<Failure>,
     store_s: f64,
     tail_s: f64,
     cpu_s: Option<f64>,
@@ -423,7 +470,7 @@ fn writer_loop(
     let cpu0 = thread_cpu_s();
     let mut stats = WriterStats {
         ran: 0,
-        failed: 0,
+        failures: Vec::new(),
         store_s: 0.0,
         tail_s: 0.0,
         cpu_s: None,
@@ -440,7 +487,11 @@ fn writer_loop(
      -> Result<()> {
         progress.inc(r.failed());
         stats.ran += 1;
-        stats.failed += r.failed() as usize;
+        if r.failed() {
+            stats
+                .failures
+                .push(Failure::new(&r.row.run_id, &r.row.status, r.row.error.as_deref()));
+        }
         store.append(r).map_err(stop_on)
     };
     loop {

@@ -13,7 +13,7 @@ use crate::plan::AxisColumn;
 use crate::row::{RunResult, RunRow};
 use crate::spec::Sweep;
 use anyhow::{anyhow, bail, Context, Result};
-use arrow::array::{Float64Array, Int32Array, RecordBatch, StringArray};
+use arrow::array::{Array, Float64Array, Int32Array, RecordBatch, StringArray};
 use arrow::datatypes::{DataType, Field, Schema, SchemaRef};
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 use parquet::arrow::{ArrowWriter, ProjectionMask};
@@ -167,6 +167,13 @@ fn decodes(path: &Path) -> Result<bool> {
     Ok(ParquetRecordBatchReaderBuilder::try_new(f).is_ok())
 }
 
+/// A run found in the dataset: its status and error.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StoredRun {
+    pub status: String,
+    pub error: Option<String>,
+}
+
 /// The dataset directory of one sweep shard.
 pub struct Store {
     pub dir: PathBuf,
@@ -213,7 +220,7 @@ impl Store {
         shard: (usize, usize),
         force: bool,
         axes: &[AxisColumn],
-    ) -> Result<(Store, HashMap<String, String>)> {
+    ) -> Result<(Store, HashMap<String, StoredRun>)> {
         let runs_dir = dir.join("runs");
         let hist_dir = dir.join("histories");
         let sweep_toml = dir.join("sweep.toml");
@@ -277,7 +284,7 @@ impl Store {
                 }
                 continue;
             }
-            let Ok((schema, batches)) = read_part(p, Some(&["run_id", "status"])) else {
+            let Ok((schema, batches)) = read_part(p, Some(&["run_id", "status", "error"])) else {
                 if File::open(p).is_err() {
                     bail!("cannot open {}", p.display());
                 }
@@ -299,8 +306,20 @@ impl Store {
                     .column_by_name("status")
                     .and_then(|c| c.as_any().downcast_ref::<StringArray>().cloned())
                     .ok_or_else(|| anyhow!("{}: no status column", p.display()))?;
+                let err = b
+                    .column_by_name("error")
+                    .and_then(|c| c.as_any().downcast_ref::<StringArray>().cloned());
                 for i in 0..b.num_rows() {
-                    stored.insert(ids.value(i).to_string(), st.value(i).to_string());
+                    // A run stored twice (by a writer of an older version) counts once.
+                    stored
+                        .entry(ids.value(i).to_string())
+                        .or_insert_with(|| StoredRun {
+                            status: st.value(i).to_string(),
+                            error: err
+                                .as_ref()
+                                .filter(|e| e.is_valid(i))
+                                .map(|e| e.value(i).to_string()),
+                        });
                 }
             }
         }

@@ -141,10 +141,10 @@ fn a_written_part_has_the_old_schema_and_metadata() {
     run(&sweep, &out, 2);
     let runs = parts(&out.join("runs")).unwrap();
     assert!(!runs.is_empty());
-    // Mixed integers and floats are a float axis; a list value is stored as its TOML text.
+    // A list value is stored as its TOML text; `span.tension_pct_rts` is the standard column
+    // `tension_pct_rts` (an axis is stored once).
     let want = old_fields(&[
         ("output_probes_m", DataType::Utf8),
-        ("span_tension_pct_rts", DataType::Float64),
         ("time_stop_when_steady", DataType::Boolean),
     ]);
     for p in runs {

@@ -91,13 +91,14 @@ fn runs_table_has_the_columns_and_surrogates_say_so() {
         "steps",
         "wall_s",
         "surrogate",
-        "dampers_type",
         "dampers_position_m",
         "scene_json",
         "outcome_json",
     ] {
         assert!(rows[0].contains_key(c), "no column {c}");
     }
+    // An axis that is also a standard column is stored once, in the standard column.
+    assert!(!rows[0].contains_key("dampers_type") && !rows[0].contains_key("wind_speed_mps_1"));
     for r in &rows {
         assert_eq!(s(r, "status"), "ok");
         let fr3 = s(r, "damper_type") == "FR-3";
@@ -195,14 +196,42 @@ fn diverged_and_invalid_runs_are_rows_and_the_sweep_goes_on() {
         err.contains("wind.speed_mps") && err.contains("40"),
         "unclear error: {err}"
     );
-    assert!(inv["amplitude_max_m"].is_null() && inv["scene_json"].is_null());
-    assert_eq!(inv["wind_speed_mps"], serde_json::Value::Null);
+    // An invalid row keeps its point: the axis values, and the scene document asked for.
+    assert!(inv["amplitude_max_m"].is_null());
+    assert_eq!(inv["wind_speed_mps"], serde_json::json!(50.0));
+    assert!(!inv["time_divergence_bound_diameters"].is_null());
+    let doc: serde_json::Value = serde_json::from_str(s(inv, "scene_json")).unwrap();
+    assert_eq!(doc["wind"]["speed_mps"], serde_json::json!(50.0));
     let div = rows.iter().find(|r| s(r, "status") == "diverged").unwrap();
     assert!(!s(div, "error").is_empty());
     assert_eq!(
         div["time_divergence_bound_diameters"],
         serde_json::json!(1e-9)
     );
+    // A diverged run has no amplitude, strain or verdict (never a 0 that looks best), but says
+    // how far it got.
+    for c in [
+        "amplitude_max_m",
+        "amplitude_midspan_m",
+        "amplitude_probes_m",
+        "frequency_hz",
+        "steady",
+        "wind_power_w",
+        "bending_strain_pp",
+        "bending_stress_pa",
+        "within_endurance_limit",
+    ] {
+        assert!(div[c].is_null(), "diverged row has {c} = {}", div[c]);
+    }
+    assert!(div["time_s"].as_f64().unwrap() > 0.0 && div["steps"].as_i64().unwrap() > 0);
+    assert!(!div["scene_json"].is_null() && div["wind_speed_mps"] == serde_json::json!(2.0));
+    // The summary names every failed run and why.
+    assert_eq!(rep.failures.len(), 3);
+    let text = rep.to_string();
+    for r in rows.iter().filter(|r| s(r, "status") != "ok") {
+        assert!(text.contains(s(r, "run_id")), "summary lacks {}:\n{text}", s(r, "run_id"));
+    }
+    assert!(text.contains("diverged: ") && text.contains("invalid: "), "{text}");
     // A rerun skips them all and still reports the failures.
     let again = run(&sweep, &out, 2);
     assert_eq!(
