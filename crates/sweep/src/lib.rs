@@ -4,11 +4,13 @@
 //!
 //! - [`spec`]: the sweep file (format in its docs), [`grid`]: expansion, [`plan`]: run ids,
 //!   checks before anything runs, shards.
-//! - [`run`]: [`run_sweep`] (rayon, progress, Ctrl-C, `--fail-fast`).
+//! - [`run`]: [`run_sweep`] (rayon, progress, Ctrl-C, `--fail-fast`); [`claim`]: one writer
+//!   per run.
 //! - [`store`]: the dataset directory; [`columns`]: the runs table's columns, in one list;
 //!   [`row`]: the row they are read from; [`read`]: reading it back; [`plot`](mod@plot): the PNG;
 //!   [`paper`]: the paper's Tables III and IV beside a dataset's runs.
 
+pub mod claim;
 pub mod columns;
 pub mod grid;
 pub mod paper;

@@ -134,7 +134,9 @@ pub fn read_paper_rows(dir: &Path) -> Result<Vec<PaperRow>> {
             }
         }
     }
+    // Stable: of a run id stored twice, the row of the first part is kept.
     rows.sort_by(|a, b| a.run_id.cmp(&b.run_id));
+    rows.dedup_by(|a, b| a.run_id == b.run_id);
     Ok(rows)
 }
 

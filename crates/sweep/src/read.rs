@@ -87,13 +87,23 @@ impl<'a> Cells<'a> {
     }
 }
 
-/// Every runs row of a dataset with the part file it is in, in part order.
+/// Every runs row of a dataset with the part file it is in, in part order; a run id stored
+/// twice (by a writer without claims, or a compaction cut short) is kept once, its first row.
 pub(crate) fn read_runs_parts(dir: &Path) -> Result<Vec<(PathBuf, Map<String, Value>)>> {
     let mut out = Vec::new();
+    let mut seen = std::collections::HashSet::new();
     for p in runs_parts(dir)? {
         let (schema, batches) = read_part(&p, None)?;
         for b in batches {
+            let ids = b
+                .column_by_name("run_id")
+                .and_then(|c| c.as_string_opt::<i32>().cloned());
             for i in 0..b.num_rows() {
+                if let Some(ids) = &ids {
+                    if !seen.insert(ids.value(i).to_string()) {
+                        continue;
+                    }
+                }
                 let row: Map<String, Value> = schema
                     .fields()
                     .iter()
@@ -107,8 +117,8 @@ pub(crate) fn read_runs_parts(dir: &Path) -> Result<Vec<(PathBuf, Map<String, Va
     Ok(out)
 }
 
-/// Reads every row of a dataset's runs table (all parts), sorted by `run_id`. Each row maps
-/// column name → value; nulls (and non-finite floats) are `null`, list columns are arrays.
+/// Reads every row of a dataset's runs table (all parts), sorted by `run_id`, each run once.
+/// Each row maps column name → value; nulls (and non-finite floats) are `null`, list columns are arrays.
 pub fn read_runs(dir: &Path) -> Result<Vec<Map<String, Value>>> {
     let mut rows: Vec<Map<String, Value>> =
         read_runs_parts(dir)?.into_iter().map(|(_, r)| r).collect();

@@ -5,7 +5,11 @@ use crate::plan::{shard_of, Plan, Planned};
 use crate::progress::Progress;
 use crate::row::{invalid_row, outcome_row, panicked_row, RunResult, STANDARD_COLUMNS};
 use crate::spec::Sweep;
-use crate::store::Store;
+use crate::claim::{Claimed, Claims};
+use crate::store::{parts, read_part, Store};
+use arrow::array::{Array, StringArray};
+use std::collections::HashSet;
+use std::sync::atomic::AtomicUsize;
 use aeolian_solver::{simulate_with, RunOptions, Status};
 use anyhow::{bail, Context, Result};
 use rayon::prelude::*;
@@ -73,6 +77,8 @@ pub struct SweepReport {
     pub skipped: usize,
     /// Runs computed (or recorded as invalid) and stored now.
     pub ran: usize,
+    /// Runs of this shard another writer stored while this one ran (they held its claim).
+    pub by_others: usize,
     /// Runs of this shard in the dataset whose status is not "ok", stored now or before.
     pub failed: usize,
     /// Those runs, sorted by run id: run id, status, error (its first line).
@@ -114,16 +120,19 @@ impl SweepReport {
 
 impl fmt::Display for SweepReport {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let left = self.total.saturating_sub(self.skipped + self.ran);
+        let left = self
+            .total
+            .saturating_sub(self.skipped + self.ran + self.by_others);
         write!(
             f,
-            "sweep {} (shard {}/{}): {} runs, {} already stored, {} ran, {} failed{} in {:.1} s → {}",
+            "sweep {} (shard {}/{}): {} runs, {} already stored, {} ran, {}{} failed{} in {:.1} s → {}",
             self.name,
             self.shard.0,
             self.shard.1,
             self.total,
             self.skipped,
             self.ran,
+            if self.by_others > 0 { format!("{} stored by other writers, ", self.by_others) } else { String::new() },
             self.failed,
             if self.cancelled { format!(", {left} left undone (rerun to finish)") } else { String::new() },
             self.wall_s,
@@ -268,6 +277,40 @@ pub fn parse_shard(text: &str) -> Result<(usize, usize)> {
     Ok((k, n))
 }
 
+/// How often a sweep waiting for runs that other live writers hold looks again.
+const HELD_POLL: Duration = Duration::from_millis(500);
+
+/// The run ids stored in a dataset, kept up to date by reading only the parts not yet seen.
+struct StoredIds {
+    runs_dir: PathBuf,
+    seen: HashSet<String>,
+    ids: HashSet<String>,
+}
+
+impl StoredIds {
+    /// Reads the parts published since the last call (a part that vanished, compacted away, or
+    /// that cannot be read yet is looked at again next time).
+    fn refresh(&mut self) {
+        let Ok(list) = parts(&self.runs_dir) else {
+            return;
+        };
+        for p in list {
+            let name = p.file_name().unwrap().to_string_lossy().into_owned();
+            if self.seen.contains(&name) {
+                continue;
+            }
+            if let Ok((_, batches)) = read_part(&p, Some(&["run_id"])) {
+                for b in batches {
+                    if let Some(c) = b.column(0).as_any().downcast_ref::<StringArray>() {
+                        self.ids.extend(c.iter().flatten().map(String::from));
+                    }
+                }
+                self.seen.insert(name);
+            }
+        }
+    }
+}
+
 /// Runs a sweep file into its dataset directory; see the crate docs.
 pub fn run_sweep(sweep_path: &Path, opts: &SweepOptions) -> Result<SweepReport> {
     let t0 = Instant::now();
@@ -281,6 +324,7 @@ pub fn run_sweep(sweep_path: &Path, opts: &SweepOptions) -> Result<SweepReport> 
             .unwrap_or(1),
     };
     let sync_every = sync_interval()?;
+    crate::claim::stale_after()?;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(jobs)
         .thread_name(|i| format!("aeolian-run-{i}"))
@@ -297,6 +341,12 @@ pub fn run_sweep(sweep_path: &Path, opts: &SweepOptions) -> Result<SweepReport> 
         .unwrap_or_else(|| PathBuf::from("results").join(&sweep.name));
     let (store, stored) = Store::open(&out_dir, &sweep, shard, opts.force, &plan.axes)?;
     let quarantined = store.quarantined.clone();
+    let claims = Claims::open(&out_dir)?;
+    let stored_ids = Mutex::new(StoredIds {
+        runs_dir: out_dir.join("runs"),
+        seen: store.seen_parts.clone(),
+        ids: stored.keys().cloned().collect(),
+    });
 
     let skipped = mine
         .iter()
@@ -339,18 +389,58 @@ pub fn run_sweep(sweep_path: &Path, opts: &SweepOptions) -> Result<SweepReport> 
     register(&flags);
     let (tx, rx) = sync_channel::<RunResult>(4 * jobs + 16);
     let progress = Progress::new(todo.len(), &label);
-    let wflags = flags.clone();
-    let writer = std::thread::Builder::new()
-        .name("aeolian-store".into())
-        .spawn(move || writer_loop(rx, store, progress, &wflags, sync_every))?;
-
     let axes = &plan.axes;
     let fail_fast = opts.fail_fast;
     let stop = &flags.stop;
-    pool.install(|| {
-        todo.par_iter().with_max_len(1).for_each(|p| {
+    let by_others = AtomicUsize::new(0);
+    let claim_error: Mutex<Option<anyhow::Error>> = Mutex::new(None);
+    let finished = AtomicBool::new(false);
+
+    let (w, held_left) = std::thread::scope(|scope| -> Result<(WriterStats, usize)> {
+        let wflags = flags.clone();
+        let claims_ref = &claims;
+        let writer = std::thread::Builder::new()
+            .name("aeolian-store".into())
+            .spawn_scoped(scope, move || {
+                writer_loop(rx, store, progress, &wflags, sync_every, claims_ref)
+            })?;
+        // The heartbeat: this process's claims never look stale while it lives.
+        let finished = &finished;
+        std::thread::Builder::new()
+            .name("aeolian-claims".into())
+            .spawn_scoped(scope, move || {
+                let mut last = Instant::now();
+                while !finished.load(Ordering::Relaxed) {
+                    std::thread::sleep(Duration::from_millis(100));
+                    if last.elapsed() >= claims_ref.heartbeat() {
+                        claims_ref.touch();
+                        last = Instant::now();
+                    }
+                }
+            })?;
+        // One run: claimed (or left to the live writer holding it: returned), computed, sent.
+        let process = |p: &Planned| -> bool {
             if stop.load(Ordering::Relaxed) {
-                return;
+                return false;
+            }
+            match claims.try_claim(&p.run_id) {
+                Err(e) => {
+                    stop.store(true, Ordering::SeqCst);
+                    claim_error.lock().unwrap_or_else(|e| e.into_inner()).get_or_insert(e);
+                    return false;
+                }
+                Ok(Claimed::Held(_)) => return true,
+                Ok(Claimed::Mine { taken_over }) => {
+                    if taken_over {
+                        let mut st = stored_ids.lock().unwrap_or_else(|e| e.into_inner());
+                        st.refresh();
+                        if st.ids.contains(&p.run_id) {
+                            let _ = claims.done(std::iter::once(p.run_id.as_str()));
+                            by_others.fetch_add(1, Ordering::Relaxed);
+                            return false;
+                        }
+                    }
+                }
             }
             let grid_label = sweep.grids[p.point.grid].label.as_deref();
             let result = match &p.scene {
@@ -370,7 +460,10 @@ pub fn run_sweep(sweep_path: &Path, opts: &SweepOptions) -> Result<SweepReport> 
                         )
                     }));
                     match run {
-                        Ok(o) if o.status == Status::Cancelled => return,
+                        Ok(o) if o.status == Status::Cancelled => {
+                            claims.release(&p.run_id);
+                            return false;
+                        }
                         Ok(mut o) => {
                             let histories = std::mem::take(&mut o.histories);
                             RunResult {
@@ -404,12 +497,56 @@ pub fn run_sweep(sweep_path: &Path, opts: &SweepOptions) -> Result<SweepReport> 
             }
             // A send fails only when the writer has stopped on an error, reported below.
             let _ = tx.send(result);
-        });
-    });
-    drop(tx);
-    let w = writer
-        .join()
-        .map_err(|_| anyhow::anyhow!("the store's writer thread panicked"))??;
+            false
+        };
+
+        // Every run of the shard, then again those that other live writers held, until each is
+        // stored (by us or by them) or ours: a second writer on a shard (a resubmitted array
+        // task) ends when the shard is whole, never with runs computed twice.
+        let mut pending: Vec<&Planned> = todo.clone();
+        let mut told = false;
+        let held_left = loop {
+            let held: Vec<&Planned> = pool.install(|| {
+                pending
+                    .par_iter()
+                    .with_max_len(1)
+                    .filter(|p| process(p))
+                    .copied()
+                    .collect()
+            });
+            if held.is_empty() || stop.load(Ordering::SeqCst) {
+                break held.len();
+            }
+            if !told {
+                eprintln!(
+                    "{label}: {} runs are being computed by other live writers in {}; waiting for them",
+                    held.len(),
+                    out_dir.display()
+                );
+                told = true;
+            }
+            std::thread::sleep(HELD_POLL);
+            let mut st = stored_ids.lock().unwrap_or_else(|e| e.into_inner());
+            st.refresh();
+            let n = held.len();
+            pending = held
+                .into_iter()
+                .filter(|p| !st.ids.contains(&p.run_id))
+                .collect();
+            by_others.fetch_add(n - pending.len(), Ordering::Relaxed);
+        };
+        drop(tx);
+        let w = writer
+            .join()
+            .map_err(|_| anyhow::anyhow!("the store's writer thread panicked"))?;
+        finished.store(true, Ordering::SeqCst);
+        Ok((w?, held_left))
+    })?;
+    claims.release_all();
+    if let Some(e) = claim_error.into_inner().unwrap_or_else(|e| e.into_inner()) {
+        return Err(e);
+    }
+    let by_others = by_others.into_inner();
     let mut failures = failures_before;
     failures.extend(w.failures);
     failures.sort_by(|a, b| a.run_id.cmp(&b.run_id));
@@ -420,9 +557,10 @@ pub fn run_sweep(sweep_path: &Path, opts: &SweepOptions) -> Result<SweepReport> 
         total: mine.len(),
         skipped,
         ran: w.ran,
+        by_others,
         failed: failures.len(),
         failures,
-        cancelled: w.ran < todo.len(),
+        cancelled: w.ran + by_others < todo.len() || held_left > 0,
         interrupted: flags.interrupted.load(Ordering::SeqCst),
         out_dir,
         wall_s: t0.elapsed().as_secs_f64(),
@@ -466,6 +604,7 @@ fn writer_loop(
     mut progress: Progress,
     flags: &Flags,
     sync_every: Duration,
+    claims: &Claims,
 ) -> Result<WriterStats> {
     let cpu0 = thread_cpu_s();
     let mut stats = WriterStats {
@@ -515,7 +654,8 @@ fn writer_loop(
                         Err(_) => break,
                     }
                 }
-                store.commit().map_err(stop_on)?;
+                let ids = store.commit().map_err(stop_on)?;
+                claims.done(ids.iter().map(String::as_str)).map_err(stop_on)?;
                 stats.store_s += t.elapsed().as_secs_f64();
             }
             Err(RecvTimeoutError::Timeout) => {}
@@ -532,7 +672,8 @@ fn writer_loop(
         progress.maybe_print();
     }
     let t = Instant::now();
-    store.commit().map_err(stop_on)?;
+    let ids = store.commit().map_err(stop_on)?;
+    claims.done(ids.iter().map(String::as_str)).map_err(stop_on)?;
     store.sync().map_err(stop_on)?;
     stats.tail_s = t.elapsed().as_secs_f64();
     stats.store_s += stats.tail_s;

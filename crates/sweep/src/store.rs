@@ -22,7 +22,7 @@ use parquet::file::metadata::KeyValue;
 use parquet::file::properties::EnabledStatistics;
 use parquet::file::properties::WriterProperties;
 use parquet::schema::types::ColumnPath;
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 use std::fs::{self, File};
 use std::io;
 use std::path::{Path, PathBuf};
@@ -192,6 +192,8 @@ pub struct Store {
     unsynced: Vec<PathBuf>,
     /// Parts moved aside by [`Store::open`] because they could not be read.
     pub quarantined: Vec<PathBuf>,
+    /// Names of the runs parts [`Store::open`] read.
+    pub seen_parts: HashSet<String>,
 }
 
 /// The part being built: its histories file (hidden until the commit) and its rows.
@@ -262,6 +264,7 @@ impl Store {
         };
         let runs_schema = runs_schema(axes);
         let mut stored = HashMap::new();
+        let mut seen_parts = HashSet::new();
         // Parts that cannot be decoded, or a runs part without its histories (only a machine
         // crash between publishing and the next sync makes one): the runs part and its partner
         // are moved aside below. Only the footer of a histories part is checked (reading every
@@ -297,6 +300,7 @@ impl Store {
                     p.display()
                 );
             }
+            seen_parts.insert(name.clone());
             for b in batches {
                 let ids = b
                     .column_by_name("run_id")
@@ -443,6 +447,7 @@ impl Store {
             open: None,
             unsynced: Vec::new(),
             quarantined,
+            seen_parts,
         };
         Ok((store, stored))
     }
@@ -502,10 +507,10 @@ impl Store {
     }
 
     /// Publishes the part being built: its histories file first, then its runs file, under the
-    /// next free `part-<shard>-<seq>` name.
-    pub fn commit(&mut self) -> Result<()> {
+    /// next free `part-<shard>-<seq>` name. Returns the run ids it published.
+    pub fn commit(&mut self) -> Result<Vec<String>> {
         let Some(part) = self.open.take() else {
-            return Ok(());
+            return Ok(Vec::new());
         };
         part.writer
             .into_inner()
@@ -539,7 +544,7 @@ impl Store {
         let dest = self.runs_dir.join(&name);
         publish(&tmp, &dest).with_context(|| format!("cannot publish {}", dest.display()))?;
         self.unsynced.push(dest);
-        Ok(())
+        Ok(part.rows.into_iter().map(|r| r.run_id).collect())
     }
 
     /// Whether parts were published since the last [`Store::sync`].
@@ -579,6 +584,6 @@ impl Store {
         for r in results {
             self.append(r)?;
         }
-        self.commit()
+        self.commit().map(|_| ())
     }
 }

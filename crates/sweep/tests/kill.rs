@@ -162,3 +162,67 @@ fn ctrl_c_keeps_finished_runs_and_a_rerun_finishes() {
     assert_eq!(rep.skipped + rep.ran, TOTAL);
     check_exactly_once(&out, TOTAL);
 }
+
+/// How many rows each run id has across every runs part (not de-duplicated as readers do).
+fn raw_run_rows(out: &Path) -> HashMap<String, usize> {
+    let mut m: HashMap<String, usize> = HashMap::new();
+    for p in parts(&out.join("runs")).unwrap() {
+        let (_, batches) = read_part(&p, Some(&["run_id"])).unwrap();
+        for b in batches {
+            let ids = b.column(0).as_string::<i32>();
+            for i in 0..b.num_rows() {
+                *m.entry(ids.value(i).to_string()).or_default() += 1;
+            }
+        }
+    }
+    m
+}
+
+/// The dataset of one process alone, to compare with.
+fn one_process(sweep: &Path, dir: &Path) -> Vec<serde_json::Map<String, serde_json::Value>> {
+    let out = dir.join("alone");
+    run(sweep, &out, 2);
+    rows_less_wall(&out)
+}
+
+fn finish(child: std::process::Child) {
+    let o = child.wait_with_output().unwrap();
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "a writer failed: {}",
+        String::from_utf8_lossy(&o.stdout)
+    );
+}
+
+#[test]
+fn two_writers_on_one_shard_compute_and_store_each_run_once() {
+    let dir = tempfile::tempdir().unwrap();
+    let sweep = slow_sweep(dir.path());
+    let out = dir.path().join("out");
+    let (a, b) = (spawn_child(&sweep, &out), spawn_child(&sweep, &out));
+    finish(a);
+    finish(b);
+    let raw = raw_run_rows(&out);
+    assert_eq!(raw.len(), TOTAL);
+    assert!(raw.values().all(|&n| n == 1), "a run stored twice: {raw:?}");
+    check_exactly_once(&out, TOTAL);
+    assert_eq!(rows_less_wall(&out), one_process(&sweep, dir.path()));
+}
+
+#[test]
+fn a_resubmitted_shard_while_the_first_runs_stores_nothing_twice() {
+    let dir = tempfile::tempdir().unwrap();
+    let sweep = slow_sweep(dir.path());
+    let out = dir.path().join("out");
+    let first = spawn_child(&sweep, &out);
+    wait_for_a_part(&out);
+    let again = spawn_child(&sweep, &out);
+    finish(first);
+    finish(again);
+    let raw = raw_run_rows(&out);
+    assert_eq!(raw.len(), TOTAL);
+    assert!(raw.values().all(|&n| n == 1), "a run stored twice: {raw:?}");
+    check_exactly_once(&out, TOTAL);
+    assert_eq!(rows_less_wall(&out), one_process(&sweep, dir.path()));
+}

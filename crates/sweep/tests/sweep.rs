@@ -596,3 +596,31 @@ fn shard_comes_from_the_slurm_environment() {
             && aeolian_sweep::parse_shard("1/2").unwrap() == (1, 2)
     );
 }
+
+/// A dataset with a run stored twice (what two writers without claims made): every reader keeps
+/// it once, and a resume counts it once.
+#[test]
+fn readers_keep_a_run_stored_twice_once() {
+    let dir = tempfile::tempdir().unwrap();
+    let sweep = write_sweep(
+        dir.path(),
+        "dup",
+        &format!("[axes]\n\"wind.speed_mps\" = [1.0, 2.0]\n{TINY_SCENE}"),
+    );
+    let out = dir.path().join("out");
+    run(&sweep, &out, 1);
+    let before = rows_less_wall(&out);
+    for d in ["runs", "histories"] {
+        let first = aeolian_sweep::store::parts(&out.join(d)).unwrap()[0].clone();
+        std::fs::copy(&first, out.join(d).join("part-9of9-000000.parquet")).unwrap();
+    }
+    assert_eq!(rows_less_wall(&out), before);
+    let paper = aeolian_sweep::paper::read_paper_rows(&out).unwrap();
+    assert_eq!(paper.len(), 2);
+    let rep = run(&sweep, &out, 1);
+    assert_eq!((rep.skipped, rep.ran), (2, 0));
+    let id = s(&before[0], "run_id").to_string();
+    let h = read_histories(&out, &id).unwrap();
+    assert!(h[0].t_s.windows(2).all(|w| w[0] < w[1]), "histories doubled");
+}
+
