@@ -77,6 +77,9 @@ enum Cmd {
         /// Resume into a directory made by a different sweep file.
         #[arg(long)]
         force: bool,
+        /// Do not compact the dataset when every run is stored (`aeolian compact` does it later).
+        #[arg(long)]
+        no_compact: bool,
     },
     /// Plot a dataset: amplitude against wind speed per damper, and one run's history.
     Plot {
@@ -106,6 +109,19 @@ enum Cmd {
         /// Write impedance.csv and power.png (the damper characteristic) into this directory.
         #[arg(long)]
         out: Option<PathBuf>,
+    },
+    /// Verify a dataset: every part against its checksum, run ids stored twice, runs of the
+    /// sweep not stored, files that are no part. Exit 0 when whole (failed runs are data), 1 on
+    /// a problem.
+    Check {
+        /// The dataset directory.
+        dir: PathBuf,
+    },
+    /// Merge a dataset's parts into a few large files (atomically; resume, checksums and the
+    /// `runs/*.parquet` glob keep working). A finished sweep does it by itself.
+    Compact {
+        /// The dataset directory.
+        dir: PathBuf,
     },
     /// Print the paper's Tables III and IV from a dataset of `sweeps/paper.toml`, ours beside theirs.
     Tables {
@@ -147,6 +163,7 @@ fn main() -> ExitCode {
             shard,
             fail_fast,
             force,
+            no_compact,
         } => {
             let opts = aeolian_sweep::SweepOptions {
                 out,
@@ -154,6 +171,7 @@ fn main() -> ExitCode {
                 shard,
                 fail_fast,
                 force,
+                no_compact,
             };
             aeolian_sweep::run_sweep(&sweep, &opts).map(|report| {
                 eprintln!("{report}");
@@ -171,6 +189,14 @@ fn main() -> ExitCode {
             out,
         } => load_scene_untimed(&scene, &sets)
             .and_then(|s| wind_power_report::run(&s, json, out.as_deref())),
+        Cmd::Check { dir } => aeolian_sweep::check::check(&dir).map(|r| {
+            print!("{r}");
+            ExitCode::from(if r.ok() { 0 } else { 1 })
+        }),
+        Cmd::Compact { dir } => aeolian_sweep::compact::compact(&dir).map(|r| {
+            eprintln!("{r}");
+            ExitCode::SUCCESS
+        }),
         Cmd::Tables { dir } => aeolian_sweep::paper::Tables::read(&dir).map(|t| {
             print!("{t}");
             ExitCode::SUCCESS

@@ -62,7 +62,7 @@ pub fn host_name() -> String {
 }
 
 /// Whether process `pid` exists on this host.
-fn pid_alive(pid: u32) -> bool {
+pub fn pid_alive(pid: u32) -> bool {
     #[cfg(unix)]
     {
         // SAFETY: signal 0 only checks that the process exists and may be signalled.
@@ -283,6 +283,27 @@ impl Claims {
             }
         }
     }
+}
+
+/// Whether a live writer other than this process holds the claim of `run_id` in `dataset_dir`.
+pub fn held_by_live_writer(dataset_dir: &Path, run_id: &str) -> bool {
+    let p = dataset_dir.join("claims").join(run_id);
+    let Ok(text) = fs::read_to_string(&p) else {
+        return false;
+    };
+    let probe = Claims {
+        dir: dataset_dir.join("claims"),
+        host: host_name(),
+        pid: 0,
+        stale_after: stale_after().unwrap_or(STALE_AFTER),
+        held: Mutex::new(HashSet::new()),
+    };
+    let own = parse_owner(&text)
+        == Owner::Writer {
+            pid: std::process::id(),
+            host: probe.host.clone(),
+        };
+    !own && !probe.free(&p, &text)
 }
 
 /// The claims in `dataset_dir` whose writer is alive (not done, not dead on this host, not

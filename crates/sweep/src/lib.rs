@@ -6,12 +6,16 @@
 //!   checks before anything runs, shards.
 //! - [`run`]: [`run_sweep`] (rayon, progress, Ctrl-C, `--fail-fast`); [`claim`]: one writer
 //!   per run.
+//! - [`compact`]: `aeolian compact`, a dataset's parts merged into a few files.
+//! - [`check`]: `aeolian check`, a dataset verified against its checksums and its sweep.
 //! - [`store`]: the dataset directory; [`columns`]: the runs table's columns, in one list;
 //!   [`row`]: the row they are read from; [`read`]: reading it back; [`plot`](mod@plot): the PNG;
 //!   [`paper`]: the paper's Tables III and IV beside a dataset's runs.
 
+pub mod check;
 pub mod claim;
 pub mod columns;
+pub mod compact;
 pub mod grid;
 pub mod paper;
 pub mod plan;

@@ -35,6 +35,9 @@ pub struct SweepOptions {
     pub fail_fast: bool,
     /// Add to a directory made by a different sweep file.
     pub force: bool,
+    /// Leave the parts as they are when the sweep has finished every run (by default the last
+    /// writer to finish compacts the dataset: [`crate::compact`]).
+    pub no_compact: bool,
 }
 
 /// A run whose status is not "ok", as the end-of-sweep summary lists it.
@@ -102,6 +105,8 @@ pub struct SweepReport {
     /// Unreadable parts (left by a machine crash) moved to `DIR/quarantine/` at the start; their
     /// runs were run again.
     pub quarantined: Vec<PathBuf>,
+    /// The compaction at the end, when this sweep found every run of the sweep stored.
+    pub compacted: Option<crate::compact::CompactReport>,
 }
 
 impl SweepReport {
@@ -154,10 +159,13 @@ impl fmt::Display for SweepReport {
         if !self.quarantined.is_empty() {
             write!(
                 f,
-                "\n{} unreadable part(s) from an earlier crash moved to {} (their runs were run again)",
+                "\n{} unreadable or corrupt part(s) moved to {} (their runs were run again)",
                 self.quarantined.len(),
                 self.out_dir.join("quarantine").display()
             )?;
+        }
+        if let Some(c) = &self.compacted {
+            write!(f, "\n{c}")?;
         }
         Ok(())
     }
@@ -547,6 +555,32 @@ pub fn run_sweep(sweep_path: &Path, opts: &SweepOptions) -> Result<SweepReport> 
         return Err(e);
     }
     let by_others = by_others.into_inner();
+    let cancelled = w.ran + by_others < todo.len() || held_left > 0;
+    let interrupted = flags.interrupted.load(Ordering::SeqCst);
+    // The sweep's last writer to finish compacts: every run of the sweep stored, no writer
+    // left (a compaction refuses while any live claim is there; another shard still running
+    // compacts when it ends).
+    let compacted = if cancelled || interrupted || opts.no_compact {
+        None
+    } else {
+        let mut st = stored_ids.lock().unwrap_or_else(|e| e.into_inner());
+        st.refresh();
+        let all = plan.runs.iter().all(|p| st.ids.contains(&p.run_id));
+        drop(st);
+        if all && !crate::compact::is_compact(&out_dir).unwrap_or(true)
+            && crate::claim::live_claims(&out_dir).is_ok_and(|l| l.is_empty())
+        {
+            match crate::compact::compact(&out_dir) {
+                Ok(r) => Some(r),
+                Err(e) => {
+                    eprintln!("{label}: not compacted: {e:#}");
+                    None
+                }
+            }
+        } else {
+            None
+        }
+    };
     let mut failures = failures_before;
     failures.extend(w.failures);
     failures.sort_by(|a, b| a.run_id.cmp(&b.run_id));
@@ -560,14 +594,15 @@ pub fn run_sweep(sweep_path: &Path, opts: &SweepOptions) -> Result<SweepReport> 
         by_others,
         failed: failures.len(),
         failures,
-        cancelled: w.ran + by_others < todo.len() || held_left > 0,
-        interrupted: flags.interrupted.load(Ordering::SeqCst),
+        cancelled,
+        interrupted,
         out_dir,
         wall_s: t0.elapsed().as_secs_f64(),
         store_s: w.store_s,
         store_tail_s: w.tail_s,
         store_cpu_s: w.cpu_s,
         quarantined,
+        compacted,
     })
 }
 

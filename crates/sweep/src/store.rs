@@ -27,6 +27,8 @@ use std::fs::{self, File};
 use std::io;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
+use sha2::{Digest, Sha256};
+use crate::spec::hex;
 
 /// The git commit the tool was built from, when the build could tell.
 pub const GIT_COMMIT: Option<&str> = option_env!("AEOLIAN_GIT_COMMIT");
@@ -102,7 +104,7 @@ pub fn write_atomic(path: &Path, text: &str) -> Result<()> {
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_default();
-    let tmp = path.with_file_name(format!(".{name}.{}.tmp", std::process::id()));
+    let tmp = path.with_file_name(tmp_name(&name));
     {
         use std::io::Write;
         let mut f =
@@ -116,6 +118,133 @@ pub fn write_atomic(path: &Path, text: &str) -> Result<()> {
         sync_dir(d);
     }
     Ok(())
+}
+
+/// A file writer that hashes (sha256) what it writes, so a part's checksum costs no read-back.
+pub struct HashingWriter {
+    file: File,
+    hash: Sha256,
+}
+
+impl HashingWriter {
+    /// Wraps `file`.
+    pub fn new(file: File) -> HashingWriter {
+        HashingWriter {
+            file,
+            hash: Sha256::new(),
+        }
+    }
+    /// The hex sha256 of everything written.
+    pub fn finish(self) -> String {
+        hex(&self.hash.finalize())
+    }
+}
+
+impl io::Write for HashingWriter {
+    fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
+        let n = self.file.write(buf)?;
+        self.hash.update(&buf[..n]);
+        Ok(n)
+    }
+    fn flush(&mut self) -> io::Result<()> {
+        self.file.flush()
+    }
+}
+
+/// The checksum file of a part: `.NAME.sha256` beside it (hidden, so no reader's glob or
+/// directory scan sees it), in `sha256sum` format, so `sha256sum -c` checks the part too.
+pub fn sidecar(part: &Path) -> PathBuf {
+    let name = part.file_name().unwrap_or_default().to_string_lossy();
+    part.with_file_name(format!(".{name}.sha256"))
+}
+
+/// Writes the checksum file of a published part.
+fn write_sidecar(part: &Path, digest: &str) -> Result<()> {
+    let name = part.file_name().unwrap_or_default().to_string_lossy();
+    write_atomic(&sidecar(part), &format!("{digest}  {name}\n"))
+}
+
+/// The hex sha256 of a file.
+pub fn file_sha256(path: &Path) -> Result<String> {
+    let mut f = File::open(path).with_context(|| format!("cannot open {}", path.display()))?;
+    let mut h = Sha256::new();
+    let mut buf = vec![0u8; 1 << 20];
+    loop {
+        let n = io::Read::read(&mut f, &mut buf)
+            .with_context(|| format!("cannot read {}", path.display()))?;
+        if n == 0 {
+            break;
+        }
+        h.update(&buf[..n]);
+    }
+    Ok(hex(&h.finalize()))
+}
+
+/// A part against its checksum file.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Verified {
+    /// The bytes are the ones published.
+    Ok,
+    /// No checksum file (a part of an older version, or a crash between the part and its
+    /// checksum).
+    NoChecksum,
+    /// The bytes changed since they were published.
+    Mismatch { want: String, got: String },
+}
+
+/// Checks a part against its checksum file.
+pub fn verify(part: &Path) -> Result<Verified> {
+    let want = match fs::read_to_string(sidecar(part)) {
+        Ok(t) => t.split_whitespace().next().unwrap_or("").to_string(),
+        Err(e) if e.kind() == io::ErrorKind::NotFound => return Ok(Verified::NoChecksum),
+        Err(e) => return Err(e).with_context(|| format!("cannot read {}", sidecar(part).display())),
+    };
+    let got = file_sha256(part)?;
+    Ok(if got == want {
+        Verified::Ok
+    } else {
+        Verified::Mismatch { want, got }
+    })
+}
+
+/// Whether every page of a Parquet file decodes (a part with no checksum is adopted only then).
+pub fn decodes_whole(path: &Path) -> bool {
+    read_part(path, None).is_ok()
+}
+
+/// The name of this process's temporary for `name`: hidden, and carrying host and pid so a
+/// resume knows whether its writer is alive.
+pub fn tmp_name(name: &str) -> String {
+    format!(
+        ".{name}.{}.{}.tmp",
+        crate::claim::host_name().replace(['.', '/'], "_"),
+        std::process::id()
+    )
+}
+
+/// Whether a hidden temporary `name` in `dir` was left by a writer that is gone: one of this
+/// host whose pid is dead (the name says), or any older than the claims' stale age.
+pub fn stale_tmp(dir: &Path, name: &str) -> bool {
+    let Some(stem) = name.strip_suffix(".tmp") else {
+        return false;
+    };
+    let mut it = stem.rsplitn(3, '.');
+    let pid = it.next().and_then(|p| p.parse::<u32>().ok());
+    let host = it.next().unwrap_or("");
+    let me = crate::claim::host_name().replace(['.', '/'], "_");
+    let old = fs::metadata(dir.join(name))
+        .and_then(|m| m.modified())
+        .ok()
+        .and_then(|m| std::time::SystemTime::now().duration_since(m).ok())
+        .is_some_and(|a| a > crate::claim::stale_after().unwrap_or(crate::claim::STALE_AFTER));
+    let dead_here = |pid: u32| pid != std::process::id() && !crate::claim::pid_alive(pid);
+    match pid {
+        // `.NAME.HOST.PID.tmp` of this host, or the older `.NAME.PID.tmp` (no host).
+        Some(pid) if host == me || host.ends_with("parquet") || host.ends_with("toml") => {
+            dead_here(pid) || old
+        }
+        _ => old,
+    }
 }
 
 /// The visible Parquet parts of a table directory, sorted by name.
@@ -136,8 +265,23 @@ pub fn parts(dir: &Path) -> Result<Vec<PathBuf>> {
     Ok(v)
 }
 
-/// Reads a Parquet part whole (or the named columns) into record batches.
+/// Reads a Parquet part whole (or the named columns) into record batches. A corrupt file is an
+/// error naming it, never a panic (the Parquet decoder asserts on some garbage).
 pub fn read_part(path: &Path, columns: Option<&[&str]>) -> Result<(SchemaRef, Vec<RecordBatch>)> {
+    let quiet = std::panic::AssertUnwindSafe(|| read_part_inner(path, columns));
+    match std::panic::catch_unwind(quiet) {
+        Ok(r) => r,
+        Err(_) => anyhow::bail!(
+            "{} is corrupt (its pages do not decode): `aeolian check` on the dataset tells more; a resume moves it to quarantine/ and reruns its runs",
+            path.display()
+        ),
+    }
+}
+
+fn read_part_inner(
+    path: &Path,
+    columns: Option<&[&str]>,
+) -> Result<(SchemaRef, Vec<RecordBatch>)> {
     let f = File::open(path).with_context(|| format!("cannot open {}", path.display()))?;
     let mut b = ParquetRecordBatchReaderBuilder::try_new(f)
         .with_context(|| format!("{} is not a readable Parquet file", path.display()))?;
@@ -174,6 +318,112 @@ pub struct StoredRun {
     pub error: Option<String>,
 }
 
+/// Writes a Parquet file under this process's temporary name for `name` in `dir`; returns the
+/// temporary and its sha256.
+pub fn write_part_file(
+    dir: &Path,
+    name: &str,
+    schema: &SchemaRef,
+    props: &WriterProperties,
+    batches: impl Iterator<Item = Result<RecordBatch>>,
+) -> Result<(PathBuf, String)> {
+    let tmp = dir.join(tmp_name(name));
+    let f = HashingWriter::new(
+        File::create(&tmp).with_context(|| format!("cannot create {}", tmp.display()))?,
+    );
+    let mut w = ArrowWriter::try_new(f, schema.clone(), Some(props.clone()))?;
+    for b in batches {
+        w.write(&b?)?;
+    }
+    let digest = w
+        .into_inner()
+        .with_context(|| format!("cannot finish {}", tmp.display()))?
+        .finish();
+    Ok((tmp, digest))
+}
+
+/// Publishes a finished temporary as `dest` (never replacing a file) with its checksum file.
+pub fn publish_part(tmp: &Path, dest: &Path, digest: &str) -> io::Result<()> {
+    publish(tmp, dest)?;
+    write_sidecar(dest, digest).map_err(io::Error::other)
+}
+
+/// The key-value metadata of every part: tool version and commit, sweep name and hash, the
+/// shard, and the provenance of this file (creation time in UTC, host, command line).
+pub fn provenance(sweep_name: &str, sweep_hash: &str, shard: &str) -> Vec<KeyValue> {
+    let now = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map(|d| d.as_secs())
+        .unwrap_or(0);
+    let mut meta = vec![
+        KeyValue::new("aeolian.version".into(), env!("CARGO_PKG_VERSION").to_string()),
+        KeyValue::new("aeolian.sweep_name".into(), sweep_name.to_string()),
+        KeyValue::new("aeolian.sweep_hash".into(), sweep_hash.to_string()),
+        KeyValue::new("aeolian.shard".into(), shard.to_string()),
+        KeyValue::new("aeolian.created_utc".into(), utc_text(now)),
+        KeyValue::new("aeolian.host".into(), crate::claim::host_name()),
+        KeyValue::new(
+            "aeolian.command_line".into(),
+            std::env::args().collect::<Vec<_>>().join(" "),
+        ),
+    ];
+    if let Some(c) = GIT_COMMIT {
+        meta.push(KeyValue::new("aeolian.git_commit".into(), c.to_string()));
+    }
+    meta
+}
+
+/// `YYYY-MM-DDTHH:MM:SSZ` of a Unix time (civil-from-days, proleptic Gregorian).
+pub fn utc_text(unix_s: u64) -> String {
+    let days = (unix_s / 86_400) as i64;
+    let rem = unix_s % 86_400;
+    let z = days + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z - era * 146_097;
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let d = doy - (153 * mp + 2) / 5 + 1;
+    let m = if mp < 10 { mp + 3 } else { mp - 9 };
+    let y = yoe + era * 400 + (m <= 2) as i64;
+    format!(
+        "{y:04}-{m:02}-{d:02}T{:02}:{:02}:{:02}Z",
+        rem / 3600,
+        rem / 60 % 60,
+        rem % 60
+    )
+}
+
+/// The writer properties of a runs part. A runs part holds one or a few rows: zstd on a column
+/// of a few numbers only adds its frame (and starting a compressor per column chunk was half the
+/// writer's CPU), so the scalar columns are stored plain and zstd goes where the bytes are, the
+/// text columns.
+pub fn runs_props(meta: &[KeyValue]) -> Result<WriterProperties> {
+    let mut rb = WriterProperties::builder()
+        .set_compression(Compression::UNCOMPRESSED)
+        .set_key_value_metadata(Some(meta.to_vec()));
+    for c in ["scene_json", "outcome_json", "error"] {
+        rb = rb.set_column_compression(ColumnPath::from(c), Compression::ZSTD(ZstdLevel::try_new(3)?));
+    }
+    Ok(rb.build())
+}
+
+/// The writer properties of a histories part. Histories are long float columns: a dictionary
+/// would never pay (every sample differs) and costs a hash per value before it gives up;
+/// byte-stream-split lets zstd see the slowly changing exponent bytes together.
+pub fn histories_props(meta: &[KeyValue]) -> Result<WriterProperties> {
+    let mut hb = WriterProperties::builder()
+        .set_compression(Compression::ZSTD(ZstdLevel::try_new(1)?))
+        .set_key_value_metadata(Some(meta.to_vec()))
+        .set_statistics_enabled(EnabledStatistics::Chunk);
+    for c in ["t_s", "y_m", "z_m"] {
+        hb = hb
+            .set_column_dictionary_enabled(ColumnPath::from(c), false)
+            .set_column_encoding(ColumnPath::from(c), Encoding::BYTE_STREAM_SPLIT);
+    }
+    Ok(hb.build())
+}
+
 /// The dataset directory of one sweep shard.
 pub struct Store {
     pub dir: PathBuf,
@@ -199,7 +449,7 @@ pub struct Store {
 /// The part being built: its histories file (hidden until the commit) and its rows.
 struct OpenPart {
     hist_tmp: PathBuf,
-    writer: ArrowWriter<File>,
+    writer: ArrowWriter<HashingWriter>,
     rows: Vec<RunRow>,
 }
 
@@ -270,10 +520,43 @@ impl Store {
         // are moved aside below. Only the footer of a histories part is checked (reading every
         // history back at each resume would cost more than the sweep's store); a crash leaves
         // files cut short or empty, which the footer shows.
+        //
+        // Every part is checked against its checksum (bytes flipped in a data page, which a
+        // footer check misses, and every reader would then fail on the whole table); a part
+        // without one (an older version's, or a crash between part and checksum) is adopted,
+        // its checksum written, when every page decodes.
         let mut broken: Vec<String> = Vec::new();
-        for h in parts(&hist_dir)? {
-            if !decodes(&h)? {
-                broken.push(h.file_name().unwrap().to_string_lossy().into_owned());
+        let mut adopt: Vec<(PathBuf, String)> = Vec::new();
+        let all: Vec<PathBuf> = parts(&hist_dir)?
+            .into_iter()
+            .chain(existing_parts.iter().cloned())
+            .collect();
+        use rayon::prelude::*;
+        let checks: Vec<(PathBuf, Result<Verified>)> = all
+            .into_par_iter()
+            .map(|p| {
+                let v = verify(&p);
+                (p, v)
+            })
+            .collect();
+        for (p, v) in checks {
+            let name = p.file_name().unwrap().to_string_lossy().into_owned();
+            let bad = match v? {
+                Verified::Ok => false,
+                Verified::Mismatch { .. } => true,
+                Verified::NoChecksum => {
+                    if decodes_whole(&p) {
+                        adopt.push((p.clone(), file_sha256(&p)?));
+                        false
+                    } else {
+                        true
+                    }
+                }
+            };
+            if bad && !broken.contains(&name) {
+                broken.push(name);
+            } else if !bad && p.parent() == Some(hist_dir.as_path()) && !decodes(&p)? {
+                broken.push(name);
             }
         }
         for p in &existing_parts {
@@ -339,6 +622,11 @@ impl Store {
             write_atomic(&sweep_toml, &sweep.self_contained_text())?;
         }
 
+        for (p, digest) in &adopt {
+            if !broken.iter().any(|b| p.ends_with(b)) {
+                write_sidecar(p, digest)?;
+            }
+        }
         let mut quarantined = Vec::new();
         if !broken.is_empty() {
             let q = dir.join("quarantine");
@@ -356,6 +644,7 @@ impl Store {
                         fs::rename(&from, &to).with_context(|| {
                             format!("cannot move the unreadable {} aside", from.display())
                         })?;
+                        let _ = fs::rename(sidecar(&from), q.join(format!(".{tag}-{name}.sha256")));
                         quarantined.push(to);
                     }
                 }
@@ -367,10 +656,13 @@ impl Store {
         // A killed writer of this shard leaves hidden temporaries, and possibly a histories part
         // whose runs part was never published: both go (their runs will be run again). Other
         // shards' files are theirs to clean; they may be writing right now.
-        for d in [&runs_dir, &hist_dir] {
+        // With several writers on one shard, only what a dead writer left goes: a temporary
+        // whose writer is gone (`stale_tmp`), an orphaned histories part none of whose runs a
+        // live writer claims (a live one publishes its runs part next).
+        for d in [dir, &runs_dir, &hist_dir] {
             for e in fs::read_dir(d)? {
                 let name = e?.file_name().to_string_lossy().into_owned();
-                if name.starts_with(&format!(".{prefix}")) && name.ends_with(".tmp") {
+                if name.starts_with('.') && name.ends_with(".tmp") && stale_tmp(d, &name) {
                     let _ = fs::remove_file(d.join(&name));
                 }
             }
@@ -378,8 +670,23 @@ impl Store {
         for h in parts(&hist_dir)? {
             let name = h.file_name().unwrap().to_string_lossy().into_owned();
             if name.starts_with(&prefix) && !runs_dir.join(&name).exists() {
-                fs::remove_file(&h)
-                    .with_context(|| format!("cannot remove the orphaned {}", h.display()))?;
+                let live = read_part(&h, Some(&["run_id"])).is_ok_and(|(_, batches)| {
+                    batches.iter().any(|b| {
+                        b.column(0)
+                            .as_any()
+                            .downcast_ref::<StringArray>()
+                            .is_some_and(|ids| {
+                                ids.iter()
+                                    .flatten()
+                                    .any(|id| crate::claim::held_by_live_writer(dir, id))
+                            })
+                    })
+                });
+                if !live && !runs_dir.join(&name).exists() {
+                    fs::remove_file(&h)
+                        .with_context(|| format!("cannot remove the orphaned {}", h.display()))?;
+                    let _ = fs::remove_file(sidecar(&h));
+                }
             }
         }
 
@@ -395,44 +702,8 @@ impl Store {
             }
         }
 
-        let mut meta = vec![
-            KeyValue::new(
-                "aeolian.version".into(),
-                env!("CARGO_PKG_VERSION").to_string(),
-            ),
-            KeyValue::new("aeolian.sweep_name".into(), sweep.name.clone()),
-            KeyValue::new("aeolian.sweep_hash".into(), sweep.hash.clone()),
-            KeyValue::new("aeolian.shard".into(), format!("{}/{}", shard.0, shard.1)),
-        ];
-        if let Some(c) = GIT_COMMIT {
-            meta.push(KeyValue::new("aeolian.git_commit".into(), c.to_string()));
-        }
-        // A runs part holds one or a few rows: zstd on a column of a few numbers only adds its
-        // frame (and starting a compressor per column chunk was half the writer's CPU), so the
-        // scalar columns are stored plain and zstd goes where the bytes are, the text columns.
-        let mut rb = WriterProperties::builder()
-            .set_compression(Compression::UNCOMPRESSED)
-            .set_key_value_metadata(Some(meta.clone()));
-        for c in ["scene_json", "outcome_json", "error"] {
-            rb = rb.set_column_compression(
-                ColumnPath::from(c),
-                Compression::ZSTD(ZstdLevel::try_new(3)?),
-            );
-        }
-        let props = rb.build();
-        // Histories are long float columns: a dictionary would never pay (every sample differs)
-        // and costs a hash per value before it gives up; byte-stream-split lets zstd see the
-        // slowly changing exponent bytes together.
-        let mut hb = WriterProperties::builder()
-            .set_compression(Compression::ZSTD(ZstdLevel::try_new(1)?))
-            .set_key_value_metadata(Some(meta))
-            .set_statistics_enabled(EnabledStatistics::Chunk);
-        for c in ["t_s", "y_m", "z_m"] {
-            hb = hb
-                .set_column_dictionary_enabled(ColumnPath::from(c), false)
-                .set_column_encoding(ColumnPath::from(c), Encoding::BYTE_STREAM_SPLIT);
-        }
-        let hist_props = hb.build();
+        let meta = provenance(&sweep.name, &sweep.hash, &format!("{}/{}", shard.0, shard.1));
+        let (props, hist_props) = (runs_props(&meta)?, histories_props(&meta)?);
         let store = Store {
             dir: dir.to_path_buf(),
             runs_dir,
@@ -459,16 +730,8 @@ impl Store {
         schema: &SchemaRef,
         props: &WriterProperties,
         batches: impl Iterator<Item = Result<RecordBatch>>,
-    ) -> Result<PathBuf> {
-        let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
-        let f = File::create(&tmp).with_context(|| format!("cannot create {}", tmp.display()))?;
-        let mut w = ArrowWriter::try_new(f, schema.clone(), Some(props.clone()))?;
-        for b in batches {
-            w.write(&b?)?;
-        }
-        w.into_inner()
-            .with_context(|| format!("cannot finish {}", tmp.display()))?;
-        Ok(tmp)
+    ) -> Result<(PathBuf, String)> {
+        write_part_file(dir, name, schema, props, batches)
     }
 
     /// Adds a finished run to the part being built. Its histories are encoded into the part's
@@ -476,14 +739,13 @@ impl Store {
     /// [`commit`](Store::commit) has little left to do; the row waits for the commit.
     pub fn append(&mut self, r: RunResult) -> Result<()> {
         if self.open.is_none() {
-            let tmp = self.hist_dir.join(format!(
-                ".part-{}-{:06}.parquet.{}.tmp",
-                self.shard_tag,
-                self.next_seq,
-                std::process::id()
-            ));
-            let f =
-                File::create(&tmp).with_context(|| format!("cannot create {}", tmp.display()))?;
+            let tmp = self.hist_dir.join(tmp_name(&format!(
+                "part-{}-{:06}.parquet",
+                self.shard_tag, self.next_seq
+            )));
+            let f = HashingWriter::new(
+                File::create(&tmp).with_context(|| format!("cannot create {}", tmp.display()))?,
+            );
             let writer =
                 ArrowWriter::try_new(f, self.hist_schema.clone(), Some(self.hist_props.clone()))?;
             self.open = Some(OpenPart {
@@ -512,16 +774,18 @@ impl Store {
         let Some(part) = self.open.take() else {
             return Ok(Vec::new());
         };
-        part.writer
+        let hist_digest = part
+            .writer
             .into_inner()
-            .with_context(|| format!("cannot finish {}", part.hist_tmp.display()))?;
+            .with_context(|| format!("cannot finish {}", part.hist_tmp.display()))?
+            .finish();
         let name = loop {
             let name = format!("part-{}-{:06}.parquet", self.shard_tag, self.next_seq);
             self.next_seq += 1;
             if self.runs_dir.join(&name).exists() {
                 continue;
             }
-            match publish(&part.hist_tmp, &self.hist_dir.join(&name)) {
+            match publish_part(&part.hist_tmp, &self.hist_dir.join(&name), &hist_digest) {
                 Ok(()) => break name,
                 Err(e) if e.kind() == io::ErrorKind::AlreadyExists => continue,
                 Err(e) => {
@@ -534,7 +798,7 @@ impl Store {
         self.unsynced.push(self.hist_dir.join(&name));
         let rows: Vec<&RunRow> = part.rows.iter().collect();
         let batch = runs_batch(&self.runs_schema, &self.axes, &rows)?;
-        let tmp = self.write_file(
+        let (tmp, digest) = self.write_file(
             &self.runs_dir,
             &name,
             &self.runs_schema.clone(),
@@ -542,7 +806,8 @@ impl Store {
             std::iter::once(Ok(batch)),
         )?;
         let dest = self.runs_dir.join(&name);
-        publish(&tmp, &dest).with_context(|| format!("cannot publish {}", dest.display()))?;
+        publish_part(&tmp, &dest, &digest)
+            .with_context(|| format!("cannot publish {}", dest.display()))?;
         self.unsynced.push(dest);
         Ok(part.rows.into_iter().map(|r| r.run_id).collect())
     }

@@ -161,6 +161,9 @@ fn a_written_part_has_the_old_schema_and_metadata() {
         assert_eq!(
             keys,
             [
+                "aeolian.command_line",
+                "aeolian.created_utc",
+                "aeolian.host",
                 "aeolian.shard",
                 "aeolian.sweep_hash",
                 "aeolian.sweep_name",

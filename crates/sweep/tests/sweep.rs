@@ -148,6 +148,15 @@ fn jobs_1_equals_jobs_2_and_shards_equal_unsharded() {
             ..Default::default()
         },
     );
+    // Each shard writes its own parts.
+    let names = || -> Vec<String> {
+        std::fs::read_dir(sh.join("runs"))
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .filter(|n| !n.starts_with('.'))
+            .collect()
+    };
+    assert!(names().iter().all(|n| n.starts_with("part-0of2-")) && r0.compacted.is_none());
     let r1 = run_with(
         &sweep,
         &sh,
@@ -157,21 +166,15 @@ fn jobs_1_equals_jobs_2_and_shards_equal_unsharded() {
             ..Default::default()
         },
     );
+    // The last shard to finish found every run stored and compacted the dataset.
+    assert!(r1.compacted.is_some(), "{r1}");
+    assert!(names().iter().all(|n| n.starts_with("part-c")), "{:?}", names());
     assert_eq!(r0.total + r1.total, 35);
     assert!(r0.total > 0 && r1.total > 0);
     assert_eq!(
         rows_a,
         rows_less_wall(&sh),
         "shards 0/2 + 1/2 differ from the unsharded dataset"
-    );
-    // Each shard wrote its own parts.
-    let names: Vec<String> = std::fs::read_dir(sh.join("runs"))
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    assert!(
-        names.iter().any(|n| n.starts_with("part-0of2-"))
-            && names.iter().any(|n| n.starts_with("part-1of2-"))
     );
 }
 
@@ -622,5 +625,183 @@ fn readers_keep_a_run_stored_twice_once() {
     let id = s(&before[0], "run_id").to_string();
     let h = read_histories(&out, &id).unwrap();
     assert!(h[0].t_s.windows(2).all(|w| w[0] < w[1]), "histories doubled");
+}
+
+
+/// Bytes flipped inside a data page (size unchanged, the part still decodes, one value is
+/// different): `check` says so, a resume moves the part to quarantine/ and reruns its run.
+#[test]
+fn a_flipped_byte_in_a_data_page_is_caught_and_the_run_redone() {
+    use aeolian_sweep::check::check;
+    use parquet::file::reader::{FileReader, SerializedFileReader};
+    let dir = tempfile::tempdir().unwrap();
+    let sweep = write_sweep(
+        dir.path(),
+        "flip",
+        &format!("[axes]\n\"wind.speed_mps\" = [1.0, 2.0, 3.0]\n{TINY_SCENE}"),
+    );
+    let out = dir.path().join("out");
+    run(&sweep, &out, 1);
+    let before = rows_less_wall(&out);
+    let rep = check(&out).unwrap();
+    assert!(rep.ok(), "{rep}");
+    assert_eq!((rep.runs, rep.planned), (3, 3));
+    // The last byte of the `amplitude_max_m` column chunk: inside its (plain, uncompressed)
+    // data page, the top byte of a float.
+    let part = aeolian_sweep::store::parts(&out.join("runs")).unwrap()[0].clone();
+    let reader = SerializedFileReader::new(std::fs::File::open(&part).unwrap()).unwrap();
+    let rg = reader.metadata().row_group(0);
+    let c = (0..rg.num_columns())
+        .map(|i| rg.column(i))
+        .find(|c| c.column_path().string() == "amplitude_max_m")
+        .unwrap();
+    let (start, len) = c.byte_range();
+    let orig = std::fs::read(&part).unwrap();
+    let amplitudes = |p: &Path| -> Option<Vec<Option<f64>>> {
+        let (_, b) = aeolian_sweep::store::read_part(p, Some(&["amplitude_max_m"])).ok()?;
+        let a = b[0].column(0).as_any().downcast_ref::<arrow::array::Float64Array>()?;
+        Some(a.iter().collect())
+    };
+    let want = amplitudes(&part).unwrap();
+    // From the chunk's end backwards, the first byte whose flip still decodes but changes a
+    // value (the top byte of a float in the page): the corruption no footer check sees.
+    let mut flipped = false;
+    for at in (start..start + len).rev() {
+        let mut bytes = orig.clone();
+        bytes[at as usize] ^= 0x40;
+        std::fs::write(&part, &bytes).unwrap();
+        if amplitudes(&part).is_some_and(|a| a != want) {
+            flipped = true;
+            break;
+        }
+    }
+    assert!(flipped, "no byte of the chunk changes a value and still decodes");
+    assert_ne!(rows_less_wall(&out), before, "the flip changed nothing");
+    let rep = check(&out).unwrap();
+    assert!(!rep.ok() && rep.to_string().contains("differ from their checksum"), "{rep}");
+    let again = run(&sweep, &out, 1);
+    assert!(again.ran >= 1 && !again.quarantined.is_empty(), "{again}");
+    assert_eq!(rows_less_wall(&out), before);
+    assert!(check(&out).unwrap().ok());
+    // A histories part too.
+    let h = aeolian_sweep::store::parts(&out.join("histories")).unwrap()[0].clone();
+    let mut bytes = std::fs::read(&h).unwrap();
+    let mid = bytes.len() / 2;
+    bytes[mid] ^= 0x01;
+    std::fs::write(&h, &bytes).unwrap();
+    assert!(!check(&out).unwrap().ok());
+    run(&sweep, &out, 1);
+    assert_eq!(rows_less_wall(&out), before);
+    assert!(check(&out).unwrap().ok());
+}
+
+#[test]
+fn check_finds_duplicates_missing_runs_and_foreign_files() {
+    use aeolian_sweep::check::check;
+    let dir = tempfile::tempdir().unwrap();
+    let sweep = write_sweep(
+        dir.path(),
+        "chk",
+        &format!("[axes]\n\"wind.speed_mps\" = [1.0, 2.0, 3.0]\n{TINY_SCENE}"),
+    );
+    let out = dir.path().join("out");
+    run(&sweep, &out, 1);
+    assert!(check(&out).unwrap().ok());
+    let runs = aeolian_sweep::store::parts(&out.join("runs")).unwrap();
+    // A foreign file in runs/.
+    std::fs::write(out.join("runs/notes.txt"), "mine").unwrap();
+    let t = check(&out).unwrap().to_string();
+    assert!(t.contains("runs/notes.txt"), "{t}");
+    std::fs::remove_file(out.join("runs/notes.txt")).unwrap();
+    // A run stored twice (with checksums, so only the duplicate is wrong).
+    for d in ["runs", "histories"] {
+        let from = aeolian_sweep::store::parts(&out.join(d)).unwrap()[0].clone();
+        let to = out.join(d).join("part-7of9-000000.parquet");
+        std::fs::copy(&from, &to).unwrap();
+        std::fs::copy(aeolian_sweep::store::sidecar(&from), aeolian_sweep::store::sidecar(&to))
+            .unwrap();
+    }
+    let rep = check(&out).unwrap();
+    assert!(rep.to_string().contains("more than once") && rep.problems.len() == 1, "{rep}");
+    for d in ["runs", "histories"] {
+        let p = out.join(d).join("part-7of9-000000.parquet");
+        std::fs::remove_file(aeolian_sweep::store::sidecar(&p)).unwrap();
+        std::fs::remove_file(p).unwrap();
+    }
+    // A missing run (its part removed with its checksum and partner).
+    let name = runs[0].file_name().unwrap().to_owned();
+    for d in ["runs", "histories"] {
+        let p = out.join(d).join(&name);
+        std::fs::remove_file(aeolian_sweep::store::sidecar(&p)).unwrap();
+        std::fs::remove_file(p).unwrap();
+    }
+    let rep = check(&out).unwrap();
+    assert!(rep.to_string().contains("not stored"), "{rep}");
+    run(&sweep, &out, 1);
+    let rep = check(&out).unwrap();
+    assert!(rep.ok(), "{rep}");
+}
+
+/// `compact` merges the parts (one runs part per run here) into one pair of files, keeps every
+/// run once with the same values, and a resume and `check` work on the result.
+#[test]
+fn compact_then_resume() {
+    use aeolian_sweep::check::check;
+    use aeolian_sweep::compact::compact;
+    let dir = tempfile::tempdir().unwrap();
+    let sweep = write_sweep(
+        dir.path(),
+        "cmp",
+        &format!("[axes]\n\"wind.speed_mps\" = [1.0, 1.5, 2.0, 2.5, 3.0, 3.5]\n{TINY_SCENE}"),
+    );
+    let out = dir.path().join("out");
+    let rep = run_with(
+        &sweep,
+        &out,
+        SweepOptions {
+            jobs: Some(1),
+            no_compact: true,
+            ..Default::default()
+        },
+    );
+    assert!(rep.compacted.is_none());
+    let before = rows_less_wall(&out);
+    let n_before = aeolian_sweep::store::parts(&out.join("runs")).unwrap().len();
+    let hist_before: Vec<_> = before
+        .iter()
+        .map(|r| read_histories(&out, s(r, "run_id")).unwrap())
+        .collect();
+    let c = compact(&out).unwrap();
+    assert_eq!((c.parts_before, c.parts_after, c.runs), (n_before, 1, 6), "{c}");
+    assert_eq!(aeolian_sweep::store::parts(&out.join("runs")).unwrap().len(), 1);
+    assert_eq!(aeolian_sweep::store::parts(&out.join("histories")).unwrap().len(), 1);
+    assert_eq!(rows_less_wall(&out), before);
+    for (r, h) in before.iter().zip(&hist_before) {
+        assert_eq!(&read_histories(&out, s(r, "run_id")).unwrap(), h);
+    }
+    let rep = check(&out).unwrap();
+    assert!(rep.ok(), "{rep}");
+    let again = run(&sweep, &out, 1);
+    assert_eq!((again.skipped, again.ran), (6, 0));
+    // A resume adds new runs beside the compacted part; the next compaction merges them in.
+    let more = write_sweep(
+        dir.path(),
+        "cmp",
+        &format!("[axes]\n\"wind.speed_mps\" = [1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0]\n{TINY_SCENE}"),
+    );
+    let r = run_with(
+        &more,
+        &out,
+        SweepOptions {
+            jobs: Some(1),
+            force: true,
+            ..Default::default()
+        },
+    );
+    assert_eq!((r.skipped, r.ran), (6, 1));
+    assert!(r.compacted.is_some(), "{r}");
+    assert_eq!(aeolian_sweep::store::parts(&out.join("runs")).unwrap().len(), 1);
+    assert_eq!(rows_less_wall(&out).len(), 7);
+    assert!(check(&out).unwrap().ok());
 }
 
