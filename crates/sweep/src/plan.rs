@@ -2,12 +2,12 @@
 //! checks that must fail before anything runs (a path that is no scene key, a value of the wrong
 //! type).
 
-use crate::grid::{describe, expand, Point};
+use crate::grid::{count_points, describe, shard_points, Point};
 use crate::spec::{column_name, hex, Sweep, SweepError};
 use aeolian_solver::{set_path, Scene, SceneError};
 use rayon::prelude::*;
 use sha2::{Digest, Sha256};
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 
 /// One distinct run.
 #[derive(Clone, Debug)]
@@ -57,8 +57,22 @@ pub struct Plan {
 impl Plan {
     /// Expands, resolves and checks a sweep. Uses the current rayon pool for resolving.
     pub fn new(sweep: &Sweep, standard_columns: &[&str]) -> Result<Plan, SweepError> {
+        Plan::for_shard(sweep, standard_columns, (0, 1))
+    }
+
+    /// The plan of shard `k` of `n` only: the points whose raw grid index is k mod n
+    /// ([`crate::grid::shard_points`]), resolved; time and memory go with the shard, not the
+    /// grid (`points` is still the whole sweep's, counted without building them). A scene that
+    /// two points of different shards give is claimed by whichever writer gets to it first
+    /// ([`crate::claim`]).
+    pub fn for_shard(
+        sweep: &Sweep,
+        standard_columns: &[&str],
+        shard: (usize, usize),
+    ) -> Result<Plan, SweepError> {
         precheck(sweep)?;
-        let points = expand(sweep);
+        let total = if shard.1 == 1 { None } else { Some(count_points(sweep)) };
+        let points = shard_points(sweep, shard);
         let resolved: Vec<Resolved> =
             points.par_iter().map(|p| resolve_point(sweep, p)).collect();
         let mut runs = Vec::new();
@@ -76,15 +90,10 @@ impl Plan {
         let axes = axis_columns(sweep, standard_columns);
         Ok(Plan {
             runs,
-            points: points.len(),
+            points: total.unwrap_or(points.len()),
             axes,
         })
     }
-}
-
-/// The shard (of `n`) a run id falls in: its 64-bit value mod n.
-pub fn shard_of(run_id: &str, n: usize) -> usize {
-    (u64::from_str_radix(&run_id[..16.min(run_id.len())], 16).unwrap_or(0) % n as u64) as usize
 }
 
 /// The scene document of a point: the base with the point's keys set.
@@ -183,12 +192,20 @@ fn precheck(sweep: &Sweep) -> Result<(), SweepError> {
             }
         }
         for a in g.dims.iter().flat_map(|d| &d.axes) {
-            let mut tried: Vec<&toml::Value> = Vec::new();
+            // One value of each kind is enough to find a key that does not exist or a type it
+            // does not take (a number out of range is a point's error, not the file's): numbers
+            // by their type, the rest (strings name variants) by value. A set, not a list
+            // searched for each value: an axis of 10⁶ values is checked in linear time.
+            let mut tried: HashSet<String> = HashSet::new();
             for v in &a.values {
-                if tried.contains(&v) {
+                let kind = match v {
+                    toml::Value::Integer(_) => "int".to_string(),
+                    toml::Value::Float(_) => "float".to_string(),
+                    other => other.to_string(),
+                };
+                if !tried.insert(kind) {
                     continue;
                 }
-                tried.push(v);
                 let mut d = doc.clone();
                 set_path(&mut d, &a.path, v.clone()).map_err(|m| SweepError {
                     file: sweep.file.clone(),

@@ -1,7 +1,7 @@
 //! Running a sweep: plan, skip what is stored, rayon over the rest, a writer thread batching
 //! finished runs into parts, progress, Ctrl-C, `--fail-fast`.
 
-use crate::plan::{shard_of, Plan, Planned};
+use crate::plan::{Plan, Planned};
 use crate::progress::Progress;
 use crate::row::{invalid_row, outcome_row, panicked_row, RunResult, STANDARD_COLUMNS};
 use crate::spec::Sweep;
@@ -337,12 +337,8 @@ pub fn run_sweep(sweep_path: &Path, opts: &SweepOptions) -> Result<SweepReport> 
         .num_threads(jobs)
         .thread_name(|i| format!("aeolian-run-{i}"))
         .build()?;
-    let plan = pool.install(|| Plan::new(&sweep, STANDARD_COLUMNS))?;
-    let mine: Vec<&Planned> = plan
-        .runs
-        .iter()
-        .filter(|p| shard_of(&p.run_id, shard.1) == shard.0)
-        .collect();
+    let plan = pool.install(|| Plan::for_shard(&sweep, STANDARD_COLUMNS, shard))?;
+    let mine: Vec<&Planned> = plan.runs.iter().collect();
     let out_dir = opts
         .out
         .clone()
@@ -565,7 +561,14 @@ pub fn run_sweep(sweep_path: &Path, opts: &SweepOptions) -> Result<SweepReport> 
     } else {
         let mut st = stored_ids.lock().unwrap_or_else(|e| e.into_inner());
         st.refresh();
-        let all = plan.runs.iter().all(|p| st.ids.contains(&p.run_id));
+        // This shard's plan is the sweep's when unsharded; else the whole sweep is planned now
+        // (as much as one unsharded start costs), and only when this shard is whole.
+        let all = if shard.1 == 1 {
+            plan.runs.iter().all(|p| st.ids.contains(&p.run_id))
+        } else {
+            pool.install(|| Plan::new(&sweep, STANDARD_COLUMNS))
+                .is_ok_and(|whole| whole.runs.iter().all(|p| st.ids.contains(&p.run_id)))
+        };
         drop(st);
         if all && !crate::compact::is_compact(&out_dir).unwrap_or(true)
             && crate::claim::live_claims(&out_dir).is_ok_and(|l| l.is_empty())

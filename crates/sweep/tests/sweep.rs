@@ -805,3 +805,32 @@ fn compact_then_resume() {
     assert!(check(&out).unwrap().ok());
 }
 
+/// A grid of 10⁷ points (the most a sweep may have): one shard is planned alone, resolving only
+/// its own points, so it starts at once; the shards of a smaller grid with the "none" rule and a
+/// repeated value are its runs, each in one shard.
+#[test]
+fn a_ten_million_point_grid_plans_one_shard_cheaply() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = write_sweep(dir.path(), "big", &format!("[axes]\n\"wind.speed_mps\" = {{ start = 1.0, stop = 10.99, step = 0.01 }}\n\"span.tension_pct_rts\" = {{ start = 15.0, stop = 24.9, step = 0.1 }}\n\"time.duration_s\" = {{ start = 0.5, stop = 10.4, step = 0.1 }}\n{TINY_SCENE}"));
+    let sweep = Sweep::load(&p).unwrap();
+    let plan = Plan::for_shard(&sweep, STANDARD_COLUMNS, (7, 2000)).unwrap();
+    assert_eq!(plan.points, 10_000_000);
+    assert_eq!(plan.runs.len(), 5_000);
+    assert!(plan.runs.iter().all(|r| r.scene.is_ok()));
+
+    let p = write_sweep(dir.path(), "small", &format!("[axes]\n\"wind.speed_mps\" = [2.0, 3.0, 3.0]\n\"dampers.type\" = [\"none\", \"FR-3\", \"FR-4\"]\n\"dampers.position_m\" = [1.0, 2.0, 3.0]\n{TINY_SCENE}"));
+    let sweep = Sweep::load(&p).unwrap();
+    let whole = Plan::new(&sweep, STANDARD_COLUMNS).unwrap();
+    assert_eq!((whole.points, whole.runs.len()), (14, 14));
+    for n in [2, 3, 5, 16] {
+        let mut ids: Vec<String> = (0..n)
+            .flat_map(|k| Plan::for_shard(&sweep, STANDARD_COLUMNS, (k, n)).unwrap().runs)
+            .map(|r| r.run_id)
+            .collect();
+        ids.sort();
+        let mut want: Vec<String> = whole.runs.iter().map(|r| r.run_id.clone()).collect();
+        want.sort();
+        assert_eq!(ids, want, "{n} shards");
+    }
+}
+
