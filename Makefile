@@ -12,13 +12,14 @@ build:
 ## The main job: the paper's sweep (Tables III and IV) on the embedded default scene into a local
 ## Parquet dataset, then our amplitudes beside the paper's.
 run: build
-	$(BIN) sweep sweeps/paper.toml --out results/paper || [ $$? -eq 1 ]
+	$(BIN) sweep sweeps/paper.toml --out results/paper || [ $$? -eq 3 ]
 	$(BIN) tables results/paper
 
 ## Every test, in release mode (the physics tests need it).
 test: build
 	$(CARGO) test --release --workspace
 	tests/python/run.sh $(BIN)
+	tests/slurm/run.sh $(BIN)
 
 ## Speed: particle-steps/s against the plain reference step, and with dampers against without.
 bench:

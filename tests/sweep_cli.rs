@@ -146,9 +146,10 @@ fn failures_are_rows_and_the_exit_status_says_so() {
     );
     let out = dir.path().join("out");
     let o = sweep(&[p(&s), "--out", p(&out), "--jobs", "2"]);
+    // 3: the dataset is whole, some runs failed (1 is for runs left undone).
     assert_eq!(
         o.status.code(),
-        Some(1),
+        Some(3),
         "{}",
         String::from_utf8_lossy(&o.stderr)
     );

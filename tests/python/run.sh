@@ -41,8 +41,9 @@ else
     SWEEP=("$EXAMPLE")
 fi
 # Two shards into one directory, so the readers see several part files (and failed rows).
-"${SWEEP[@]}" "$WORK/small.toml" --out "$WORK/ds" --shard 0/2 --jobs 2 || [ $? -eq 1 ]
-"${SWEEP[@]}" "$WORK/small.toml" --out "$WORK/ds" --shard 1/2 --jobs 2 || [ $? -eq 1 ]
+# Exit 3: the shard is whole, with failed runs (the small sweep has diverging ones).
+"${SWEEP[@]}" "$WORK/small.toml" --out "$WORK/ds" --shard 0/2 --jobs 2 || [ $? -eq 3 ]
+"${SWEEP[@]}" "$WORK/small.toml" --out "$WORK/ds" --shard 1/2 --jobs 2 || [ $? -eq 3 ]
 # What a killed writer leaves (hidden temporaries) must not trouble a reader.
 printf 'half a part' > "$WORK/ds/runs/.part-0of2-000099.parquet.12345.tmp"
 printf 'half a part' > "$WORK/ds/histories/.part-0of2-000099.parquet.12345.tmp"

@@ -5,6 +5,9 @@
 //! `cargo run --release -p aeolian-sweep --example sweep -- expect DIR` prints what the Rust side
 //! reads from a dataset (row count, columns in order, one row's values, history rows) as JSON,
 //! for `tests/python/read_dataset.py` to check the Python readers against.
+//! `cargo run --release -p aeolian-sweep --example sweep -- rows DIR` prints every runs row but
+//! its timing (`wall_s`), one JSON object a line, sorted by run id (two datasets of one sweep
+//! print the same: `tests/slurm/run.sh` compares a job array's with one process's).
 
 use aeolian_sweep::store::{parts, read_part};
 use aeolian_sweep::{parse_shard, plot, read_runs, run_sweep, SweepOptions};
@@ -34,6 +37,14 @@ fn real_main() -> anyhow::Result<u8> {
             rest.get(2).map(String::as_str),
         )?;
         eprintln!("wrote {}", rest[1]);
+        return Ok(0);
+    }
+    if first == "rows" {
+        anyhow::ensure!(rest.len() == 1, "usage: sweep rows DIR");
+        for mut r in read_runs(Path::new(&rest[0]))? {
+            r.remove("wall_s");
+            println!("{}", serde_json::Value::Object(r));
+        }
         return Ok(0);
     }
     if first == "expect" {

@@ -40,6 +40,9 @@ pub struct SweepOptions {
     pub no_compact: bool,
 }
 
+/// The exit status of a sweep whose shard is whole but has failed runs.
+pub const EXIT_FAILED_RUNS: u8 = 3;
+
 /// A run whose status is not "ok", as the end-of-sweep summary lists it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Failure {
@@ -110,13 +113,17 @@ pub struct SweepReport {
 }
 
 impl SweepReport {
-    /// Suggested exit status: 0 all runs ok and done, 1 failures (or left undone by
-    /// `--fail-fast`), 130 stopped by Ctrl-C.
+    /// Suggested exit status: 0 the shard is whole and every run ok; [`EXIT_FAILED_RUNS`] (3)
+    /// the shard is whole but some runs failed (failures are data: rows with their status and
+    /// error); 1 runs left undone (`--fail-fast`); 130 stopped by Ctrl-C. A batch script treats
+    /// 0 and 3 alike (the dataset is complete), so an `afterok` job still starts.
     pub fn exit_code(&self) -> u8 {
         if self.interrupted {
             130
-        } else if self.failed > 0 || self.cancelled {
+        } else if self.cancelled {
             1
+        } else if self.failed > 0 {
+            EXIT_FAILED_RUNS
         } else {
             0
         }

@@ -186,7 +186,7 @@ fn diverged_and_invalid_runs_are_rows_and_the_sweep_goes_on() {
     let rep = run(&sweep, &out, 2);
     assert_eq!((rep.total, rep.ran), (4, 4));
     assert_eq!(rep.failed, 3);
-    assert_eq!(rep.exit_code(), 1);
+    assert_eq!(rep.exit_code(), 3, "whole, with failed runs");
     let rows = read_runs(&out).unwrap();
     let count = |st: &str| rows.iter().filter(|r| s(r, "status") == st).count();
     assert_eq!(
@@ -239,7 +239,7 @@ fn diverged_and_invalid_runs_are_rows_and_the_sweep_goes_on() {
     let again = run(&sweep, &out, 2);
     assert_eq!(
         (again.skipped, again.ran, again.failed, again.exit_code()),
-        (4, 0, 3, 1)
+        (4, 0, 3, 3)
     );
 }
 
