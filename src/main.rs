@@ -16,10 +16,22 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use summary::{EbmSummary, RunSummary};
 
+/// `aeolian --version`: the version and the git commit it was built from.
+fn version() -> &'static str {
+    Box::leak(
+        format!(
+            "{} (commit {})",
+            env!("CARGO_PKG_VERSION"),
+            aeolian_sweep::store::GIT_COMMIT.unwrap_or("unknown")
+        )
+        .into_boxed_str(),
+    )
+}
+
 #[derive(Parser)]
 #[command(
     name = "aeolian",
-    version,
+    version = version(),
     about = "Aeolian vibration of overhead conductors and Stockbridge dampers (finite particle method)"
 )]
 struct Cli {
@@ -190,7 +202,7 @@ fn main() -> ExitCode {
         } => load_scene_untimed(&scene, &sets)
             .and_then(|s| wind_power_report::run(&s, json, out.as_deref())),
         Cmd::Check { dir } => aeolian_sweep::check::check(&dir).map(|r| {
-            print!("{r}");
+            emit(&r);
             ExitCode::from(if r.ok() { 0 } else { 1 })
         }),
         Cmd::Compact { dir } => aeolian_sweep::compact::compact(&dir).map(|r| {
@@ -198,7 +210,7 @@ fn main() -> ExitCode {
             ExitCode::SUCCESS
         }),
         Cmd::Tables { dir } => aeolian_sweep::paper::Tables::read(&dir).map(|t| {
-            print!("{t}");
+            emit(&t);
             ExitCode::SUCCESS
         }),
         Cmd::Damper {
@@ -223,6 +235,20 @@ fn main() -> ExitCode {
             eprintln!("error: {e:#}");
             ExitCode::from(2)
         }
+    }
+}
+
+/// Writes to stdout. A reader that closed the pipe (`aeolian tables DIR | head`) ends the
+/// output quietly with status 0, never a panic.
+fn emit(text: impl std::fmt::Display) {
+    use std::io::Write;
+    let mut o = std::io::stdout().lock();
+    if let Err(e) = write!(o, "{text}").and_then(|()| o.flush()) {
+        if e.kind() == std::io::ErrorKind::BrokenPipe {
+            std::process::exit(0);
+        }
+        eprintln!("error: cannot write the output: {e}");
+        std::process::exit(2);
     }
 }
 
@@ -265,15 +291,12 @@ fn cmd_run(path: &Path, sets: &[String], json: bool, out: Option<&Path>) -> Resu
         run_dir::write_run_dir(dir, &scene, &outcome, &summary)?;
     }
     if json {
-        println!("{summary}");
+        emit(format!("{summary}\n"));
     } else {
-        print!(
-            "{}",
-            RunSummary {
-                scene: &scene,
-                outcome: &outcome
-            }
-        );
+        emit(RunSummary {
+            scene: &scene,
+            outcome: &outcome,
+        });
     }
     Ok(if outcome.status == Status::Ok {
         ExitCode::SUCCESS
@@ -291,9 +314,9 @@ fn cmd_ebm(path: &Path, sets: &[String], json: bool) -> Result<ExitCode> {
     };
     let r = solve_ebm(&scene, &scene.ebm).map_err(|e| anyhow::anyhow!("{from}: {e}"))?;
     if json {
-        println!("{}", serde_json::to_string_pretty(&r)?);
+        emit(format!("{}\n", serde_json::to_string_pretty(&r)?));
     } else {
-        print!("{}", EbmSummary(&r));
+        emit(EbmSummary(&r));
     }
     Ok(ExitCode::SUCCESS)
 }
@@ -340,9 +363,9 @@ fn cmd_damper(
         damper_report::write_dir(dir, &reports)?;
     }
     if json {
-        println!("{}", damper_report::to_json(&reports)?);
+        emit(format!("{}\n", damper_report::to_json(&reports)?));
     } else {
-        reports.iter().for_each(|r| print!("{r}"));
+        reports.iter().for_each(emit);
     }
     Ok(ExitCode::SUCCESS)
 }

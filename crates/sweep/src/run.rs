@@ -292,6 +292,17 @@ pub fn parse_shard(text: &str) -> Result<(usize, usize)> {
     Ok((k, n))
 }
 
+/// A run's expected cost for the ETA: particles × steps (0 for an invalid point).
+fn scene_cost(scene: Option<&aeolian_solver::Scene>) -> f64 {
+    scene.map_or(0.0, |s| {
+        (s.mesh.elements as f64 + 1.0) * (s.time.duration_s / s.time.step_s).max(1.0)
+    })
+}
+
+fn expected_cost(p: &Planned) -> f64 {
+    scene_cost(p.scene.as_ref().ok())
+}
+
 /// How often a sweep waiting for runs that other live writers hold looks again.
 const HELD_POLL: Duration = Duration::from_millis(500);
 
@@ -399,7 +410,8 @@ pub fn run_sweep(sweep_path: &Path, opts: &SweepOptions) -> Result<SweepReport> 
     });
     register(&flags);
     let (tx, rx) = sync_channel::<RunResult>(4 * jobs + 16);
-    let progress = Progress::new(todo.len(), &label);
+    let cost_total: f64 = todo.iter().map(|p| expected_cost(p)).sum();
+    let progress = Progress::new(todo.len(), cost_total, jobs, &label);
     let axes = &plan.axes;
     let fail_fast = opts.fail_fast;
     let stop = &flags.stop;
@@ -669,7 +681,7 @@ fn writer_loop(
                 r: RunResult,
                 stats: &mut WriterStats|
      -> Result<()> {
-        progress.inc(r.failed());
+        progress.inc(r.failed(), scene_cost(r.row.scene.as_ref()));
         stats.ran += 1;
         if r.failed() {
             stats

@@ -291,10 +291,18 @@ fn resume_skips_stored_runs_and_cleans_leftovers() {
         b"half a file",
     )
     .unwrap();
+    // What a kill 4 ms after the start leaves: the sweep file's temporary (its writer is dead:
+    // no process 2147483000 here). A live writer's temporary (ours) is left alone.
+    std::fs::write(out.join(".sweep.toml.2147483000.tmp"), b"half").unwrap();
+    let live = format!(".sweep.toml.{}.tmp", std::process::id());
+    std::fs::write(out.join(&live), b"half").unwrap();
     let rep = run(&sweep, &out, 2);
     assert_eq!((rep.skipped, rep.ran), (3, 0));
     assert!(!out.join("histories/part-0of1-000099.parquet").exists());
     assert!(!out.join("runs/.part-0of1-000100.parquet.1234.tmp").exists());
+    assert!(!out.join(".sweep.toml.2147483000.tmp").exists());
+    assert!(out.join(&live).exists());
+    std::fs::remove_file(out.join(&live)).unwrap();
     // Comments and layout do not make it another sweep.
     std::fs::write(
         &sweep,

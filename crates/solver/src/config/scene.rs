@@ -104,7 +104,7 @@ impl Scene {
         let mut doc: toml::Table = text.parse().map_err(|e: toml::de::Error| SceneError {
             file: file.into(),
             key: "(file)".into(),
-            message: format!("not valid TOML: {}", e.message()),
+            message: format!("not valid TOML{}: {}", toml_place(text, &e), e.message()),
         })?;
         for (path, value) in sets {
             set_path(&mut doc, path, parse_value(value)).map_err(|message| SceneError {
@@ -242,3 +242,19 @@ fn resolve(raw: RawScene, file: &str) -> Result<Scene, SceneError> {
         three_d,
     })
 }
+
+/// Where a TOML syntax error is: ` at line L, column C (`the line`)`, so an error whose
+/// message names no key (an integer beyond i64) still shows it.
+pub(crate) fn toml_place(text: &str, e: &toml::de::Error) -> String {
+    let Some(span) = e.span() else {
+        return String::new();
+    };
+    let start = span.start.min(text.len());
+    let before = &text[..start];
+    let line = before.matches('\n').count() + 1;
+    let line_start = before.rfind('\n').map_or(0, |i| i + 1);
+    let column = text[line_start..start].chars().count() + 1;
+    let src = text[line_start..].lines().next().unwrap_or("").trim();
+    format!(" at line {line}, column {column} (`{src}`)")
+}
+

@@ -1,0 +1,88 @@
+//! Edges of bad input and of output through the CLI: TOML syntax errors with their line and
+//! column (and the line, so an integer beyond i64 names its key), no panic on a closed pipe,
+//! `aeolian check` and `compact` exit statuses, `--version` with the commit.
+
+use std::io::Read;
+use std::path::Path;
+use std::process::{Command, Stdio};
+
+const BIN: &str = env!("CARGO_BIN_EXE_aeolian");
+
+const TINY: &str = "[scene]\nspan = { length_m = 20.0, tension_pct_rts = 20.0 }\nmesh = { element_length_m = 1.0 }\ntime = { duration_s = 0.5 }\nwind = { speed_mps = 2.0 }\n";
+
+fn aeolian(args: &[&str]) -> std::process::Output {
+    Command::new(BIN).args(args).output().unwrap()
+}
+
+#[test]
+fn toml_errors_say_line_and_column_and_an_i64_overflow_its_key() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("bad.toml");
+    std::fs::write(&p, "[span]\nlength_m = 100.0\ntension_pct_rts = = 20\n").unwrap();
+    let o = aeolian(&["run", p.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("bad.toml") && err.contains("line 3, column"), "{err}");
+    std::fs::write(&p, "[conductor]\nmass_kg_per_m = 99999999999999999999\n").unwrap();
+    let o = aeolian(&["run", p.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("line 2") && err.contains("mass_kg_per_m"), "{err}");
+}
+
+#[test]
+fn a_closed_pipe_is_no_panic() {
+    // `aeolian damper FR-3 --points 20000 --json | head -c 16` (5 MB): the reader goes away
+    // long before the end, as with `aeolian tables DIR | head`.
+    let mut child = Command::new(BIN)
+        .args(["damper", "FR-3", "--points", "20000", "--json"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut out = child.stdout.take().unwrap();
+    let mut buf = [0u8; 16];
+    out.read_exact(&mut buf).unwrap();
+    drop(out);
+    let o = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!err.contains("panicked"), "{err}");
+    assert_eq!(o.status.code(), Some(0), "{err}");
+}
+
+fn sweep_dir(dir: &Path) -> std::path::PathBuf {
+    let s = dir.join("s.toml");
+    std::fs::write(&s, format!("{TINY}[axes]\n\"wind.speed_mps\" = [1.0, 2.0]\n")).unwrap();
+    let out = dir.join("out");
+    let o = aeolian(&["sweep", s.to_str().unwrap(), "--out", out.to_str().unwrap(), "--no-compact"]);
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    out
+}
+
+#[test]
+fn check_and_compact_through_the_cli() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = sweep_dir(dir.path());
+    let d = out.to_str().unwrap();
+    let o = aeolian(&["check", d]);
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stdout));
+    let o = aeolian(&["compact", d]);
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("into 1"));
+    assert_eq!(aeolian(&["check", d]).status.code(), Some(0));
+    std::fs::write(out.join("runs/stray.csv"), "x").unwrap();
+    let o = aeolian(&["check", d]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("runs/stray.csv"));
+}
+
+#[test]
+fn version_names_the_commit() {
+    let o = aeolian(&["--version"]);
+    let v = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success() && v.starts_with("aeolian 0."), "{v}");
+    match aeolian_sweep::store::GIT_COMMIT {
+        Some(c) => assert!(v.contains(c), "{v}"),
+        None => assert!(v.contains("commit unknown"), "{v}"),
+    }
+}
