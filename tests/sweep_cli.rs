@@ -210,3 +210,33 @@ fn plot_writes_a_png_and_its_legend() {
         "{txt}"
     );
 }
+
+#[test]
+fn plot_splits_lines_by_every_varying_input_and_takes_a_run_id_prefix() {
+    let dir = tempfile::tempdir().unwrap();
+    let s = write(dir.path(), "sp.toml", &format!("[axes]\n\"wind.speed_mps\" = [1.0, 2.0]\n\"span.length_m\" = [20.0, 24.0]\n\"span.tension_pct_rts\" = [20.0, 25.0]\n{TINY}"));
+    let out = dir.path().join("out");
+    assert!(sweep(&[p(&s), "--out", p(&out)]).status.success());
+    let png = dir.path().join("sp.png");
+    let id = read_runs(&out).unwrap()[0]["run_id"].as_str().unwrap().to_string();
+    let o = Command::new(BIN)
+        .args(["plot", p(&out), "--out", p(&png), "--run", &id[..6]])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let txt = std::fs::read_to_string(png.with_extension("txt")).unwrap();
+    // Four lines (2 spans × 2 tensions), each of two winds; the chosen run by its prefix.
+    for want in [
+        "span_length_m=20.0, tension_pct_rts=20.0",
+        "span_length_m=24.0, tension_pct_rts=25.0",
+    ] {
+        assert!(txt.contains(want), "no line {want}:\n{txt}");
+    }
+    assert!(txt.contains(&id), "{txt}");
+    // An empty prefix names no run: refused.
+    let o = Command::new(BIN)
+        .args(["plot", p(&out), "--out", p(&png), "--run", ""])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+}

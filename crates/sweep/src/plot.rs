@@ -36,6 +36,30 @@ fn num(r: &Map<String, Value>, k: &str) -> Option<f64> {
     r.get(k).and_then(|v| v.as_f64()).filter(|x| x.is_finite())
 }
 
+/// Standard columns that are inputs of a run (besides wind and the damper): a line never mixes
+/// two values of one.
+const INPUT_COLUMNS: &[&str] = &["grid", "span_length_m", "tension_pct_rts"];
+
+/// The run `id` names: itself, or the one run id it is a prefix of.
+fn find_run<'a>(rows: &'a [Map<String, Value>], id: &str, dir: &Path) -> Result<&'a Map<String, Value>> {
+    let run_id = |r: &Map<String, Value>| r.get("run_id").and_then(|v| v.as_str()).unwrap_or("").to_string();
+    if let Some(r) = rows.iter().find(|r| run_id(r) == id) {
+        return Ok(r);
+    }
+    let hits: Vec<&Map<String, Value>> = rows.iter().filter(|r| !id.is_empty() && run_id(r).starts_with(id)).collect();
+    match hits.len() {
+        1 => Ok(hits[0]),
+        0 => bail!("no run `{id}` in {} (a run id, or a prefix of exactly one)", dir.display()),
+        n => {
+            let mut ids: Vec<String> = hits.iter().take(5).map(|r| run_id(r)).collect();
+            if n > 5 {
+                ids.push("...".into());
+            }
+            bail!("`{id}` is the prefix of {n} run ids in {} ({}): give more digits", dir.display(), ids.join(", "))
+        }
+    }
+}
+
 /// One line of the amplitude panel.
 struct Series {
     label: String,
@@ -68,6 +92,13 @@ fn amplitude_series(rows: &[Map<String, Value>]) -> Vec<Series> {
                 .collect()
         })
         .unwrap_or_default();
+    // And the standard columns that are inputs (an axis may be stored in one: span length,
+    // tension): every input that varies splits the lines.
+    let extra: Vec<String> = INPUT_COLUMNS
+        .iter()
+        .map(|c| c.to_string())
+        .chain(extra)
+        .collect();
     let varying: Vec<&String> = extra
         .iter()
         .filter(|k| ok.iter().any(|r| r.get(*k) != ok[0].get(*k)))
@@ -138,10 +169,7 @@ pub fn plot(dir: &Path, out_png: &Path, run_id: Option<&str>) -> Result<()> {
     }
     let series = amplitude_series(&rows);
     let chosen: &Map<String, Value> = match run_id {
-        Some(id) => rows
-            .iter()
-            .find(|r| r.get("run_id").and_then(|v| v.as_str()) == Some(id))
-            .ok_or_else(|| anyhow!("no run `{id}` in {}", dir.display()))?,
+        Some(id) => find_run(&rows, id, dir)?,
         None => rows
             .iter()
             .filter(|r| r.get("status").and_then(|v| v.as_str()) == Some("ok"))
