@@ -86,3 +86,35 @@ fn version_names_the_commit() {
         None => assert!(v.contains("commit unknown"), "{v}"),
     }
 }
+
+#[test]
+fn nan_on_a_key_of_an_unused_law_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("nan.toml");
+    std::fs::write(&p, format!("{}\n[self_damping]\nlaw = \"paper\"\nn = nan\n", TINY.replace("[scene]\n", ""))).unwrap();
+    let o = aeolian(&["run", p.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("self_damping.n") && err.contains("finite"), "{err}");
+    // A finite value there is still ignored (scenes switched with --set carry them).
+    std::fs::write(&p, format!("{}\n[self_damping]\nlaw = \"paper\"\nn = 2.5\n", TINY.replace("[scene]\n", ""))).unwrap();
+    assert_eq!(aeolian(&["run", p.to_str().unwrap()]).status.code(), Some(0));
+}
+
+#[test]
+fn huge_values_are_blamed_on_their_own_key() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("s.toml");
+    std::fs::write(&p, TINY.replace("[scene]\n", "")).unwrap();
+    for key in [
+        "conductor.mass_kg_per_m",
+        "conductor.elastic_modulus_pa",
+        "conductor.area_m2",
+        "span.length_m",
+    ] {
+        let o = aeolian(&["run", p.to_str().unwrap(), "--set", &format!("{key}=1e308")]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{key}: {err}");
+        assert!(err.contains(&format!("`{key}`")) && err.contains("allowed"), "{key}: {err}");
+    }
+}

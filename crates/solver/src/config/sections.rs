@@ -163,6 +163,13 @@ pub fn span(
         "span.length_m",
         ck.required("span.length_m", rs.length_m, "m, > 0")?,
     )?;
+    // The longest spans built are about 5 km.
+    if length_m > 1e5 {
+        return Err(ck.err(
+            "span.length_m",
+            format!("{length_m} is out of range: allowed > 0 and ≤ 1e5 m"),
+        ));
+    }
     let rts = cond.rated_strength_n;
     let (tension_n, tension_pct_rts) = match (rs.tension_n, rs.tension_pct_rts) {
         (Some(_), Some(_)) => {

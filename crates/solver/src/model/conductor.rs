@@ -128,11 +128,32 @@ pub fn resolve(ck: &Check, rc: RawConductor) -> Result<Conductor, SceneError> {
     ];
     for (key, given, field) in fields {
         if let Some(v) = given {
-            *field = ck.positive(key, v)?;
+            let max = MAX_VALUES.iter().find(|m| m.0 == key).map_or(f64::INFINITY, |m| m.1);
+            if ck.positive(key, v)? > max {
+                return Err(ck.err(
+                    key,
+                    format!("{v} is out of range: allowed > 0 and ≤ {max:e} (no overhead conductor comes near it)"),
+                ));
+            }
+            *field = v;
         }
     }
     Ok(c)
 }
+
+/// Upper bounds of the conductor keys, far beyond any real conductor: a value past one (1e308 on
+/// `mass_kg_per_m`) is refused here, naming its own key, before it overflows a quantity that
+/// another key's check would then be blamed for.
+const MAX_VALUES: [(&str, f64); 8] = [
+    ("conductor.diameter_m", 1.0),
+    ("conductor.mass_kg_per_m", 1e3),
+    ("conductor.elastic_modulus_pa", 1e13),
+    ("conductor.area_m2", 1.0),
+    ("conductor.rated_strength_n", 1e9),
+    ("conductor.outer_wire_diameter_m", 1.0),
+    ("conductor.outer_wire_modulus_pa", 1e13),
+    ("conductor.ei_min_n_m2", 1e9),
+];
 
 /// The `stand_ins` lines of a preset's computed or handbook values left as they are.
 pub fn stand_ins(c: &Conductor) -> Vec<String> {

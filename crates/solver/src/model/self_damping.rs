@@ -140,7 +140,18 @@ pub fn resolve(
                         format!("belongs to law = \"{other}\", not \"{law}\""),
                     ))
                 }
-                Some(_) => ignored.push(key.clone()),
+                Some(&(other, _)) => {
+                    // Ignored, but never a NaN or an infinity: that is a mistake in any law.
+                    if let toml::Value::Float(x) = value {
+                        if !x.is_finite() {
+                            return Err(ck.err(
+                                &format!("self_damping.{key}"),
+                                format!("{x} is not a finite number (a key of law = \"{other}\", ignored under \"{law}\", but never NaN or ±inf)"),
+                            ));
+                        }
+                    }
+                    ignored.push(key.clone())
+                }
                 None => {}
             }
         }
