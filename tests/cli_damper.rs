@@ -120,8 +120,6 @@ fn bad_dampers_are_clear_errors_naming_the_key() {
         ("[[dampers]]\ntype = \"FR-3\"\nposition_m = 0.0\n".into(), "dampers[0].position_m"),
         ("[[dampers]]\ntype = \"FR-7\"\nposition_m = 1.0\n".into(), "FR-3, FR-4"),
         ("[[dampers]]\ntype = \"FR-3\"\nposition_m = 1.0\ncoupling = \"magic\"\n".into(), "dampers[0].coupling"),
-        // A damper stiff enough that its own modes outrun the conductor's step.
-        (custom("mass_kg = 0.01\ninertia_kg_m2 = 1e-6\noffset_m = 0.0\nmessenger_length_m = 0.02\nmessenger_ei_n_m2 = 1e5\nloss_factor = 0.1\n"), "stability limit"),
     ];
     for (text, needle) in cases {
         let f = scene_with(&text);
@@ -133,4 +131,12 @@ fn bad_dampers_are_clear_errors_naming_the_key() {
             "{text}: expected `{needle}` in: {err}"
         );
     }
+    // A damper stiff enough that its own modes outrun the conductor's step: a given step is
+    // refused, naming it.
+    let stiff = scene_with("[[dampers]]\ntype = \"custom\"\nposition_m = 1.0\nclamp_mass_kg = 0.3\n[[dampers.sides]]\nmass_kg = 0.01\ninertia_kg_m2 = 1e-6\noffset_m = 0.0\nmessenger_length_m = 0.02\nmessenger_ei_n_m2 = 1e5\nloss_factor = 0.1\n");
+    let o = run(&["run", stiff.path().to_str().unwrap(), "--set", "time.step_s=1e-4"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("stability limit") && err.contains("time.step_s"), "{err}");
+    // (Its default step, 5e-11 s here, is taken, not refused: tests/cli_edges.rs runs one.)
 }

@@ -118,3 +118,18 @@ fn huge_values_are_blamed_on_their_own_key() {
         assert!(err.contains(&format!("`{key}`")) && err.contains("allowed"), "{key}: {err}");
     }
 }
+
+/// A damper stiffer than a coarse chain (75 m elements): the default step follows it; an
+/// explicit step beyond it is refused, naming `time.step_s`.
+#[test]
+fn the_default_step_accounts_for_the_dampers() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("d.toml");
+    std::fs::write(&p, "span = { length_m = 300.0, tension_pct_rts = 20.0 }\nmesh = { element_length_m = 75.0 }\ntime = { duration_s = 1.0 }\nwind = { speed_mps = 2.0 }\n[[dampers]]\ntype = \"FR-4\"\nposition_m = 1.0\n").unwrap();
+    let o = aeolian(&["run", p.to_str().unwrap(), "--json"]);
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    let o = aeolian(&["run", p.to_str().unwrap(), "--set", "time.step_s=1.3e-2"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("time.step_s") && err.contains("damper 0"), "{err}");
+}

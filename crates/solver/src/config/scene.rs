@@ -215,7 +215,7 @@ fn resolve(raw: RawScene, file: &str) -> Result<Scene, SceneError> {
     let initial = initial::resolve(&ck, raw.initial, span.length_m)?;
     let f_ref = reference_frequency(&wind, &initial, &cond, span.tension_n, span.length_m);
     let mesh = sections::mesh(&ck, raw.mesh, &span, &cond, f_ref, &initial)?;
-    let time = sections::time(&ck, &rt, duration_s, &mesh, &cond, &wind, &initial)?;
+    let mut time = sections::time(&ck, &rt, duration_s, &mesh, &cond, &wind, &initial)?;
     let self_damping =
         self_damping::resolve(&ck, raw.self_damping, span.tension_n, cond.rated_strength_n)?;
     let ebm = ebm_settings::resolve(&ck, raw.ebm)?;
@@ -227,6 +227,19 @@ fn resolve(raw: RawScene, file: &str) -> Result<Scene, SceneError> {
         .map(|(i, d)| damper_spec::resolve(d, i, span.length_m, file))
         .collect::<Result<Vec<_>, _>>()?
         .concat();
+    // A default step is never refused: it also stays inside the dampers' own limits (a damper
+    // stiffer than a coarse chain); a given `time.step_s` beyond them is refused below.
+    if rt.step_s.is_none() {
+        if let Some(limit) = sections::damper_step_limit_s(&dampers, f_ref) {
+            if time.step_s >= limit {
+                time.step_s = 0.8 * limit;
+                let steps = duration_s / time.step_s;
+                if steps > 1.0e11 {
+                    return Err(ck.err("time.duration_s", format!("{duration_s} s at the dampers' stable step {:e} s is {steps:.1e} steps: allowed ≤ 1e11 (shorten the run, or use a damper with slower modes)", time.step_s)));
+                }
+            }
+        }
+    }
     sections::check_damper_steps(&ck, &dampers, time.step_s, f_ref)?;
     Ok(Scene {
         conductor: cond,

@@ -115,7 +115,7 @@ pub struct RawMesh {
 #[serde(deny_unknown_fields)]
 pub struct RawTime {
     pub(crate) duration_s: Option<f64>,
-    step_s: Option<f64>,
+    pub(crate) step_s: Option<f64>,
     #[serde(default)]
     stop_when_steady: bool,
     divergence_bound_diameters: Option<f64>,
@@ -467,6 +467,23 @@ pub fn output(ck: &Check, raw: RawOutput, span: &Span, time: &Time) -> Result<Ou
         probes_m,
         history_rate_hz,
     })
+}
+
+/// The smallest stable step of the dampers' own modes (docs/physics.md §6), if there are any.
+pub fn damper_step_limit_s(dampers: &[DamperSpec], f_ref: f64) -> Option<f64> {
+    dampers
+        .iter()
+        .map(|d| {
+            let beta = d
+                .params
+                .sides
+                .iter()
+                .map(|s| s.loss_factor)
+                .fold(0.0, f64::max)
+                / (2.0 * std::f64::consts::PI * f_ref);
+            d.params.stable_step_limit_s(beta)
+        })
+        .reduce(f64::min)
 }
 
 /// Refuses a step that a damper's own modes cannot follow (docs/physics.md §6).
