@@ -146,9 +146,10 @@ fn failures_are_rows_and_the_exit_status_says_so() {
     );
     let out = dir.path().join("out");
     let o = sweep(&[p(&s), "--out", p(&out), "--jobs", "2"]);
+    // 3: the dataset is whole, some runs failed (1 is for runs left undone).
     assert_eq!(
         o.status.code(),
-        Some(1),
+        Some(3),
         "{}",
         String::from_utf8_lossy(&o.stderr)
     );
@@ -208,4 +209,37 @@ fn plot_writes_a_png_and_its_legend() {
         txt.contains("FR-3 at 1 m") && txt.contains("surrogate") && txt.contains("none"),
         "{txt}"
     );
+}
+
+#[test]
+fn plot_splits_lines_by_every_varying_input_and_takes_a_run_id_prefix() {
+    let dir = tempfile::tempdir().unwrap();
+    let s = write(dir.path(), "sp.toml", &format!("[axes]\n\"wind.speed_mps\" = [1.0, 2.0]\n\"span.length_m\" = [20.0, 24.0]\n\"span.tension_pct_rts\" = [20.0, 25.0]\n{TINY}"));
+    let out = dir.path().join("out");
+    assert!(sweep(&[p(&s), "--out", p(&out)]).status.success());
+    let png = dir.path().join("sp.png");
+    let id = read_runs(&out).unwrap()[0]["run_id"]
+        .as_str()
+        .unwrap()
+        .to_string();
+    let o = Command::new(BIN)
+        .args(["plot", p(&out), "--out", p(&png), "--run", &id[..6]])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let txt = std::fs::read_to_string(png.with_extension("txt")).unwrap();
+    // Four lines (2 spans × 2 tensions), each of two winds; the chosen run by its prefix.
+    for want in [
+        "span_length_m=20.0, tension_pct_rts=20.0",
+        "span_length_m=24.0, tension_pct_rts=25.0",
+    ] {
+        assert!(txt.contains(want), "no line {want}:\n{txt}");
+    }
+    assert!(txt.contains(&id), "{txt}");
+    // An empty prefix names no run: refused.
+    let o = Command::new(BIN)
+        .args(["plot", p(&out), "--out", p(&png), "--run", ""])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
 }

@@ -248,7 +248,7 @@ impl With3d for Scene {
 fn the_3d_path_with_no_lateral_load_matches_the_2d_path() {
     // The paper's case with its wind, impulse start and damping, 3 s: the 3-D path with gravity
     // off and C_D = 0 against the 2-D path, to 1e-9 relative.
-    let base = "[span]\nlength_m = 300.0\ntension_pct_rts = 18.0\n[mesh]\nelement_length_m = 1.0\n[time]\nduration_s = 3.0\nstep_s = 1e-4\n[wind]\nspeed_mps = 2.0\n[output]\nprobes_m = [150.0, 77.3]\n";
+    let base = "[span]\nlength_m = 300.0\ntension_pct_rts = 18.0\n[mesh]\nelement_length_m = 1.0\n[time]\nduration_s = 3.0\nstep_s = 1e-4\n[wind]\nspeed_mps = 2.0\n[initial]\nkind = \"impulse\"\n[output]\nprobes_m = [150.0, 77.3]\n";
     let two = simulate(&scene(base));
     let three = simulate(&scene(&format!(
         "{}",
@@ -315,7 +315,7 @@ fn scene_keys_of_the_3d_path_are_checked() {
 fn dampers_on_the_3d_path_act_as_on_the_2d_path() {
     // Two FR-3 dampers (mirrored at 1 m, dynamic coupling) on the paper's case, 1 s: the 3-D path
     // with no lateral load gives the 2-D result to 1e-9, dampers' power included.
-    let base = "[span]\nlength_m = 300.0\ntension_pct_rts = 18.0\n[mesh]\nelement_length_m = 1.0\n[time]\nduration_s = 1.0\nstep_s = 1e-4\n[wind]\nspeed_mps = 2.0\n[[dampers]]\ntype = \"FR-3\"\nposition_m = 1.0\nmirror = true\n";
+    let base = "[span]\nlength_m = 300.0\ntension_pct_rts = 18.0\n[mesh]\nelement_length_m = 1.0\n[time]\nduration_s = 1.0\nstep_s = 1e-4\n[wind]\nspeed_mps = 2.0\n[initial]\nkind = \"impulse\"\n[[dampers]]\ntype = \"FR-3\"\nposition_m = 1.0\nmirror = true\n";
     let two = simulate(&scene(base));
     let three = simulate(&scene(
         &base

@@ -1,17 +1,21 @@
 //! Running a sweep: plan, skip what is stored, rayon over the rest, a writer thread batching
 //! finished runs into parts, progress, Ctrl-C, `--fail-fast`.
 
-use crate::plan::{shard_of, Plan, Planned};
+use crate::claim::{Claimed, Claims};
+use crate::plan::{Plan, Planned};
 use crate::progress::Progress;
 use crate::row::{invalid_row, outcome_row, panicked_row, RunResult, STANDARD_COLUMNS};
 use crate::spec::Sweep;
-use crate::store::Store;
+use crate::store::{parts, read_part, Store};
 use aeolian_solver::{simulate_with, RunOptions, Status};
 use anyhow::{bail, Context, Result};
+use arrow::array::{Array, StringArray};
 use rayon::prelude::*;
+use std::collections::HashSet;
 use std::fmt;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::{Path, PathBuf};
+use std::sync::atomic::AtomicUsize;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{sync_channel, Receiver, RecvTimeoutError};
 use std::sync::{Arc, Mutex, Once, Weak};
@@ -31,7 +35,38 @@ pub struct SweepOptions {
     pub fail_fast: bool,
     /// Add to a directory made by a different sweep file.
     pub force: bool,
+    /// Leave the parts as they are when the sweep has finished every run (by default the last
+    /// writer to finish compacts the dataset: [`crate::compact`]).
+    pub no_compact: bool,
 }
+
+/// The exit status of a sweep whose shard is whole but has failed runs.
+pub const EXIT_FAILED_RUNS: u8 = 3;
+
+/// A run whose status is not "ok", as the end-of-sweep summary lists it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Failure {
+    pub run_id: String,
+    pub status: String,
+    /// The first line of its error.
+    pub error: String,
+}
+
+impl Failure {
+    fn new(run_id: &str, status: &str, error: Option<&str>) -> Failure {
+        Failure {
+            run_id: run_id.to_string(),
+            status: status.to_string(),
+            error: error
+                .and_then(|e| e.lines().next())
+                .unwrap_or("")
+                .to_string(),
+        }
+    }
+}
+
+/// At most this many failed runs are listed in the summary (the runs table has them all).
+const LISTED_FAILURES: usize = 20;
 
 /// What a sweep did.
 #[derive(Clone, Debug, PartialEq)]
@@ -48,8 +83,12 @@ pub struct SweepReport {
     pub skipped: usize,
     /// Runs computed (or recorded as invalid) and stored now.
     pub ran: usize,
+    /// Runs of this shard another writer stored while this one ran (they held its claim).
+    pub by_others: usize,
     /// Runs of this shard in the dataset whose status is not "ok", stored now or before.
     pub failed: usize,
+    /// Those runs, sorted by run id: run id, status, error (its first line).
+    pub failures: Vec<Failure>,
     /// True if runs were left undone (Ctrl-C, `--fail-fast`): a rerun finishes them.
     pub cancelled: bool,
     /// True if Ctrl-C stopped it.
@@ -69,16 +108,22 @@ pub struct SweepReport {
     /// Unreadable parts (left by a machine crash) moved to `DIR/quarantine/` at the start; their
     /// runs were run again.
     pub quarantined: Vec<PathBuf>,
+    /// The compaction at the end, when this sweep found every run of the sweep stored.
+    pub compacted: Option<crate::compact::CompactReport>,
 }
 
 impl SweepReport {
-    /// Suggested exit status: 0 all runs ok and done, 1 failures (or left undone by
-    /// `--fail-fast`), 130 stopped by Ctrl-C.
+    /// Suggested exit status: 0 the shard is whole and every run ok; [`EXIT_FAILED_RUNS`] (3)
+    /// the shard is whole but some runs failed (failures are data: rows with their status and
+    /// error); 1 runs left undone (`--fail-fast`); 130 stopped by Ctrl-C. A batch script treats
+    /// 0 and 3 alike (the dataset is complete), so an `afterok` job still starts.
     pub fn exit_code(&self) -> u8 {
         if self.interrupted {
             130
-        } else if self.failed > 0 || self.cancelled {
+        } else if self.cancelled {
             1
+        } else if self.failed > 0 {
+            EXIT_FAILED_RUNS
         } else {
             0
         }
@@ -87,28 +132,47 @@ impl SweepReport {
 
 impl fmt::Display for SweepReport {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let left = self.total.saturating_sub(self.skipped + self.ran);
+        let left = self
+            .total
+            .saturating_sub(self.skipped + self.ran + self.by_others);
         write!(
             f,
-            "sweep {} (shard {}/{}): {} runs, {} already stored, {} ran, {} failed{} in {:.1} s → {}",
+            "sweep {} (shard {}/{}): {} runs, {} already stored, {} ran, {}{} failed{} in {:.1} s → {}",
             self.name,
             self.shard.0,
             self.shard.1,
             self.total,
             self.skipped,
             self.ran,
+            if self.by_others > 0 { format!("{} stored by other writers, ", self.by_others) } else { String::new() },
             self.failed,
             if self.cancelled { format!(", {left} left undone (rerun to finish)") } else { String::new() },
             self.wall_s,
             self.out_dir.display()
         )?;
+        if !self.failures.is_empty() {
+            write!(f, "\nfailed runs ({}):", self.failures.len())?;
+            for x in self.failures.iter().take(LISTED_FAILURES) {
+                write!(f, "\n  {} {}: {}", x.run_id, x.status, x.error)?;
+            }
+            if self.failures.len() > LISTED_FAILURES {
+                write!(
+                    f,
+                    "\n  ... and {} more (the runs table's `status` and `error` columns)",
+                    self.failures.len() - LISTED_FAILURES
+                )?;
+            }
+        }
         if !self.quarantined.is_empty() {
             write!(
                 f,
-                "\n{} unreadable part(s) from an earlier crash moved to {} (their runs were run again)",
+                "\n{} unreadable or corrupt part(s) moved to {} (their runs were run again)",
                 self.quarantined.len(),
                 self.out_dir.join("quarantine").display()
             )?;
+        }
+        if let Some(c) = &self.compacted {
+            write!(f, "\n{c}")?;
         }
         Ok(())
     }
@@ -228,6 +292,51 @@ pub fn parse_shard(text: &str) -> Result<(usize, usize)> {
     Ok((k, n))
 }
 
+/// A run's expected cost for the ETA: particles × steps (0 for an invalid point).
+fn scene_cost(scene: Option<&aeolian_solver::Scene>) -> f64 {
+    scene.map_or(0.0, |s| {
+        (s.mesh.elements as f64 + 1.0) * (s.time.duration_s / s.time.step_s).max(1.0)
+    })
+}
+
+fn expected_cost(p: &Planned) -> f64 {
+    scene_cost(p.scene.as_ref().ok())
+}
+
+/// How often a sweep waiting for runs that other live writers hold looks again.
+const HELD_POLL: Duration = Duration::from_millis(500);
+
+/// The run ids stored in a dataset, kept up to date by reading only the parts not yet seen.
+struct StoredIds {
+    runs_dir: PathBuf,
+    seen: HashSet<String>,
+    ids: HashSet<String>,
+}
+
+impl StoredIds {
+    /// Reads the parts published since the last call (a part that vanished, compacted away, or
+    /// that cannot be read yet is looked at again next time).
+    fn refresh(&mut self) {
+        let Ok(list) = parts(&self.runs_dir) else {
+            return;
+        };
+        for p in list {
+            let name = p.file_name().unwrap().to_string_lossy().into_owned();
+            if self.seen.contains(&name) {
+                continue;
+            }
+            if let Ok((_, batches)) = read_part(&p, Some(&["run_id"])) {
+                for b in batches {
+                    if let Some(c) = b.column(0).as_any().downcast_ref::<StringArray>() {
+                        self.ids.extend(c.iter().flatten().map(String::from));
+                    }
+                }
+                self.seen.insert(name);
+            }
+        }
+    }
+}
+
 /// Runs a sweep file into its dataset directory; see the crate docs.
 pub fn run_sweep(sweep_path: &Path, opts: &SweepOptions) -> Result<SweepReport> {
     let t0 = Instant::now();
@@ -241,31 +350,37 @@ pub fn run_sweep(sweep_path: &Path, opts: &SweepOptions) -> Result<SweepReport> 
             .unwrap_or(1),
     };
     let sync_every = sync_interval()?;
+    crate::claim::stale_after()?;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(jobs)
         .thread_name(|i| format!("aeolian-run-{i}"))
         .build()?;
-    let plan = pool.install(|| Plan::new(&sweep, STANDARD_COLUMNS))?;
-    let mine: Vec<&Planned> = plan
-        .runs
-        .iter()
-        .filter(|p| shard_of(&p.run_id, shard.1) == shard.0)
-        .collect();
+    let plan = pool.install(|| Plan::for_shard(&sweep, STANDARD_COLUMNS, shard))?;
+    let mine: Vec<&Planned> = plan.runs.iter().collect();
     let out_dir = opts
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("results").join(&sweep.name));
     let (store, stored) = Store::open(&out_dir, &sweep, shard, opts.force, &plan.axes)?;
     let quarantined = store.quarantined.clone();
+    let claims = Claims::open(&out_dir)?;
+    let stored_ids = Mutex::new(StoredIds {
+        runs_dir: out_dir.join("runs"),
+        seen: store.seen_parts.clone(),
+        ids: stored.keys().cloned().collect(),
+    });
 
     let skipped = mine
         .iter()
         .filter(|p| stored.contains_key(&p.run_id))
         .count();
-    let failed_before = mine
+    let failures_before: Vec<Failure> = mine
         .iter()
-        .filter(|p| stored.get(&p.run_id).is_some_and(|s| s != "ok"))
-        .count();
+        .filter_map(|p| {
+            let s = stored.get(&p.run_id)?;
+            (s.status != "ok").then(|| Failure::new(&p.run_id, &s.status, s.error.as_deref()))
+        })
+        .collect();
     let todo: Vec<&Planned> = mine
         .iter()
         .copied()
@@ -295,19 +410,63 @@ pub fn run_sweep(sweep_path: &Path, opts: &SweepOptions) -> Result<SweepReport> 
     });
     register(&flags);
     let (tx, rx) = sync_channel::<RunResult>(4 * jobs + 16);
-    let progress = Progress::new(todo.len(), &label);
-    let wflags = flags.clone();
-    let writer = std::thread::Builder::new()
-        .name("aeolian-store".into())
-        .spawn(move || writer_loop(rx, store, progress, &wflags, sync_every))?;
-
+    let cost_total: f64 = todo.iter().map(|p| expected_cost(p)).sum();
+    let progress = Progress::new(todo.len(), cost_total, jobs, &label);
     let axes = &plan.axes;
     let fail_fast = opts.fail_fast;
     let stop = &flags.stop;
-    pool.install(|| {
-        todo.par_iter().with_max_len(1).for_each(|p| {
+    let by_others = AtomicUsize::new(0);
+    let claim_error: Mutex<Option<anyhow::Error>> = Mutex::new(None);
+    let finished = AtomicBool::new(false);
+
+    let (w, held_left) = std::thread::scope(|scope| -> Result<(WriterStats, usize)> {
+        let wflags = flags.clone();
+        let claims_ref = &claims;
+        let writer = std::thread::Builder::new()
+            .name("aeolian-store".into())
+            .spawn_scoped(scope, move || {
+                writer_loop(rx, store, progress, &wflags, sync_every, claims_ref)
+            })?;
+        // The heartbeat: this process's claims never look stale while it lives.
+        let finished = &finished;
+        std::thread::Builder::new()
+            .name("aeolian-claims".into())
+            .spawn_scoped(scope, move || {
+                let mut last = Instant::now();
+                while !finished.load(Ordering::Relaxed) {
+                    std::thread::sleep(Duration::from_millis(100));
+                    if last.elapsed() >= claims_ref.heartbeat() {
+                        claims_ref.touch();
+                        last = Instant::now();
+                    }
+                }
+            })?;
+        // One run: claimed (or left to the live writer holding it: returned), computed, sent.
+        let process = |p: &Planned| -> bool {
             if stop.load(Ordering::Relaxed) {
-                return;
+                return false;
+            }
+            match claims.try_claim(&p.run_id) {
+                Err(e) => {
+                    stop.store(true, Ordering::SeqCst);
+                    claim_error
+                        .lock()
+                        .unwrap_or_else(|e| e.into_inner())
+                        .get_or_insert(e);
+                    return false;
+                }
+                Ok(Claimed::Held(_)) => return true,
+                Ok(Claimed::Mine { taken_over }) => {
+                    if taken_over {
+                        let mut st = stored_ids.lock().unwrap_or_else(|e| e.into_inner());
+                        st.refresh();
+                        if st.ids.contains(&p.run_id) {
+                            let _ = claims.done(std::iter::once(p.run_id.as_str()));
+                            by_others.fetch_add(1, Ordering::Relaxed);
+                            return false;
+                        }
+                    }
+                }
             }
             let grid_label = sweep.grids[p.point.grid].label.as_deref();
             let result = match &p.scene {
@@ -327,7 +486,10 @@ pub fn run_sweep(sweep_path: &Path, opts: &SweepOptions) -> Result<SweepReport> 
                         )
                     }));
                     match run {
-                        Ok(o) if o.status == Status::Cancelled => return,
+                        Ok(o) if o.status == Status::Cancelled => {
+                            claims.release(&p.run_id);
+                            return false;
+                        }
                         Ok(mut o) => {
                             let histories = std::mem::take(&mut o.histories);
                             RunResult {
@@ -361,12 +523,93 @@ pub fn run_sweep(sweep_path: &Path, opts: &SweepOptions) -> Result<SweepReport> 
             }
             // A send fails only when the writer has stopped on an error, reported below.
             let _ = tx.send(result);
-        });
-    });
-    drop(tx);
-    let w = writer
-        .join()
-        .map_err(|_| anyhow::anyhow!("the store's writer thread panicked"))??;
+            false
+        };
+
+        // Every run of the shard, then again those that other live writers held, until each is
+        // stored (by us or by them) or ours: a second writer on a shard (a resubmitted array
+        // task) ends when the shard is whole, never with runs computed twice.
+        let mut pending: Vec<&Planned> = todo.clone();
+        let mut told = false;
+        let held_left = loop {
+            let held: Vec<&Planned> = pool.install(|| {
+                pending
+                    .par_iter()
+                    .with_max_len(1)
+                    .filter(|p| process(p))
+                    .copied()
+                    .collect()
+            });
+            if held.is_empty() || stop.load(Ordering::SeqCst) {
+                break held.len();
+            }
+            if !told {
+                eprintln!(
+                    "{label}: {} runs are being computed by other live writers in {}; waiting for them",
+                    held.len(),
+                    out_dir.display()
+                );
+                told = true;
+            }
+            std::thread::sleep(HELD_POLL);
+            let mut st = stored_ids.lock().unwrap_or_else(|e| e.into_inner());
+            st.refresh();
+            let n = held.len();
+            pending = held
+                .into_iter()
+                .filter(|p| !st.ids.contains(&p.run_id))
+                .collect();
+            by_others.fetch_add(n - pending.len(), Ordering::Relaxed);
+        };
+        drop(tx);
+        let w = writer
+            .join()
+            .map_err(|_| anyhow::anyhow!("the store's writer thread panicked"))?;
+        finished.store(true, Ordering::SeqCst);
+        Ok((w?, held_left))
+    })?;
+    claims.release_all();
+    if let Some(e) = claim_error.into_inner().unwrap_or_else(|e| e.into_inner()) {
+        return Err(e);
+    }
+    let by_others = by_others.into_inner();
+    let cancelled = w.ran + by_others < todo.len() || held_left > 0;
+    let interrupted = flags.interrupted.load(Ordering::SeqCst);
+    // The sweep's last writer to finish compacts: every run of the sweep stored, no writer
+    // left (a compaction refuses while any live claim is there; another shard still running
+    // compacts when it ends).
+    let compacted = if cancelled || interrupted || opts.no_compact {
+        None
+    } else {
+        let mut st = stored_ids.lock().unwrap_or_else(|e| e.into_inner());
+        st.refresh();
+        // This shard's plan is the sweep's when unsharded; else the whole sweep is planned now
+        // (as much as one unsharded start costs), and only when this shard is whole.
+        let all = if shard.1 == 1 {
+            plan.runs.iter().all(|p| st.ids.contains(&p.run_id))
+        } else {
+            pool.install(|| Plan::new(&sweep, STANDARD_COLUMNS))
+                .is_ok_and(|whole| whole.runs.iter().all(|p| st.ids.contains(&p.run_id)))
+        };
+        drop(st);
+        if all
+            && !crate::compact::is_compact(&out_dir).unwrap_or(true)
+            && crate::claim::live_claims(&out_dir).is_ok_and(|l| l.is_empty())
+        {
+            match crate::compact::compact(&out_dir) {
+                Ok(r) => Some(r),
+                Err(e) => {
+                    eprintln!("{label}: not compacted: {e:#}");
+                    None
+                }
+            }
+        } else {
+            None
+        }
+    };
+    let mut failures = failures_before;
+    failures.extend(w.failures);
+    failures.sort_by(|a, b| a.run_id.cmp(&b.run_id));
     Ok(SweepReport {
         name: sweep.name.clone(),
         shard,
@@ -374,21 +617,24 @@ pub fn run_sweep(sweep_path: &Path, opts: &SweepOptions) -> Result<SweepReport> 
         total: mine.len(),
         skipped,
         ran: w.ran,
-        failed: failed_before + w.failed,
-        cancelled: w.ran < todo.len(),
-        interrupted: flags.interrupted.load(Ordering::SeqCst),
+        by_others,
+        failed: failures.len(),
+        failures,
+        cancelled,
+        interrupted,
         out_dir,
         wall_s: t0.elapsed().as_secs_f64(),
         store_s: w.store_s,
         store_tail_s: w.tail_s,
         store_cpu_s: w.cpu_s,
         quarantined,
+        compacted,
     })
 }
 
 struct WriterStats {
     ran: usize,
-    failed: usize,
+    failures: Vec<Failure>,
     store_s: f64,
     tail_s: f64,
     cpu_s: Option<f64>,
@@ -419,11 +665,12 @@ fn writer_loop(
     mut progress: Progress,
     flags: &Flags,
     sync_every: Duration,
+    claims: &Claims,
 ) -> Result<WriterStats> {
     let cpu0 = thread_cpu_s();
     let mut stats = WriterStats {
         ran: 0,
-        failed: 0,
+        failures: Vec::new(),
         store_s: 0.0,
         tail_s: 0.0,
         cpu_s: None,
@@ -438,9 +685,15 @@ fn writer_loop(
                 r: RunResult,
                 stats: &mut WriterStats|
      -> Result<()> {
-        progress.inc(r.failed());
+        progress.inc(r.failed(), scene_cost(r.row.scene.as_ref()));
         stats.ran += 1;
-        stats.failed += r.failed() as usize;
+        if r.failed() {
+            stats.failures.push(Failure::new(
+                &r.row.run_id,
+                &r.row.status,
+                r.row.error.as_deref(),
+            ));
+        }
         store.append(r).map_err(stop_on)
     };
     loop {
@@ -464,7 +717,10 @@ fn writer_loop(
                         Err(_) => break,
                     }
                 }
-                store.commit().map_err(stop_on)?;
+                let ids = store.commit().map_err(stop_on)?;
+                claims
+                    .done(ids.iter().map(String::as_str))
+                    .map_err(stop_on)?;
                 stats.store_s += t.elapsed().as_secs_f64();
             }
             Err(RecvTimeoutError::Timeout) => {}
@@ -481,7 +737,10 @@ fn writer_loop(
         progress.maybe_print();
     }
     let t = Instant::now();
-    store.commit().map_err(stop_on)?;
+    let ids = store.commit().map_err(stop_on)?;
+    claims
+        .done(ids.iter().map(String::as_str))
+        .map_err(stop_on)?;
     store.sync().map_err(stop_on)?;
     stats.tail_s = t.elapsed().as_secs_f64();
     stats.store_s += stats.tail_s;

@@ -91,13 +91,14 @@ fn runs_table_has_the_columns_and_surrogates_say_so() {
         "steps",
         "wall_s",
         "surrogate",
-        "dampers_type",
         "dampers_position_m",
         "scene_json",
         "outcome_json",
     ] {
         assert!(rows[0].contains_key(c), "no column {c}");
     }
+    // An axis that is also a standard column is stored once, in the standard column.
+    assert!(!rows[0].contains_key("dampers_type") && !rows[0].contains_key("wind_speed_mps_1"));
     for r in &rows {
         assert_eq!(s(r, "status"), "ok");
         let fr3 = s(r, "damper_type") == "FR-3";
@@ -147,6 +148,15 @@ fn jobs_1_equals_jobs_2_and_shards_equal_unsharded() {
             ..Default::default()
         },
     );
+    // Each shard writes its own parts.
+    let names = || -> Vec<String> {
+        std::fs::read_dir(sh.join("runs"))
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .filter(|n| !n.starts_with('.'))
+            .collect()
+    };
+    assert!(names().iter().all(|n| n.starts_with("part-0of2-")) && r0.compacted.is_none());
     let r1 = run_with(
         &sweep,
         &sh,
@@ -156,21 +166,19 @@ fn jobs_1_equals_jobs_2_and_shards_equal_unsharded() {
             ..Default::default()
         },
     );
+    // The last shard to finish found every run stored and compacted the dataset.
+    assert!(r1.compacted.is_some(), "{r1}");
+    assert!(
+        names().iter().all(|n| n.starts_with("part-c")),
+        "{:?}",
+        names()
+    );
     assert_eq!(r0.total + r1.total, 35);
     assert!(r0.total > 0 && r1.total > 0);
     assert_eq!(
         rows_a,
         rows_less_wall(&sh),
         "shards 0/2 + 1/2 differ from the unsharded dataset"
-    );
-    // Each shard wrote its own parts.
-    let names: Vec<String> = std::fs::read_dir(sh.join("runs"))
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    assert!(
-        names.iter().any(|n| n.starts_with("part-0of2-"))
-            && names.iter().any(|n| n.starts_with("part-1of2-"))
     );
 }
 
@@ -182,7 +190,7 @@ fn diverged_and_invalid_runs_are_rows_and_the_sweep_goes_on() {
     let rep = run(&sweep, &out, 2);
     assert_eq!((rep.total, rep.ran), (4, 4));
     assert_eq!(rep.failed, 3);
-    assert_eq!(rep.exit_code(), 1);
+    assert_eq!(rep.exit_code(), 3, "whole, with failed runs");
     let rows = read_runs(&out).unwrap();
     let count = |st: &str| rows.iter().filter(|r| s(r, "status") == st).count();
     assert_eq!(
@@ -195,19 +203,54 @@ fn diverged_and_invalid_runs_are_rows_and_the_sweep_goes_on() {
         err.contains("wind.speed_mps") && err.contains("40"),
         "unclear error: {err}"
     );
-    assert!(inv["amplitude_max_m"].is_null() && inv["scene_json"].is_null());
-    assert_eq!(inv["wind_speed_mps"], serde_json::Value::Null);
+    // An invalid row keeps its point: the axis values, and the scene document asked for.
+    assert!(inv["amplitude_max_m"].is_null());
+    assert_eq!(inv["wind_speed_mps"], serde_json::json!(50.0));
+    assert!(!inv["time_divergence_bound_diameters"].is_null());
+    let doc: serde_json::Value = serde_json::from_str(s(inv, "scene_json")).unwrap();
+    assert_eq!(doc["wind"]["speed_mps"], serde_json::json!(50.0));
     let div = rows.iter().find(|r| s(r, "status") == "diverged").unwrap();
     assert!(!s(div, "error").is_empty());
     assert_eq!(
         div["time_divergence_bound_diameters"],
         serde_json::json!(1e-9)
     );
+    // A diverged run has no amplitude, strain or verdict (never a 0 that looks best), but says
+    // how far it got.
+    for c in [
+        "amplitude_max_m",
+        "amplitude_midspan_m",
+        "amplitude_probes_m",
+        "frequency_hz",
+        "steady",
+        "wind_power_w",
+        "bending_strain_pp",
+        "bending_stress_pa",
+        "within_endurance_limit",
+    ] {
+        assert!(div[c].is_null(), "diverged row has {c} = {}", div[c]);
+    }
+    assert!(div["time_s"].as_f64().unwrap() > 0.0 && div["steps"].as_i64().unwrap() > 0);
+    assert!(!div["scene_json"].is_null() && div["wind_speed_mps"] == serde_json::json!(2.0));
+    // The summary names every failed run and why.
+    assert_eq!(rep.failures.len(), 3);
+    let text = rep.to_string();
+    for r in rows.iter().filter(|r| s(r, "status") != "ok") {
+        assert!(
+            text.contains(s(r, "run_id")),
+            "summary lacks {}:\n{text}",
+            s(r, "run_id")
+        );
+    }
+    assert!(
+        text.contains("diverged: ") && text.contains("invalid: "),
+        "{text}"
+    );
     // A rerun skips them all and still reports the failures.
     let again = run(&sweep, &out, 2);
     assert_eq!(
         (again.skipped, again.ran, again.failed, again.exit_code()),
-        (4, 0, 3, 1)
+        (4, 0, 3, 3)
     );
 }
 
@@ -259,10 +302,18 @@ fn resume_skips_stored_runs_and_cleans_leftovers() {
         b"half a file",
     )
     .unwrap();
+    // What a kill 4 ms after the start leaves: the sweep file's temporary (its writer is dead:
+    // no process 2147483000 here). A live writer's temporary (ours) is left alone.
+    std::fs::write(out.join(".sweep.toml.2147483000.tmp"), b"half").unwrap();
+    let live = format!(".sweep.toml.{}.tmp", std::process::id());
+    std::fs::write(out.join(&live), b"half").unwrap();
     let rep = run(&sweep, &out, 2);
     assert_eq!((rep.skipped, rep.ran), (3, 0));
     assert!(!out.join("histories/part-0of1-000099.parquet").exists());
     assert!(!out.join("runs/.part-0of1-000100.parquet.1234.tmp").exists());
+    assert!(!out.join(".sweep.toml.2147483000.tmp").exists());
+    assert!(out.join(&live).exists());
+    std::fs::remove_file(out.join(&live)).unwrap();
     // Comments and layout do not make it another sweep.
     std::fs::write(
         &sweep,
@@ -566,4 +617,280 @@ fn shard_comes_from_the_slurm_environment() {
         aeolian_sweep::parse_shard("2/2").is_err()
             && aeolian_sweep::parse_shard("1/2").unwrap() == (1, 2)
     );
+}
+
+/// A dataset with a run stored twice (what two writers without claims made): every reader keeps
+/// it once, and a resume counts it once.
+#[test]
+fn readers_keep_a_run_stored_twice_once() {
+    let dir = tempfile::tempdir().unwrap();
+    let sweep = write_sweep(
+        dir.path(),
+        "dup",
+        &format!("[axes]\n\"wind.speed_mps\" = [1.0, 2.0]\n{TINY_SCENE}"),
+    );
+    let out = dir.path().join("out");
+    run(&sweep, &out, 1);
+    let before = rows_less_wall(&out);
+    for d in ["runs", "histories"] {
+        let first = aeolian_sweep::store::parts(&out.join(d)).unwrap()[0].clone();
+        std::fs::copy(&first, out.join(d).join("part-9of9-000000.parquet")).unwrap();
+    }
+    assert_eq!(rows_less_wall(&out), before);
+    let paper = aeolian_sweep::paper::read_paper_rows(&out).unwrap();
+    assert_eq!(paper.len(), 2);
+    let rep = run(&sweep, &out, 1);
+    assert_eq!((rep.skipped, rep.ran), (2, 0));
+    let id = s(&before[0], "run_id").to_string();
+    let h = read_histories(&out, &id).unwrap();
+    assert!(
+        h[0].t_s.windows(2).all(|w| w[0] < w[1]),
+        "histories doubled"
+    );
+}
+
+/// Bytes flipped inside a data page (size unchanged, the part still decodes, one value is
+/// different): `check` says so, a resume moves the part to quarantine/ and reruns its run.
+#[test]
+fn a_flipped_byte_in_a_data_page_is_caught_and_the_run_redone() {
+    use aeolian_sweep::check::check;
+    use parquet::file::reader::{FileReader, SerializedFileReader};
+    let dir = tempfile::tempdir().unwrap();
+    let sweep = write_sweep(
+        dir.path(),
+        "flip",
+        &format!("[axes]\n\"wind.speed_mps\" = [1.0, 2.0, 3.0]\n{TINY_SCENE}"),
+    );
+    let out = dir.path().join("out");
+    run(&sweep, &out, 1);
+    let before = rows_less_wall(&out);
+    let rep = check(&out).unwrap();
+    assert!(rep.ok(), "{rep}");
+    assert_eq!((rep.runs, rep.planned), (3, 3));
+    // The last byte of the `amplitude_max_m` column chunk: inside its (plain, uncompressed)
+    // data page, the top byte of a float.
+    let part = aeolian_sweep::store::parts(&out.join("runs")).unwrap()[0].clone();
+    let reader = SerializedFileReader::new(std::fs::File::open(&part).unwrap()).unwrap();
+    let rg = reader.metadata().row_group(0);
+    let c = (0..rg.num_columns())
+        .map(|i| rg.column(i))
+        .find(|c| c.column_path().string() == "amplitude_max_m")
+        .unwrap();
+    let (start, len) = c.byte_range();
+    let orig = std::fs::read(&part).unwrap();
+    let amplitudes = |p: &Path| -> Option<Vec<Option<f64>>> {
+        let (_, b) = aeolian_sweep::store::read_part(p, Some(&["amplitude_max_m"])).ok()?;
+        let a = b[0]
+            .column(0)
+            .as_any()
+            .downcast_ref::<arrow::array::Float64Array>()?;
+        Some(a.iter().collect())
+    };
+    let want = amplitudes(&part).unwrap();
+    // From the chunk's end backwards, the first byte whose flip still decodes but changes a
+    // value (the top byte of a float in the page): the corruption no footer check sees.
+    let mut flipped = false;
+    for at in (start..start + len).rev() {
+        let mut bytes = orig.clone();
+        bytes[at as usize] ^= 0x40;
+        std::fs::write(&part, &bytes).unwrap();
+        if amplitudes(&part).is_some_and(|a| a != want) {
+            flipped = true;
+            break;
+        }
+    }
+    assert!(
+        flipped,
+        "no byte of the chunk changes a value and still decodes"
+    );
+    assert_ne!(rows_less_wall(&out), before, "the flip changed nothing");
+    let rep = check(&out).unwrap();
+    assert!(
+        !rep.ok() && rep.to_string().contains("differ from their checksum"),
+        "{rep}"
+    );
+    let again = run(&sweep, &out, 1);
+    assert!(again.ran >= 1 && !again.quarantined.is_empty(), "{again}");
+    assert_eq!(rows_less_wall(&out), before);
+    assert!(check(&out).unwrap().ok());
+    // A histories part too.
+    let h = aeolian_sweep::store::parts(&out.join("histories")).unwrap()[0].clone();
+    let mut bytes = std::fs::read(&h).unwrap();
+    let mid = bytes.len() / 2;
+    bytes[mid] ^= 0x01;
+    std::fs::write(&h, &bytes).unwrap();
+    assert!(!check(&out).unwrap().ok());
+    run(&sweep, &out, 1);
+    assert_eq!(rows_less_wall(&out), before);
+    assert!(check(&out).unwrap().ok());
+}
+
+#[test]
+fn check_finds_duplicates_missing_runs_and_foreign_files() {
+    use aeolian_sweep::check::check;
+    let dir = tempfile::tempdir().unwrap();
+    let sweep = write_sweep(
+        dir.path(),
+        "chk",
+        &format!("[axes]\n\"wind.speed_mps\" = [1.0, 2.0, 3.0]\n{TINY_SCENE}"),
+    );
+    let out = dir.path().join("out");
+    run(&sweep, &out, 1);
+    assert!(check(&out).unwrap().ok());
+    let runs = aeolian_sweep::store::parts(&out.join("runs")).unwrap();
+    // A foreign file in runs/.
+    std::fs::write(out.join("runs/notes.txt"), "mine").unwrap();
+    let t = check(&out).unwrap().to_string();
+    assert!(t.contains("runs/notes.txt"), "{t}");
+    std::fs::remove_file(out.join("runs/notes.txt")).unwrap();
+    // A run stored twice (with checksums, so only the duplicate is wrong).
+    for d in ["runs", "histories"] {
+        let from = aeolian_sweep::store::parts(&out.join(d)).unwrap()[0].clone();
+        let to = out.join(d).join("part-7of9-000000.parquet");
+        std::fs::copy(&from, &to).unwrap();
+        std::fs::copy(
+            aeolian_sweep::store::sidecar(&from),
+            aeolian_sweep::store::sidecar(&to),
+        )
+        .unwrap();
+    }
+    let rep = check(&out).unwrap();
+    assert!(
+        rep.to_string().contains("more than once") && rep.problems.len() == 1,
+        "{rep}"
+    );
+    for d in ["runs", "histories"] {
+        let p = out.join(d).join("part-7of9-000000.parquet");
+        std::fs::remove_file(aeolian_sweep::store::sidecar(&p)).unwrap();
+        std::fs::remove_file(p).unwrap();
+    }
+    // A missing run (its part removed with its checksum and partner).
+    let name = runs[0].file_name().unwrap().to_owned();
+    for d in ["runs", "histories"] {
+        let p = out.join(d).join(&name);
+        std::fs::remove_file(aeolian_sweep::store::sidecar(&p)).unwrap();
+        std::fs::remove_file(p).unwrap();
+    }
+    let rep = check(&out).unwrap();
+    assert!(rep.to_string().contains("not stored"), "{rep}");
+    run(&sweep, &out, 1);
+    let rep = check(&out).unwrap();
+    assert!(rep.ok(), "{rep}");
+}
+
+/// `compact` merges the parts (one runs part per run here) into one pair of files, keeps every
+/// run once with the same values, and a resume and `check` work on the result.
+#[test]
+fn compact_then_resume() {
+    use aeolian_sweep::check::check;
+    use aeolian_sweep::compact::compact;
+    let dir = tempfile::tempdir().unwrap();
+    let sweep = write_sweep(
+        dir.path(),
+        "cmp",
+        &format!("[axes]\n\"wind.speed_mps\" = [1.0, 1.5, 2.0, 2.5, 3.0, 3.5]\n{TINY_SCENE}"),
+    );
+    let out = dir.path().join("out");
+    let rep = run_with(
+        &sweep,
+        &out,
+        SweepOptions {
+            jobs: Some(1),
+            no_compact: true,
+            ..Default::default()
+        },
+    );
+    assert!(rep.compacted.is_none());
+    let before = rows_less_wall(&out);
+    let n_before = aeolian_sweep::store::parts(&out.join("runs"))
+        .unwrap()
+        .len();
+    let hist_before: Vec<_> = before
+        .iter()
+        .map(|r| read_histories(&out, s(r, "run_id")).unwrap())
+        .collect();
+    let c = compact(&out).unwrap();
+    assert_eq!(
+        (c.parts_before, c.parts_after, c.runs),
+        (n_before, 1, 6),
+        "{c}"
+    );
+    assert_eq!(
+        aeolian_sweep::store::parts(&out.join("runs"))
+            .unwrap()
+            .len(),
+        1
+    );
+    assert_eq!(
+        aeolian_sweep::store::parts(&out.join("histories"))
+            .unwrap()
+            .len(),
+        1
+    );
+    assert_eq!(rows_less_wall(&out), before);
+    for (r, h) in before.iter().zip(&hist_before) {
+        assert_eq!(&read_histories(&out, s(r, "run_id")).unwrap(), h);
+    }
+    let rep = check(&out).unwrap();
+    assert!(rep.ok(), "{rep}");
+    let again = run(&sweep, &out, 1);
+    assert_eq!((again.skipped, again.ran), (6, 0));
+    // A resume adds new runs beside the compacted part; the next compaction merges them in.
+    let more = write_sweep(
+        dir.path(),
+        "cmp",
+        &format!("[axes]\n\"wind.speed_mps\" = [1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0]\n{TINY_SCENE}"),
+    );
+    let r = run_with(
+        &more,
+        &out,
+        SweepOptions {
+            jobs: Some(1),
+            force: true,
+            ..Default::default()
+        },
+    );
+    assert_eq!((r.skipped, r.ran), (6, 1));
+    assert!(r.compacted.is_some(), "{r}");
+    assert_eq!(
+        aeolian_sweep::store::parts(&out.join("runs"))
+            .unwrap()
+            .len(),
+        1
+    );
+    assert_eq!(rows_less_wall(&out).len(), 7);
+    assert!(check(&out).unwrap().ok());
+}
+
+/// A grid of 10⁷ points (the most a sweep may have): one shard is planned alone, resolving only
+/// its own points, so it starts at once; the shards of a smaller grid with the "none" rule and a
+/// repeated value are its runs, each in one shard.
+#[test]
+fn a_ten_million_point_grid_plans_one_shard_cheaply() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = write_sweep(dir.path(), "big", &format!("[axes]\n\"wind.speed_mps\" = {{ start = 1.0, stop = 10.99, step = 0.01 }}\n\"span.tension_pct_rts\" = {{ start = 15.0, stop = 24.9, step = 0.1 }}\n\"time.duration_s\" = {{ start = 0.5, stop = 10.4, step = 0.1 }}\n{TINY_SCENE}"));
+    let sweep = Sweep::load(&p).unwrap();
+    let plan = Plan::for_shard(&sweep, STANDARD_COLUMNS, (7, 2000)).unwrap();
+    assert_eq!(plan.points, 10_000_000);
+    assert_eq!(plan.runs.len(), 5_000);
+    assert!(plan.runs.iter().all(|r| r.scene.is_ok()));
+
+    let p = write_sweep(dir.path(), "small", &format!("[axes]\n\"wind.speed_mps\" = [2.0, 3.0, 3.0]\n\"dampers.type\" = [\"none\", \"FR-3\", \"FR-4\"]\n\"dampers.position_m\" = [1.0, 2.0, 3.0]\n{TINY_SCENE}"));
+    let sweep = Sweep::load(&p).unwrap();
+    let whole = Plan::new(&sweep, STANDARD_COLUMNS).unwrap();
+    assert_eq!((whole.points, whole.runs.len()), (14, 14));
+    for n in [2, 3, 5, 16] {
+        let mut ids: Vec<String> = (0..n)
+            .flat_map(|k| {
+                Plan::for_shard(&sweep, STANDARD_COLUMNS, (k, n))
+                    .unwrap()
+                    .runs
+            })
+            .map(|r| r.run_id)
+            .collect();
+        ids.sort();
+        let mut want: Vec<String> = whole.runs.iter().map(|r| r.run_id.clone()).collect();
+        want.sort();
+        assert_eq!(ids, want, "{n} shards");
+    }
 }

@@ -111,7 +111,7 @@ impl Scene {
         let mut doc: toml::Table = text.parse().map_err(|e: toml::de::Error| SceneError {
             file: file.into(),
             key: "(file)".into(),
-            message: format!("not valid TOML: {}", e.message()),
+            message: format!("not valid TOML{}: {}", toml_place(text, &e), e.message()),
         })?;
         for (path, value) in sets {
             set_path(&mut doc, path, parse_value(value)).map_err(|message| SceneError {
@@ -251,12 +251,25 @@ fn resolve(raw: RawScene, file: &str) -> Result<Scene, SceneError> {
             .map(|d| d.params.max_resonance_hz())
             .fold(None, |m: Option<f64>, f| Some(m.map_or(f, |m| m.max(f)))),
     );
-    let time = sections::time(&ck, &rt, duration_s, &mesh, &cond, &wind, &initial, &tier)?;
+    let mut time = sections::time(&ck, &rt, duration_s, &mesh, &cond, &wind, &initial, &tier)?;
     let self_damping =
         self_damping::resolve(&ck, raw.self_damping, span.tension_n, cond.rated_strength_n)?;
     let ebm = ebm_settings::resolve(&ck, raw.ebm)?;
-    let output = sections::output(&ck, raw.output, &span, &time)?;
+    // A default step is never refused: it also stays inside the dampers' own limits (a damper
+    // stiffer than a coarse chain); a given `time.step_s` beyond them is refused below.
+    if rt.step_s.is_none() {
+        if let Some(limit) = sections::damper_step_limit_s(&dampers, f_ref) {
+            if time.step_s >= limit {
+                time.step_s = 0.8 * limit;
+                let steps = duration_s / time.step_s;
+                if steps > 1.0e11 {
+                    return Err(ck.err("time.duration_s", format!("{duration_s} s at the dampers' stable step {:e} s is {steps:.1e} steps: allowed ≤ 1e11 (shorten the run, or use a damper with slower modes)", time.step_s)));
+                }
+            }
+        }
+    }
     sections::check_damper_steps(&ck, &dampers, time.step_s, f_ref)?;
+    let output = sections::output(&ck, raw.output, &span, &time)?;
     Ok(Scene {
         conductor: cond,
         span,
@@ -271,4 +284,19 @@ fn resolve(raw: RawScene, file: &str) -> Result<Scene, SceneError> {
         three_d,
         model,
     })
+}
+
+/// Where a TOML syntax error is: ` at line L, column C (`the line`)`, so an error whose
+/// message names no key (an integer beyond i64) still shows it.
+pub(crate) fn toml_place(text: &str, e: &toml::de::Error) -> String {
+    let Some(span) = e.span() else {
+        return String::new();
+    };
+    let start = span.start.min(text.len());
+    let before = &text[..start];
+    let line = before.matches('\n').count() + 1;
+    let line_start = before.rfind('\n').map_or(0, |i| i + 1);
+    let column = text[line_start..start].chars().count() + 1;
+    let src = text[line_start..].lines().next().unwrap_or("").trim();
+    format!(" at line {line}, column {column} (`{src}`)")
 }

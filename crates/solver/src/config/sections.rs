@@ -119,7 +119,7 @@ pub struct RawMesh {
 #[serde(deny_unknown_fields)]
 pub struct RawTime {
     pub(crate) duration_s: Option<f64>,
-    step_s: Option<f64>,
+    pub(crate) step_s: Option<f64>,
     #[serde(default)]
     stop_when_steady: bool,
     divergence_bound_diameters: Option<f64>,
@@ -168,6 +168,13 @@ pub fn span(
         "span.length_m",
         ck.required("span.length_m", rs.length_m, "m, > 0")?,
     )?;
+    // The longest spans built are about 5 km.
+    if length_m > 1e5 {
+        return Err(ck.err(
+            "span.length_m",
+            format!("{length_m} is out of range: allowed > 0 and ≤ 1e5 m"),
+        ));
+    }
     let rts = cond.rated_strength_n;
     let (tension_n, tension_pct_rts) = match (rs.tension_n, rs.tension_pct_rts) {
         (Some(_), Some(_)) => {
@@ -473,6 +480,23 @@ pub fn output(ck: &Check, raw: RawOutput, span: &Span, time: &Time) -> Result<Ou
         probes_m,
         history_rate_hz,
     })
+}
+
+/// The smallest stable step of the dampers' own modes (docs/physics.md §6), if there are any.
+pub fn damper_step_limit_s(dampers: &[DamperSpec], f_ref: f64) -> Option<f64> {
+    dampers
+        .iter()
+        .map(|d| {
+            let beta = d
+                .params
+                .sides
+                .iter()
+                .map(|s| s.loss_factor)
+                .fold(0.0, f64::max)
+                / (2.0 * std::f64::consts::PI * f_ref);
+            d.params.stable_step_limit_s(beta)
+        })
+        .reduce(f64::min)
 }
 
 /// Refuses a step that a damper's own modes cannot follow (docs/physics.md §6).
