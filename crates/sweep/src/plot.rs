@@ -176,6 +176,18 @@ fn amplitude_series(rows: &[Map<String, Value>]) -> Vec<Series> {
     out
 }
 
+/// A legend label cut to what the legend panel holds (the .txt has it whole).
+fn short_label(label: &str) -> String {
+    const FITS: usize = 62;
+    if label.chars().count() <= FITS {
+        label.to_string()
+    } else {
+        let mut s: String = label.chars().take(FITS - 1).collect();
+        s.push('…');
+        s
+    }
+}
+
 /// Plots a dataset: amplitude (mm) against wind speed, one line per damper type and position
 /// (top), and the displacement history of `run_id` at every probe (bottom; default: the ok run
 /// with the largest amplitude). Writes `out_png` and, beside it, a `.txt` with the plotted
@@ -187,6 +199,26 @@ pub fn plot(dir: &Path, out_png: &Path, run_id: Option<&str>) -> Result<()> {
         bail!("{} has no runs to plot", dir.display());
     }
     let series = amplitude_series(&rows);
+    // Whether the plotted runs were steady, for the title.
+    let plotted: Vec<&Map<String, Value>> = rows
+        .iter()
+        .filter(|r| {
+            r.get("status").and_then(|v| v.as_str()) == Some("ok")
+                && num(r, "amplitude_m").is_some()
+        })
+        .collect();
+    let steady = plotted
+        .iter()
+        .filter(|r| r.get("steady") == Some(&Value::Bool(true)))
+        .count();
+    let steadiness = if steady == plotted.len() {
+        format!("all {steady} runs steady")
+    } else {
+        format!(
+            "{steady} of {} runs steady (the others end at their duration or decayed: read as bounds)",
+            plotted.len()
+        )
+    };
     let chosen: &Map<String, Value> = match run_id {
         Some(id) => find_run(&rows, id, dir)?,
         None => rows
@@ -213,7 +245,7 @@ pub fn plot(dir: &Path, out_png: &Path, run_id: Option<&str>) -> Result<()> {
         dir.display(),
         rows.len()
     );
-    let _ = writeln!(txt, "\ntop: amplitude a_eq (energy-equivalent antinode, docs/physics.md §2.4, mm) against wind speed (m/s), runs with status ok; one line per damper type and position");
+    let _ = writeln!(txt, "\ntop ({steadiness}): amplitude a_eq (energy-equivalent antinode, docs/physics.md §2.4, mm) against wind speed (m/s), runs with status ok; one line per damper type and position");
     if series.is_empty() {
         let _ = writeln!(txt, "  (no ok runs with wind)");
     }
@@ -275,7 +307,9 @@ pub fn plot(dir: &Path, out_png: &Path, run_id: Option<&str>) -> Result<()> {
     {
         let root = BitMapBackend::new(&tmp_png, (1200, 1000)).into_drawing_area();
         root.fill(&WHITE).map_err(pe)?;
-        let (top, bottom) = root.split_vertically(500);
+        let (top_all, bottom) = root.split_vertically(500);
+        // The legend gets its own panel right of the chart, so it never covers a line.
+        let (top, legend) = top_all.split_horizontally(760);
 
         let xs = series.iter().flat_map(|s| s.points.iter().map(|p| p.0));
         let (x0, x1) = xs.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
@@ -292,7 +326,10 @@ pub fn plot(dir: &Path, out_png: &Path, run_id: Option<&str>) -> Result<()> {
             .fold(0.0f64, f64::max);
         let y1 = if y1 > 0.0 { y1 * 1.15 } else { 1.0 };
         let mut c = ChartBuilder::on(&top)
-            .caption("steady amplitude against wind speed", (FONT, 22))
+            .caption(
+                format!("amplitude a_eq against wind speed: {steadiness}"),
+                (FONT, 17),
+            )
             .margin(15)
             .x_label_area_size(45)
             .y_label_area_size(70)
@@ -307,21 +344,32 @@ pub fn plot(dir: &Path, out_png: &Path, run_id: Option<&str>) -> Result<()> {
         for (i, s) in series.iter().enumerate() {
             let color = Palette99::pick(i).mix(1.0);
             c.draw_series(LineSeries::new(s.points.clone(), color.stroke_width(2)))
-                .map_err(pe)?
-                .label(s.label.clone())
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
-                });
+                .map_err(pe)?;
             c.draw_series(s.points.iter().map(|&p| Circle::new(p, 3, color.filled())))
                 .map_err(pe)?;
         }
-        if !series.is_empty() {
-            c.configure_series_labels()
-                .label_font((FONT, 13))
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK)
-                .position(SeriesLabelPosition::UpperLeft)
-                .draw()
+        // The legend panel: one entry per line, as many as fit.
+        let rows_fit = ((500 - 40) / 18).max(1) as usize;
+        for (i, s) in series.iter().enumerate().take(rows_fit) {
+            let color = Palette99::pick(i).mix(1.0);
+            let y = 40 + 18 * i as i32;
+            legend
+                .draw(&PathElement::new(
+                    vec![(5, y), (25, y)],
+                    color.stroke_width(2),
+                ))
+                .map_err(pe)?;
+            legend
+                .draw(&Text::new(short_label(&s.label), (30, y - 7), (FONT, 11)))
+                .map_err(pe)?;
+        }
+        if series.len() > rows_fit {
+            legend
+                .draw(&Text::new(
+                    format!("… and {} more (see the .txt)", series.len() - rows_fit),
+                    (5, 40 + 18 * rows_fit as i32),
+                    (FONT, 12),
+                ))
                 .map_err(pe)?;
         }
 
