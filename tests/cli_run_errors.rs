@@ -571,3 +571,42 @@ fn the_same_scene_twice_gives_the_same_history() {
         std::fs::read_to_string(o2.join("scene.json")).unwrap()
     );
 }
+
+#[test]
+fn runs_past_the_step_or_memory_budget_are_refused_with_the_figures_and_the_key_to_raise() {
+    // 100 probes × 1e5 s at 500 Hz: 5e7 samples a probe, 80 GB of histories.
+    let probes: Vec<String> = (1..=100).map(|i| format!("{}.0", i * 2)).collect();
+    let r = run(with_sets(
+        &example(),
+        &[
+            "time.duration_s=1e5",
+            &format!("output.probes_m=[{}]", probes.join(",")),
+        ],
+        &[],
+    ));
+    assert_eq!(r.code, 2, "{}", r.stderr);
+    assert!(
+        r.stderr.contains("output.history_budget_mb"),
+        "{}",
+        r.stderr
+    );
+    assert!(r.stderr.contains("MB"), "the figures: {}", r.stderr);
+    // With the memory budget raised, a lowered step budget refuses the same run and names its key.
+    let r = run(with_sets(
+        &example(),
+        &[
+            "time.duration_s=1e5",
+            &format!("output.probes_m=[{}]", probes.join(",")),
+            "output.history_budget_mb=1e6",
+            "time.max_steps=1e6",
+        ],
+        &[],
+    ));
+    assert_eq!(r.code, 2, "{}", r.stderr);
+    assert!(r.stderr.contains("time.max_steps"), "{}", r.stderr);
+    assert!(
+        r.stderr.contains("1.000e9 steps"),
+        "the figures: {}",
+        r.stderr
+    );
+}

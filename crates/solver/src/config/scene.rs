@@ -261,15 +261,12 @@ fn resolve(raw: RawScene, file: &str) -> Result<Scene, SceneError> {
         if let Some(limit) = sections::damper_step_limit_s(&dampers, f_ref) {
             if time.step_s >= limit {
                 time.step_s = 0.8 * limit;
-                let steps = duration_s / time.step_s;
-                if steps > 1.0e11 {
-                    return Err(ck.err("time.duration_s", format!("{duration_s} s at the dampers' stable step {:e} s is {steps:.1e} steps: allowed ≤ 1e11 (shorten the run, or use a damper with slower modes)", time.step_s)));
-                }
+                sections::check_step_budget(&ck, &rt, duration_s, time.step_s)?;
             }
         }
     }
     sections::check_damper_steps(&ck, &dampers, time.step_s, f_ref)?;
-    let output = sections::output(&ck, raw.output, &span, &time)?;
+    let output = sections::output(&ck, raw.output, &span, &time, three_d.is_some())?;
     Ok(Scene {
         conductor: cond,
         span,

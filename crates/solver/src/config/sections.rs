@@ -124,6 +124,8 @@ pub struct RawTime {
     stop_when_steady: bool,
     divergence_bound_diameters: Option<f64>,
     decay_floor_diameters: Option<f64>,
+    /// The most steps a run may take (a check before the run, not part of the resolved scene).
+    pub(crate) max_steps: Option<f64>,
 }
 
 /// `[output]` as written.
@@ -132,6 +134,9 @@ pub struct RawTime {
 pub struct RawOutput {
     probes_m: Option<Vec<f64>>,
     history_rate_hz: Option<f64>,
+    /// Memory the recorded histories may take, MB (a check before the run; not part of the
+    /// resolved scene, so it does not change run ids).
+    history_budget_mb: Option<f64>,
 }
 
 /// `[relaxation]` as written (3-D only).
@@ -381,6 +386,34 @@ pub fn mesh(
     })
 }
 
+/// Default of `time.max_steps`: the most steps a run may take.
+pub const MAX_STEPS: f64 = 1.0e11;
+
+/// Refuses a run of more than `time.max_steps` steps before it starts, with the figures and the
+/// keys that change them.
+pub fn check_step_budget(
+    ck: &Check,
+    rt: &RawTime,
+    duration_s: f64,
+    step_s: f64,
+) -> Result<(), SceneError> {
+    let budget = ck.positive("time.max_steps", rt.max_steps.unwrap_or(MAX_STEPS))?;
+    let steps = duration_s / step_s;
+    if steps > budget {
+        // The key at fault is the one given that sets the count; the message names the budget's.
+        let key = if rt.step_s.is_some() {
+            "time.step_s"
+        } else {
+            "time.duration_s"
+        };
+        return Err(ck.err(
+            key,
+            format!("`time.duration_s` = {duration_s} s at a step of {step_s:e} s is {steps:.3e} steps, above the budget of {budget:e} (`time.max_steps`): shorten the run, lengthen `time.step_s` (or the elements), or raise `time.max_steps`"),
+        ));
+    }
+    Ok(())
+}
+
 /// Resolves `[time]`: the step (default and limit from the axial tier, `tier`: 0.8 of the
 /// explicit limit for the dynamic one; a given step above the limit is refused with both
 /// numbers), the wake oscillator's own step limit and the run's size.
@@ -420,14 +453,7 @@ pub fn time(
             return Err(ck.err(key, format!("{step_s:e} s is too long for the wake oscillator at Ω_f = {:.1} rad/s: allowed Ω_f·max(1, ε)·Δt ≤ 0.5, i.e. step_s ≤ {:e}", p.omega_f_rad_s(cond.diameter_m), step_s * 0.5 / w_dt)));
         }
     }
-    if duration_s / step_s > 1.0e11 {
-        let key = if rt.step_s.is_some() {
-            "time.step_s"
-        } else {
-            "time.duration_s"
-        };
-        return Err(ck.err(key, format!("`time.duration_s` = {duration_s} s at `time.step_s` = {step_s:e} s is more than 1e11 steps: allowed duration_s/step_s ≤ 1e11")));
-    }
+    check_step_budget(ck, rt, duration_s, step_s)?;
     let divergence_bound_diameters = ck.positive(
         "time.divergence_bound_diameters",
         rt.divergence_bound_diameters.unwrap_or(10.0),
@@ -454,8 +480,18 @@ pub fn time(
     })
 }
 
-/// Resolves `[output]`: probes on the span (default mid-span) and the history rate.
-pub fn output(ck: &Check, raw: RawOutput, span: &Span, time: &Time) -> Result<Output, SceneError> {
+/// Default memory budget of a run's recorded histories, MB.
+pub const HISTORY_BUDGET_MB: f64 = 2000.0;
+
+/// Resolves `[output]`: probes on the span (default mid-span), the history rate, and the memory
+/// the histories need against `output.history_budget_mb` (`three_d`: a lateral history too).
+pub fn output(
+    ck: &Check,
+    raw: RawOutput,
+    span: &Span,
+    time: &Time,
+    three_d: bool,
+) -> Result<Output, SceneError> {
     let (length_m, step_s, duration_s) = (span.length_m, time.step_s, time.duration_s);
     let probes_m = raw.probes_m.unwrap_or_else(|| vec![length_m / 2.0]);
     for (i, &p) in probes_m.iter().enumerate() {
@@ -475,6 +511,20 @@ pub fn output(ck: &Check, raw: RawOutput, span: &Span, time: &Time) -> Result<Ou
     let samples = duration_s * history_rate_hz.min(1.0 / step_s);
     if samples > 5.0e7 {
         return Err(ck.err("output.history_rate_hz", format!("{history_rate_hz} Hz over {duration_s} s is {samples:.2e} samples per probe: allowed at most 5e7 (lower the rate)")));
+    }
+    // The histories are held in memory until the run ends: t and y (and z in 3-D) per sample and
+    // probe, 8 bytes each. Refused before the run rather than aborting out of memory in it.
+    let budget_mb = ck.positive(
+        "output.history_budget_mb",
+        raw.history_budget_mb.unwrap_or(HISTORY_BUDGET_MB),
+    )?;
+    let need_mb =
+        probes_m.len() as f64 * (samples + 2.0) * 8.0 * if three_d { 3.0 } else { 2.0 } / 1.0e6;
+    if need_mb > budget_mb {
+        return Err(ck.err(
+            "output.history_budget_mb",
+            format!("{} probes × {samples:.3e} samples ({history_rate_hz} Hz over {duration_s} s) need {need_mb:.0} MB of histories, above the budget of {budget_mb} MB: use fewer `output.probes_m`, a lower `output.history_rate_hz` or a shorter run, or raise `output.history_budget_mb`", probes_m.len()),
+        ));
     }
     Ok(Output {
         probes_m,
