@@ -26,18 +26,25 @@ pub fn run(scene: &Scene, json: bool, out: Option<&Path>) -> Result<ExitCode> {
         .power_curve()
         .map(|(c, _)| c.name().to_string())
         .unwrap_or_else(|| "paper".into());
+    // Through the binary's one writer, so a closed pipe (`| head`) ends quietly.
+    let mut text = String::new();
     if json {
         let v = serde_json::json!({ "model": model, "power_curve": curve, "points": points });
-        println!("{}", serde_json::to_string_pretty(&v)?);
+        let _ = writeln!(text, "{}", serde_json::to_string_pretty(&v)?);
     } else {
-        println!("wind model {model}, reference: {curve} (reduced power P/(f³D⁴), W·m⁻⁵·Hz⁻³)");
-        println!(
+        let _ = writeln!(
+            text,
+            "wind model {model}, reference: {curve} (reduced power P/(f³D⁴), W·m⁻⁵·Hz⁻³)"
+        );
+        let _ = writeln!(
+            text,
             "{:>8} {:>12} {:>12} {:>9}",
             "a = y/D", "model", "reference", "ratio"
         );
         for p in &points {
             let r = p.curve_reduced_power.unwrap_or(f64::NAN);
-            println!(
+            let _ = writeln!(
+                text,
                 "{:>8.3} {:>12.5} {:>12.5} {:>9.4}",
                 p.amplitude_d,
                 p.reduced_power,
@@ -46,6 +53,7 @@ pub fn run(scene: &Scene, json: bool, out: Option<&Path>) -> Result<ExitCode> {
             );
         }
     }
+    crate::emit(text);
     if let Some(dir) = out {
         write_dir(dir, &model, &curve, &points)?;
         eprintln!("wrote {}", dir.join("wind_power.png").display());
