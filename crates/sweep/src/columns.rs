@@ -76,15 +76,6 @@ const fn required(name: &'static str, get: Get) -> Column {
     }
 }
 
-/// The standard column that holds the sweep axis of scene key `path`, if one does: one named
-/// for it (`wind.speed_mps` → `wind_speed_mps`) or one that names it as its axis.
-pub fn standard_column_of(path: &str) -> Option<&'static Column> {
-    let name = crate::spec::column_name(path);
-    COLUMNS
-        .iter()
-        .find(|c| c.axis == Some(path) || c.name == name)
-}
-
 /// `Some(v)` for a finite `v`, else a null.
 fn finite(v: f64) -> Option<f64> {
     v.is_finite().then_some(v)
@@ -175,15 +166,33 @@ pub const JSON_COLUMNS: &[Column] = &[
     col("outcome_json", Str(|r| r.outcome_json.clone())),
 ];
 
-/// The names of [`COLUMNS`], in order. An axis whose column name is one of these gets no column
-/// of its own.
-pub const STANDARD_COLUMNS: &[&str] = &names::<{ COLUMNS.len() }>();
+/// The names of [`COLUMNS`], in order, then the scene keys of the sweep axes some of them hold
+/// (`dampers.type` in `damper_type`). An axis whose column name or key is one of these gets no
+/// column of its own.
+pub const STANDARD_COLUMNS: &[&str] = &names::<{ COLUMNS.len() + held_axes() }>();
+
+/// How many standard columns hold a sweep axis.
+const fn held_axes() -> usize {
+    let (mut n, mut i) = (0, 0);
+    while i < COLUMNS.len() {
+        if COLUMNS[i].axis.is_some() {
+            n += 1;
+        }
+        i += 1;
+    }
+    n
+}
 
 const fn names<const N: usize>() -> [&'static str; N] {
     let mut out = [""; N];
+    let mut k = COLUMNS.len();
     let mut i = 0;
-    while i < N {
+    while i < COLUMNS.len() {
         out[i] = COLUMNS[i].name;
+        if let Some(path) = COLUMNS[i].axis {
+            out[k] = path;
+            k += 1;
+        }
         i += 1;
     }
     out

@@ -244,8 +244,7 @@ fn axis_columns(sweep: &Sweep, standard: &[&str]) -> Vec<AxisColumn> {
     for path in sweep.axis_paths() {
         let name = column_name(&path);
         // Stored once: in the standard column that holds it.
-        if standard.contains(&name.as_str()) || crate::columns::standard_column_of(&path).is_some()
-        {
+        if standard.contains(&name.as_str()) || standard.contains(&path.as_str()) {
             continue;
         }
         let values: Vec<&toml::Value> = sweep

@@ -102,7 +102,14 @@ fn old_fields(axes: &[(&str, DataType)]) -> Vec<Field> {
 
 #[test]
 fn standard_columns_are_the_old_list() {
-    let old: Vec<&str> = OLD_STANDARD.iter().map(|c| c.0).collect();
+    let mut old: Vec<&str> = OLD_STANDARD.iter().map(|c| c.0).collect();
+    // Then the scene keys of the axes that standard columns hold.
+    old.extend([
+        "wind.speed_mps",
+        "span.length_m",
+        "span.tension_pct_rts",
+        "dampers.type",
+    ]);
     assert_eq!(STANDARD_COLUMNS, old.as_slice());
 }
 

@@ -12,7 +12,7 @@ pub mod time_loop;
 pub mod wind_power;
 
 pub use outcome::{DamperReport, Outcome, ProbeHistory, Status, StopKind};
-pub use setup::initial_chain;
+pub use start::initial_chain;
 pub use start::StartPlan;
 pub use time_loop::RunOptions;
 

@@ -1,88 +1,16 @@
 //! Everything a run needs before its first step: the start chain with the scene's initial
 //! disturbance, the static state of a 3-D run (dynamic relaxation), and the choice of the wind and point-load types.
 
-use crate::config::{DragStart, Initial, Scene};
+use crate::config::{DragStart, Scene};
 use crate::kernel::body::Body;
-use crate::kernel::chain::Chain;
 use crate::kernel::chain3::Chain3;
 use crate::kernel::loads::{NoLoads, WindForce};
 use crate::kernel::relax::{relax, StaticLoad};
 use crate::model::damper::Dampers;
 use crate::model::wind::{with_model, WindVisitor};
 use crate::run::outcome::Outcome;
-use crate::run::start::{self, StartPlan};
+use crate::run::start::{self, initial_chain_on, straight_chain, StartPlan};
 use crate::run::time_loop::{run_loop, RunOptions, StaticInfo};
-
-/// The scene's straight chain at rest: its span, mesh, tension, EA and mass.
-pub fn straight_chain(scene: &Scene) -> Chain {
-    let c = &scene.conductor;
-    Chain::new(
-        scene.span.length_m,
-        scene.mesh.elements,
-        scene.span.tension_n,
-        c.axial_stiffness_n(),
-        c.mass_kg_per_m,
-    )
-}
-
-/// The straight chain with the scene's initial disturbance applied (at rest, or for a pulse
-/// moving at the wave speed), as [`start::plan`] chooses it.
-pub fn initial_chain(scene: &Scene) -> Chain {
-    initial_chain_on(scene, &start::plan(scene))
-}
-
-/// The straight chain set on `plan`: a mode as a displacement at rest or, with
-/// `plan.as_velocity`, as a velocity from the straight state (y_{−1} = −a·sin(ωΔt)·φ).
-pub fn initial_chain_on(scene: &Scene, plan: &StartPlan) -> Chain {
-    let mut ch = straight_chain(scene);
-    let n = ch.elements();
-    let l = scene.span.length_m;
-    let dt = scene.time.step_s;
-    if let (Some(mode), Some(f)) = (plan.mode, plan.frequency_hz) {
-        let a = plan.amplitude_m;
-        let lag = -(2.0 * std::f64::consts::PI * f * dt).sin();
-        for i in 1..n {
-            let phi = (mode as f64 * std::f64::consts::PI * ch.station_m(i) / l).sin();
-            if plan.as_velocity {
-                ch.yp[i] = lag * a * phi;
-            } else {
-                ch.y[i] = a * phi;
-                ch.yp[i] = a * phi;
-            }
-        }
-        ch.sync_lengths();
-        return ch;
-    }
-    match scene.initial {
-        Initial::Impulse { .. } | Initial::Mode { .. } | Initial::Strouhal { .. } => {}
-        Initial::Random { amplitude_m, seed } => {
-            // splitmix64: a fixed, documented generator, so a seed means the same start forever.
-            let mut s = seed;
-            for i in 1..n {
-                let u = crate::rng::splitmix64_unit(&mut s);
-                ch.y[i] = amplitude_m * (2.0 * u - 1.0);
-            }
-        }
-        Initial::Pulse {
-            position_m,
-            width_m,
-            amplitude_m,
-        } => {
-            let cw = scene.wave_speed_mps();
-            let g = |s: f64| amplitude_m * (-((s - position_m) / width_m).powi(2)).exp();
-            for i in 1..n {
-                ch.y[i] = g(ch.station_m(i));
-                // One step earlier the bump was c·Δt further left: it travels toward +x.
-                ch.yp[i] = g(ch.station_m(i) + cw * dt);
-            }
-        }
-    }
-    if !matches!(scene.initial, Initial::Pulse { .. }) {
-        ch.yp.copy_from_slice(&ch.y);
-    }
-    ch.sync_lengths();
-    ch
-}
 
 /// Builds the body and its wind and point loads, then runs `run` with them: the plane chain, or
 /// the 3-D chain on its static equilibrium (found by dynamic relaxation when there is a static

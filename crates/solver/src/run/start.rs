@@ -1,4 +1,4 @@
-//! Where a run starts (docs/physics.md §2.3): the Strouhal start picks the discrete mode whose
+//! Where a run starts (docs/physics.md §2.3), and the start chain itself: the Strouhal start picks the discrete mode whose
 //! frequency, stiffened by the chain's own stretching at the start amplitude, lies nearest f_st,
 //! and sets it at the energy-balance amplitude of the same scene. The stiffened frequency is
 //! measured on the chain itself (a few free periods of the windless, undamped plane chain), so the
@@ -11,7 +11,6 @@ use crate::kernel::coef::{Coef, PowerSums};
 use crate::kernel::isa::Isa;
 use crate::kernel::loads::{NoLoads, NoWind};
 use crate::kernel::step::advance;
-use crate::run::setup::straight_chain;
 use std::f64::consts::PI;
 
 /// The start a run is set on: which mode, at what amplitude and frequency, and how.
@@ -213,6 +212,77 @@ pub fn plan(scene: &Scene) -> StartPlan {
         },
         Initial::Impulse { .. } => StartPlan::default(),
     }
+}
+
+/// The scene's straight chain at rest: its span, mesh, tension, EA and mass.
+pub fn straight_chain(scene: &Scene) -> Chain {
+    let c = &scene.conductor;
+    Chain::new(
+        scene.span.length_m,
+        scene.mesh.elements,
+        scene.span.tension_n,
+        c.axial_stiffness_n(),
+        c.mass_kg_per_m,
+    )
+}
+
+/// The straight chain with the scene's initial disturbance applied (at rest, or for a pulse
+/// moving at the wave speed), as [`plan`] chooses it.
+pub fn initial_chain(scene: &Scene) -> Chain {
+    initial_chain_on(scene, &plan(scene))
+}
+
+/// The straight chain set on `plan`: a mode as a displacement at rest or, with
+/// `plan.as_velocity`, as a velocity from the straight state (y_{−1} = −a·sin(ωΔt)·φ).
+pub fn initial_chain_on(scene: &Scene, plan: &StartPlan) -> Chain {
+    let mut ch = straight_chain(scene);
+    let n = ch.elements();
+    let l = scene.span.length_m;
+    let dt = scene.time.step_s;
+    if let (Some(mode), Some(f)) = (plan.mode, plan.frequency_hz) {
+        let a = plan.amplitude_m;
+        let lag = -(2.0 * std::f64::consts::PI * f * dt).sin();
+        for i in 1..n {
+            let phi = (mode as f64 * std::f64::consts::PI * ch.station_m(i) / l).sin();
+            if plan.as_velocity {
+                ch.yp[i] = lag * a * phi;
+            } else {
+                ch.y[i] = a * phi;
+                ch.yp[i] = a * phi;
+            }
+        }
+        ch.sync_lengths();
+        return ch;
+    }
+    match scene.initial {
+        Initial::Impulse { .. } | Initial::Mode { .. } | Initial::Strouhal { .. } => {}
+        Initial::Random { amplitude_m, seed } => {
+            // splitmix64: a fixed, documented generator, so a seed means the same start forever.
+            let mut s = seed;
+            for i in 1..n {
+                let u = crate::rng::splitmix64_unit(&mut s);
+                ch.y[i] = amplitude_m * (2.0 * u - 1.0);
+            }
+        }
+        Initial::Pulse {
+            position_m,
+            width_m,
+            amplitude_m,
+        } => {
+            let cw = scene.wave_speed_mps();
+            let g = |s: f64| amplitude_m * (-((s - position_m) / width_m).powi(2)).exp();
+            for i in 1..n {
+                ch.y[i] = g(ch.station_m(i));
+                // One step earlier the bump was c·Δt further left: it travels toward +x.
+                ch.yp[i] = g(ch.station_m(i) + cw * dt);
+            }
+        }
+    }
+    if !matches!(scene.initial, Initial::Pulse { .. }) {
+        ch.yp.copy_from_slice(&ch.y);
+    }
+    ch.sync_lengths();
+    ch
 }
 
 #[cfg(test)]

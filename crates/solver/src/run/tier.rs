@@ -5,7 +5,7 @@
 
 use crate::config::Scene;
 use crate::kernel::string::{irvine_lambda2, StringChain};
-use crate::run::setup::initial_chain_on;
+use crate::run::start::initial_chain_on;
 use crate::run::start::StartPlan;
 
 /// EA_eff of the scene, N.
