@@ -536,17 +536,20 @@ pub fn output(
 pub fn damper_step_limit_s(dampers: &[DamperSpec], f_ref: f64) -> Option<f64> {
     dampers
         .iter()
-        .map(|d| {
-            let beta = d
-                .params
-                .sides
-                .iter()
-                .map(|s| s.loss_factor)
-                .fold(0.0, f64::max)
-                / (2.0 * std::f64::consts::PI * f_ref);
-            d.params.stable_step_limit_s(beta)
-        })
+        .map(|d| one_damper_step_limit_s(d, f_ref))
         .reduce(f64::min)
+}
+
+/// The stable step of one damper's own modes, with its hysteretic loss as a viscous β at f_ref.
+fn one_damper_step_limit_s(d: &DamperSpec, f_ref: f64) -> f64 {
+    let beta = d
+        .params
+        .sides
+        .iter()
+        .map(|s| s.loss_factor)
+        .fold(0.0, f64::max)
+        / (2.0 * std::f64::consts::PI * f_ref);
+    d.params.stable_step_limit_s(beta)
 }
 
 /// Refuses a step that a damper's own modes cannot follow (docs/physics.md §6).
@@ -557,14 +560,7 @@ pub fn check_damper_steps(
     f_ref: f64,
 ) -> Result<(), SceneError> {
     for (i, d) in dampers.iter().enumerate() {
-        let beta = d
-            .params
-            .sides
-            .iter()
-            .map(|s| s.loss_factor)
-            .fold(0.0, f64::max)
-            / (2.0 * std::f64::consts::PI * f_ref);
-        let limit = d.params.stable_step_limit_s(beta);
+        let limit = one_damper_step_limit_s(d, f_ref);
         if step_s >= limit {
             return Err(ck.err(
                 "time.step_s",
