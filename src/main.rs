@@ -135,6 +135,42 @@ enum Cmd {
         /// The dataset directory.
         dir: PathBuf,
     },
+    /// Damper placement (docs/placement.md): for each candidate damper, the distance from the
+    /// clamp that keeps the worst case over the study's winds lowest. The energy balance maps and
+    /// brackets; the time domain (runs stored in DIR as a dataset, resumable) decides; Brent
+    /// refines one damper per end, Nelder–Mead two. Writes DIR/placement.json and
+    /// DIR/placement.png.
+    Place {
+        /// The study file (TOML).
+        study: PathBuf,
+        /// Dataset directory (default results/<name>).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Worker threads for the runs (default: all cores).
+        #[arg(long)]
+        jobs: Option<usize>,
+        /// Print placement.json instead of the table.
+        #[arg(long)]
+        json: bool,
+        /// Add the study's runs to a directory that holds a sweep's dataset (its runs are reused).
+        #[arg(long)]
+        force: bool,
+    },
+    /// Any dataset's configurations (every input that varies, except the wind) ranked by their
+    /// worst case over wind speed, lowest first.
+    Report {
+        /// The dataset directory.
+        dir: PathBuf,
+        /// The runs column to rank by (its worst over wind speed).
+        #[arg(long, default_value = "amplitude_m")]
+        by: String,
+        /// Print the ranking as JSON.
+        #[arg(long, conflicts_with = "csv")]
+        json: bool,
+        /// Print the ranking as CSV.
+        #[arg(long)]
+        csv: bool,
+    },
     /// Print the paper's Tables III and IV from a dataset of `sweeps/paper.toml`, ours beside theirs.
     Tables {
         /// The dataset directory.
@@ -184,6 +220,7 @@ fn main() -> ExitCode {
                 fail_fast,
                 force,
                 no_compact,
+                quiet: false,
             };
             aeolian_sweep::run_sweep(&sweep, &opts).map(|report| {
                 eprintln!("{report}");
@@ -207,6 +244,36 @@ fn main() -> ExitCode {
         }),
         Cmd::Compact { dir } => aeolian_sweep::compact::compact(&dir).map(|r| {
             eprintln!("{r}");
+            ExitCode::SUCCESS
+        }),
+        Cmd::Place {
+            study,
+            out,
+            jobs,
+            json,
+            force,
+        } => {
+            if jobs == Some(0) {
+                Err(anyhow::anyhow!("--jobs 0 is not allowed: at least 1"))
+            } else {
+                aeolian_sweep::place(&study, &aeolian_sweep::PlaceOptions { out, jobs, force }).map(|r| {
+                    if json {
+                        emit(format!("{:#}\n", r.json()));
+                    } else {
+                        emit(&r);
+                    }
+                    ExitCode::SUCCESS
+                })
+            }
+        }
+        Cmd::Report { dir, by, json, csv } => aeolian_sweep::report::report(&dir, &by).map(|r| {
+            if json {
+                emit(format!("{:#}\n", r.json()));
+            } else if csv {
+                emit(r.csv());
+            } else {
+                emit(&r);
+            }
             ExitCode::SUCCESS
         }),
         Cmd::Tables { dir } => aeolian_sweep::paper::Tables::read(&dir).map(|t| {

@@ -82,6 +82,7 @@ pub struct PaperRow {
     pub stand_ins: Vec<String>,
     pub wall_s: Option<f64>,
     pub scene_json: Option<String>,
+    pub damper_count: Option<i64>,
 }
 
 const PAPER_COLUMNS: &[&str] = &[
@@ -103,6 +104,7 @@ const PAPER_COLUMNS: &[&str] = &[
     "stand_ins",
     "wall_s",
     "scene_json",
+    "damper_count",
 ];
 
 /// Reads the [`PaperRow`] of every run in a dataset, sorted by run id.
@@ -134,6 +136,7 @@ pub fn read_paper_rows(dir: &Path) -> Result<Vec<PaperRow>> {
                     stand_ins: c.str_list("stand_ins", i).unwrap_or_default(),
                     wall_s: c.f64("wall_s", i),
                     scene_json: c.str("scene_json", i).map(String::from),
+                    damper_count: c.i64("damper_count", i),
                 });
             }
         }
@@ -144,7 +147,28 @@ pub fn read_paper_rows(dir: &Path) -> Result<Vec<PaperRow>> {
     Ok(rows)
 }
 
+/// The paper's Example 1 (Table III condition 1): the conductor preset, span and tension every
+/// row of the tables must have.
+pub const PAPER_CONDUCTOR: &str = "LGJ-500/45-paper";
+pub const PAPER_SPAN_M: f64 = 300.0;
+pub const PAPER_TENSION_PCT_RTS: f64 = 18.0;
+/// Table IV's wind speed, m/s.
+pub const TABLE_IV_WIND_MPS: f64 = 2.0;
+
 impl PaperRow {
+    /// True when the run is on the paper's scene (its conductor, span and tension; mesh, step and
+    /// start may differ).
+    pub fn is_paper_scene(&self) -> bool {
+        self.scene_json
+            .as_deref()
+            .and_then(|j| Scene::from_canonical_json(j).ok())
+            .is_some_and(|s| {
+                s.conductor.preset.as_deref() == Some(PAPER_CONDUCTOR)
+                    && s.span.length_m == PAPER_SPAN_M
+                    && s.span.tension_pct_rts == PAPER_TENSION_PCT_RTS
+            })
+    }
+
     /// The energy balance method's amplitude on the run's own scene (its wind power curve, damping
     /// law and dampers, the wave form; docs/physics.md §5), m.
     pub fn ebm_amplitude_m(&self) -> Option<f64> {
@@ -157,14 +181,29 @@ impl PaperRow {
 
 /// A dataset's runs beside the paper's tables; its `Display` is `aeolian tables`' text.
 pub struct Tables {
+    /// The runs on the paper's scene.
     pub rows: Vec<PaperRow>,
+    /// Runs of other scenes, left out.
+    pub others: usize,
 }
 
 impl Tables {
-    /// Reads the tables' runs from a dataset directory.
+    /// Reads the tables' runs from a dataset directory: only runs on the paper's scene count,
+    /// and a dataset with none (not the paper's sweep) is refused.
     pub fn read(dir: &Path) -> Result<Tables> {
+        let all = read_paper_rows(dir)?;
+        let n = all.len();
+        let rows: Vec<PaperRow> = all.into_iter().filter(|r| r.is_paper_scene()).collect();
+        if rows.is_empty() {
+            anyhow::bail!(
+                "{} is not a dataset of the paper's sweep (sweeps/paper.toml): none of its {n} runs is on the paper's scene ({PAPER_CONDUCTOR}, {PAPER_SPAN_M} m at {PAPER_TENSION_PCT_RTS} % RTS). `aeolian report {}` ranks any dataset's configurations.",
+                dir.display(),
+                dir.display()
+            );
+        }
         Ok(Tables {
-            rows: read_paper_rows(dir)?,
+            others: n - rows.len(),
+            rows,
         })
     }
 
@@ -177,10 +216,14 @@ impl Tables {
         })
     }
 
-    /// The first run (by id) with dampers `damper_type` at `position_m`.
+    /// The first run (by id) at Table IV's wind with one damper `damper_type` at `position_m`
+    /// from each clamp (mirrored: two in all).
     pub fn damped(&self, damper_type: &str, position_m: f64) -> Option<&PaperRow> {
         self.rows.iter().find(|r| {
             r.damper_type.as_deref() == Some(damper_type)
+                && r.damper_count == Some(2)
+                && r.wind_speed_mps
+                    .is_some_and(|v| (v - TABLE_IV_WIND_MPS).abs() < 1e-9)
                 && r.damper_position_m
                     .is_some_and(|v| (v - position_m).abs() < 1e-9)
         })
@@ -300,6 +343,10 @@ impl fmt::Display for Tables {
                 )?,
                 None => writeln!(f, "{kind:>6} {x:>6.1} (not in the dataset)")?,
             }
+        }
+        if self.others > 0 {
+            writeln!(f)?;
+            writeln!(f, "{} runs of the dataset are not on the paper's scene and are left out (`aeolian report` ranks them).", self.others)?;
         }
         // What these numbers (ours, the EBM's and the strains) rest on, from the runs themselves.
         let stand_ins = self.stand_ins();

@@ -131,13 +131,19 @@ fn resolve_point(sweep: &Sweep, p: &Point) -> Resolved {
     };
     let doc_json = serde_json::to_string(&doc).unwrap_or_default();
     match Scene::from_table(doc, &from) {
-        Ok(s) => (short_hash(&s.canonical_json()), Ok(s), None),
+        Ok(s) => (run_id_of(&s), Ok(s), None),
         Err(e) => (
             short_hash(&format!("invalid\n{doc_json}")),
             Err(e),
             Some(doc_json),
         ),
     }
+}
+
+/// A valid scene's run id: 16 hex digits of sha256 of its canonical JSON (so any sweep, or
+/// `aeolian place`, that resolves to the same scene names the same run).
+pub fn run_id_of(scene: &Scene) -> String {
+    short_hash(&scene.canonical_json())
 }
 
 fn short_hash(text: &str) -> String {

@@ -14,9 +14,9 @@ use std::fmt::Write as _;
 use std::path::Path;
 use std::sync::OnceLock;
 
-const FONT: &str = "sans-serif";
+pub(crate) const FONT: &str = "sans-serif";
 
-fn ensure_font() -> Result<()> {
+pub(crate) fn ensure_font() -> Result<()> {
     static OK: OnceLock<bool> = OnceLock::new();
     let ok = *OK.get_or_init(|| {
         register_font(FONT, FontStyle::Normal, epaint_default_fonts::HACK_REGULAR).is_ok()
@@ -28,7 +28,7 @@ fn ensure_font() -> Result<()> {
     }
 }
 
-fn pe<E: std::fmt::Display>(e: E) -> anyhow::Error {
+pub(crate) fn pe<E: std::fmt::Display>(e: E) -> anyhow::Error {
     anyhow!("plot: {e}")
 }
 
@@ -476,7 +476,7 @@ where
 }
 
 /// An axis label: a short decimal, or an exponent for very large or small values.
-fn tick(v: f64) -> String {
+pub(crate) fn tick(v: f64) -> String {
     let a = v.abs();
     if a != 0.0 && !(1e-3..1e5).contains(&a) {
         format!("{v:.1e}")
@@ -488,7 +488,7 @@ fn tick(v: f64) -> String {
 }
 
 /// ((x min, x max), (y min, y max)) over the finite points of `series` (±∞ when there are none).
-fn bounds(series: &[(String, Vec<(f64, f64)>)]) -> ((f64, f64), (f64, f64)) {
+pub(crate) fn bounds(series: &[(String, Vec<(f64, f64)>)]) -> ((f64, f64), (f64, f64)) {
     let empty = (f64::INFINITY, f64::NEG_INFINITY);
     series
         .iter()
@@ -500,7 +500,7 @@ fn bounds(series: &[(String, Vec<(f64, f64)>)]) -> ((f64, f64), (f64, f64)) {
 }
 
 /// The hidden temporary a PNG is drawn into before it is renamed into place.
-fn hidden_tmp(out_png: &Path) -> std::path::PathBuf {
+pub(crate) fn hidden_tmp(out_png: &Path) -> std::path::PathBuf {
     out_png.with_file_name(format!(
         ".{}.tmp.png",
         out_png
@@ -511,7 +511,7 @@ fn hidden_tmp(out_png: &Path) -> std::path::PathBuf {
 }
 
 /// Renames the finished PNG into place and writes the `.txt` sidecar with the same numbers.
-fn publish_with_sidecar(
+pub(crate) fn publish_with_sidecar(
     tmp_png: &Path,
     out_png: &Path,
     title: &str,

@@ -29,6 +29,8 @@ pub struct Progress {
     threads: usize,
     start: Instant,
     last_line: Instant,
+    /// No bar and no lines (see [`Progress::silenced`]).
+    silent: bool,
 }
 
 impl Progress {
@@ -58,11 +60,21 @@ impl Progress {
             threads: threads.max(1),
             start: now,
             last_line: now,
+            silent: false,
         };
         if let Some(b) = &p.bar {
             b.set_message(format!("ETA {}, 0 failed", p.eta_text()));
         }
         p
+    }
+
+    /// The same display, showing nothing (for callers that report on their own).
+    pub fn silenced(mut self) -> Progress {
+        if let Some(b) = self.bar.take() {
+            b.finish_and_clear();
+        }
+        self.silent = true;
+        self
     }
 
     /// The time left, s: the cost left at the measured rate (the nominal one until a run ends).
@@ -118,6 +130,9 @@ impl Progress {
 
     fn print_line(&mut self) {
         self.last_line = Instant::now();
+        if self.silent {
+            return;
+        }
         let t = self.start.elapsed().as_secs_f64();
         let rate = if t > 0.0 { self.done as f64 / t } else { 0.0 };
         let now = std::time::SystemTime::now()

@@ -61,6 +61,10 @@ impl<'a> Cells<'a> {
             .value(i);
         v.is_finite().then_some(v)
     }
+    /// An `Int64` cell.
+    pub fn i64(&self, name: &str, i: usize) -> Option<i64> {
+        Some(self.col(name, i)?.as_primitive_opt::<arrow::datatypes::Int64Type>()?.value(i))
+    }
     /// A `Boolean` cell.
     pub fn bool(&self, name: &str, i: usize) -> Option<bool> {
         Some(self.col(name, i)?.as_boolean_opt()?.value(i))

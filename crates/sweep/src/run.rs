@@ -38,6 +38,9 @@ pub struct SweepOptions {
     /// Leave the parts as they are when the sweep has finished every run (by default the last
     /// writer to finish compacts the dataset: [`crate::compact`]).
     pub no_compact: bool,
+    /// No log lines and no progress bar (a caller such as `aeolian place` that runs many small
+    /// batches and reports on its own).
+    pub quiet: bool,
 }
 
 /// The exit status of a sweep whose shard is whole but has failed runs.
@@ -339,8 +342,13 @@ impl StoredIds {
 
 /// Runs a sweep file into its dataset directory; see the crate docs.
 pub fn run_sweep(sweep_path: &Path, opts: &SweepOptions) -> Result<SweepReport> {
+    run_sweep_with(&Sweep::load(sweep_path)?, opts)
+}
+
+/// Runs a parsed sweep (a file's, or one a caller built, e.g. `aeolian place`'s batches) into its
+/// dataset directory.
+pub fn run_sweep_with(sweep: &Sweep, opts: &SweepOptions) -> Result<SweepReport> {
     let t0 = Instant::now();
-    let sweep = Sweep::load(sweep_path)?;
     let shard = resolve_shard(opts.shard)?;
     let jobs = match opts.jobs {
         Some(0) => bail!("--jobs 0 is not allowed: at least 1"),
@@ -355,13 +363,13 @@ pub fn run_sweep(sweep_path: &Path, opts: &SweepOptions) -> Result<SweepReport> 
         .num_threads(jobs)
         .thread_name(|i| format!("aeolian-run-{i}"))
         .build()?;
-    let plan = pool.install(|| Plan::for_shard(&sweep, STANDARD_COLUMNS, shard))?;
+    let plan = pool.install(|| Plan::for_shard(sweep, STANDARD_COLUMNS, shard))?;
     let mine: Vec<&Planned> = plan.runs.iter().collect();
     let out_dir = opts
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("results").join(&sweep.name));
-    let (store, stored) = Store::open(&out_dir, &sweep, shard, opts.force, &plan.axes)?;
+    let (store, stored) = Store::open(&out_dir, sweep, shard, opts.force, &plan.axes)?;
     let quarantined = store.quarantined.clone();
     let claims = Claims::open(&out_dir)?;
     let stored_ids = Mutex::new(StoredIds {
@@ -392,15 +400,16 @@ pub fn run_sweep(sweep_path: &Path, opts: &SweepOptions) -> Result<SweepReport> 
     } else {
         sweep.name.clone()
     };
-    eprintln!(
+    let quiet = opts.quiet;
+    if !quiet { eprintln!(
         "{label}: {} grid points, {} runs in this shard, {} stored, {} to run on {jobs} threads → {}",
         plan.points,
         mine.len(),
         skipped,
         todo.len(),
         out_dir.display()
-    );
-    if let Some(first) = invalid.first() {
+    ); }
+    if let (Some(first), false) = (invalid.first(), quiet) {
         eprintln!("{label}: {} of the runs to do are not valid scenes and are recorded as \"invalid\"; the first: {}", invalid.len(), first.scene.as_ref().err().unwrap());
     }
 
@@ -412,6 +421,7 @@ pub fn run_sweep(sweep_path: &Path, opts: &SweepOptions) -> Result<SweepReport> 
     let (tx, rx) = sync_channel::<RunResult>(4 * jobs + 16);
     let cost_total: f64 = todo.iter().map(|p| expected_cost(p)).sum();
     let progress = Progress::new(todo.len(), cost_total, jobs, &label);
+    let progress = if quiet { progress.silenced() } else { progress };
     let axes = &plan.axes;
     let fail_fast = opts.fail_fast;
     let stop = &flags.stop;
@@ -588,7 +598,7 @@ pub fn run_sweep(sweep_path: &Path, opts: &SweepOptions) -> Result<SweepReport> 
         let all = if shard.1 == 1 {
             plan.runs.iter().all(|p| st.ids.contains(&p.run_id))
         } else {
-            pool.install(|| Plan::new(&sweep, STANDARD_COLUMNS))
+            pool.install(|| Plan::new(sweep, STANDARD_COLUMNS))
                 .is_ok_and(|whole| whole.runs.iter().all(|p| st.ids.contains(&p.run_id)))
         };
         drop(st);

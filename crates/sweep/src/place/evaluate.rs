@@ -1,0 +1,258 @@
+//! The time domain for `aeolian place` (docs/placement.md §2, steps 2–3): every run a search asks
+//! for goes through the sweep engine into the study's dataset, as one grid per damper
+//! configuration. Run ids are the resolved scene's ([`crate::plan::run_id_of`]), the same as any
+//! sweep's, so a run already stored (by an earlier, killed `place`, or by a plain sweep into the
+//! same directory) is read back, never computed twice.
+
+use super::study::Study;
+use crate::plan::run_id_of;
+use crate::read::{runs_parts, Cells};
+use crate::run::{run_sweep_with, SweepOptions};
+use crate::spec::Sweep;
+use crate::store::read_part;
+use anyhow::{anyhow, Result};
+use std::collections::{HashMap, HashSet};
+use std::path::{Path, PathBuf};
+
+/// One run's figure for the objective.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Figure {
+    pub run_id: String,
+    /// The runs table's `status`.
+    pub status: String,
+    /// The objective's column (null for a run that is not ok).
+    pub value: Option<f64>,
+    /// The first line of its error, if any.
+    pub error: Option<String>,
+}
+
+impl Figure {
+    /// The value a search compares: infinite for a run that failed or has no figure, so a
+    /// diverged configuration never looks best.
+    pub fn objective(&self) -> f64 {
+        match (self.status.as_str(), self.value) {
+            ("ok", Some(v)) if v.is_finite() => v,
+            _ => f64::INFINITY,
+        }
+    }
+}
+
+/// A damper configuration asked for: candidate index, positions (m from the clamp), and the
+/// winds (indices into the study's) asked for so far, in the order asked.
+struct Asked {
+    label: String,
+    cand: usize,
+    xs: Vec<f64>,
+    winds: Vec<usize>,
+}
+
+/// The study's dataset and what has been asked of it.
+pub struct TimeDomain<'a> {
+    study: &'a Study,
+    dir: PathBuf,
+    jobs: Option<usize>,
+    asked: Vec<Asked>,
+    /// Run id → figure, for every run stored in the dataset.
+    stored: HashMap<String, Figure>,
+    /// Run ids asked, per candidate (the runs each search spent).
+    spent: Vec<HashSet<String>>,
+    /// Runs this process computed (the others it asked for were stored already).
+    pub computed: usize,
+}
+
+/// The label of a configuration's grid: "FR-3 ×1 at 1.250 m".
+pub fn config_label(study: &Study, cand: usize, xs: &[f64]) -> String {
+    let c = &study.candidates[cand];
+    let at: Vec<String> = xs.iter().map(|x| format!("{x:.3}")).collect();
+    format!("{} at {} m", c.label(), at.join(" + "))
+}
+
+impl<'a> TimeDomain<'a> {
+    /// Opens (creating) the dataset directory and reads what it already holds. A directory made
+    /// by a sweep rather than by `place` is refused unless `force`.
+    pub fn open(study: &'a Study, dir: &Path, jobs: Option<usize>, force: bool) -> Result<Self> {
+        let marker = dir.join(STUDY_FILE);
+        if dir.join("sweep.toml").exists() && !marker.exists() && !force {
+            return Err(anyhow!(
+                "{} holds a sweep's dataset, not a placement study's: write into a new --out directory, or pass --force to add the study's runs to it (its stored runs are reused; its sweep.toml is replaced by the study's)",
+                dir.display()
+            ));
+        }
+        std::fs::create_dir_all(dir)?;
+        crate::store::write_atomic(&marker, &study.text)?;
+        let mut td = TimeDomain {
+            study,
+            dir: dir.to_path_buf(),
+            jobs,
+            asked: Vec::new(),
+            stored: HashMap::new(),
+            spent: vec![HashSet::new(); study.candidates.len()],
+            computed: 0,
+        };
+        td.refresh()?;
+        Ok(td)
+    }
+
+    /// Runs asked by candidate `cand` so far (stored or computed).
+    pub fn runs_spent(&self, cand: usize) -> usize {
+        self.spent[cand].len()
+    }
+
+    /// Distinct runs asked by all candidates.
+    pub fn runs_total(&self) -> usize {
+        let all: HashSet<&String> = self.spent.iter().flatten().collect();
+        all.len()
+    }
+
+    /// The figures of candidate `cand` with dampers at `xs` at the study's winds `winds`
+    /// (indices), computing those not stored (in parallel, as one sweep).
+    pub fn eval(&mut self, cand: usize, xs: &[f64], winds: &[usize]) -> Result<Vec<Figure>> {
+        let c = &self.study.candidates[cand];
+        let mut ids = Vec::with_capacity(winds.len());
+        for &w in winds {
+            let scene = self.study.base.scene_with(&[
+                ("wind.speed_mps", toml::Value::Float(self.study.winds_mps[w])),
+                ("dampers", c.dampers_value(xs)),
+            ])?;
+            ids.push(run_id_of(&scene));
+        }
+        let label = config_label(self.study, cand, xs);
+        let i = match self.asked.iter().position(|a| a.label == label) {
+            Some(i) => i,
+            None => {
+                self.asked.push(Asked {
+                    label,
+                    cand,
+                    xs: xs.to_vec(),
+                    winds: vec![],
+                });
+                self.asked.len() - 1
+            }
+        };
+        for &w in winds {
+            if !self.asked[i].winds.contains(&w) {
+                self.asked[i].winds.push(w);
+            }
+        }
+        if ids.iter().any(|id| !self.stored.contains_key(id)) {
+            // The dataset's sweep.toml is the sweep of everything asked so far, written first so
+            // the store finds its own sweep there (no earlier one is kept aside).
+            let sweep = self.sweep()?;
+            crate::store::write_atomic(&self.dir.join("sweep.toml"), &sweep.self_contained_text())?;
+            let report = run_sweep_with(
+                &sweep,
+                &SweepOptions {
+                    out: Some(self.dir.clone()),
+                    jobs: self.jobs,
+                    no_compact: true,
+                    quiet: true,
+                    ..Default::default()
+                },
+            )?;
+            if report.cancelled {
+                return Err(anyhow!(
+                    "the runs were stopped (interrupted: {}); run `aeolian place` again to go on, nothing stored is lost",
+                    report.interrupted
+                ));
+            }
+            self.computed += report.ran;
+            self.refresh()?;
+        }
+        self.spent[cand].extend(ids.iter().cloned());
+        ids.iter()
+            .map(|id| {
+                self.stored
+                    .get(id)
+                    .cloned()
+                    .ok_or_else(|| anyhow!("run {id} is not in {} after it ran", self.dir.display()))
+            })
+            .collect()
+    }
+
+    /// The sweep of everything asked so far: one `[[grid]]` per configuration.
+    pub fn sweep(&self) -> Result<Sweep> {
+        let s = &self.study;
+        let mut top = toml::Table::new();
+        top.insert("name".into(), toml::Value::String(s.name.clone()));
+        top.insert(
+            "description".into(),
+            toml::Value::String(format!(
+                "the time-domain runs of `aeolian place {}`, one grid per damper configuration",
+                s.file
+            )),
+        );
+        top.insert("scene".into(), toml::Value::Table(s.base.base.clone()));
+        let mut set = toml::Table::new();
+        for f in s.base.grids.first().map(|g| g.set.as_slice()).unwrap_or(&[]) {
+            set.insert(f.path.clone(), f.value.clone());
+        }
+        if !set.is_empty() {
+            top.insert("set".into(), toml::Value::Table(set));
+        }
+        let grids: Vec<toml::Value> = self
+            .asked
+            .iter()
+            .map(|a| {
+                let mut g = toml::Table::new();
+                g.insert("label".into(), toml::Value::String(a.label.clone()));
+                let mut set = toml::Table::new();
+                set.insert("dampers".into(), s.candidates[a.cand].dampers_value(&a.xs));
+                g.insert("set".into(), toml::Value::Table(set));
+                let mut axes = toml::Table::new();
+                axes.insert(
+                    "wind.speed_mps".into(),
+                    toml::Value::Array(
+                        a.winds
+                            .iter()
+                            .map(|&w| toml::Value::Float(s.winds_mps[w]))
+                            .collect(),
+                    ),
+                );
+                g.insert("axes".into(), toml::Value::Table(axes));
+                toml::Value::Table(g)
+            })
+            .collect();
+        top.insert("grid".into(), toml::Value::Array(grids));
+        let text = toml::to_string(&top)?;
+        Ok(Sweep::parse(&text, &s.file, &self.dir, &s.name)?)
+    }
+
+    /// Writes the sweep of everything asked as the dataset's `sweep.toml` (so `aeolian check`
+    /// finds every run of it stored, and `aeolian sweep DIR/sweep.toml` would rerun them).
+    pub fn write_sweep_toml(&self) -> Result<()> {
+        if self.asked.is_empty() {
+            return Ok(());
+        }
+        let sweep = self.sweep()?;
+        crate::store::write_atomic(&self.dir.join("sweep.toml"), &sweep.self_contained_text())
+    }
+
+    /// Reads every stored run's figure.
+    fn refresh(&mut self) -> Result<()> {
+        let col = self.study.objective.column();
+        let cols = ["run_id", "status", "error", col];
+        if !self.dir.join("runs").is_dir() {
+            return Ok(());
+        }
+        for p in runs_parts(&self.dir)? {
+            let (_, batches) = read_part(&p, Some(&cols))?;
+            for b in &batches {
+                let c = Cells::new(b);
+                for i in 0..b.num_rows() {
+                    let Some(id) = c.str("run_id", i) else { continue };
+                    self.stored.entry(id.to_string()).or_insert_with(|| Figure {
+                        run_id: id.to_string(),
+                        status: c.str("status", i).unwrap_or("").to_string(),
+                        value: c.f64(col, i),
+                        error: c.str("error", i).and_then(|e| e.lines().next()).map(String::from),
+                    });
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The copy of the study file in its dataset directory (also what marks a directory as a
+/// placement study's).
+pub const STUDY_FILE: &str = "study.toml";
