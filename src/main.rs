@@ -256,14 +256,16 @@ fn main() -> ExitCode {
             if jobs == Some(0) {
                 Err(anyhow::anyhow!("--jobs 0 is not allowed: at least 1"))
             } else {
-                aeolian_sweep::place(&study, &aeolian_sweep::PlaceOptions { out, jobs, force }).map(|r| {
-                    if json {
-                        emit(format!("{:#}\n", r.json()));
-                    } else {
-                        emit(&r);
-                    }
-                    ExitCode::SUCCESS
-                })
+                aeolian_sweep::place(&study, &aeolian_sweep::PlaceOptions { out, jobs, force }).map(
+                    |r| {
+                        if json {
+                            emit(format!("{:#}\n", r.json()));
+                        } else {
+                            emit(&r);
+                        }
+                        ExitCode::SUCCESS
+                    },
+                )
             }
         }
         Cmd::Report { dir, by, json, csv } => aeolian_sweep::report::report(&dir, &by).map(|r| {

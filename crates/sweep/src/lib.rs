@@ -22,15 +22,15 @@ pub mod place;
 pub mod plan;
 pub mod plot;
 pub mod progress;
-pub mod report;
 pub mod read;
+pub mod report;
 pub mod row;
 pub mod run;
 pub mod spec;
 pub mod store;
 
+pub use place::{place, PlaceOptions, PlaceReport};
 pub use plot::{line_plot, loglog_plot, plot};
 pub use read::{read_histories, read_runs, History};
-pub use place::{place, PlaceOptions, PlaceReport};
 pub use run::{parse_shard, run_sweep, run_sweep_with, SweepOptions, SweepReport};
 pub use spec::{Sweep, SweepError};

@@ -63,7 +63,11 @@ impl<'a> Cells<'a> {
     }
     /// An `Int64` cell.
     pub fn i64(&self, name: &str, i: usize) -> Option<i64> {
-        Some(self.col(name, i)?.as_primitive_opt::<arrow::datatypes::Int64Type>()?.value(i))
+        Some(
+            self.col(name, i)?
+                .as_primitive_opt::<arrow::datatypes::Int64Type>()?
+                .value(i),
+        )
     }
     /// A `Boolean` cell.
     pub fn bool(&self, name: &str, i: usize) -> Option<bool> {

@@ -73,13 +73,19 @@ pub fn report(dir: &Path, by: &str) -> Result<Report> {
     let numeric = rows
         .iter()
         .any(|r| r.get(by).is_some_and(|v| v.is_number()));
-    if !rows[0].contains_key(by) || (!numeric && rows.iter().any(|r| r.get(by).is_some_and(|v| !v.is_null()))) {
+    if !rows[0].contains_key(by)
+        || (!numeric && rows.iter().any(|r| r.get(by).is_some_and(|v| !v.is_null())))
+    {
         let cols: Vec<&str> = COLUMNS
             .iter()
             .filter(|c| matches!(c.get, crate::columns::Get::F64(_)))
             .map(|c| c.name)
             .collect();
-        bail!("--by {by}: not a numeric column of {}; e.g. {}", dir.display(), cols.join(", "));
+        bail!(
+            "--by {by}: not a numeric column of {}; e.g. {}",
+            dir.display(),
+            cols.join(", ")
+        );
     }
     let sweep_toml = dir.join("sweep.toml");
     let mut keys: Vec<String> = match std::fs::read_to_string(&sweep_toml) {
@@ -99,11 +105,14 @@ pub fn report(dir: &Path, by: &str) -> Result<Report> {
         let key: BTreeMap<String, Value> = keys
             .iter()
             .map(|k| (k.clone(), r.get(k).cloned().unwrap_or(Value::Null)))
-            .chain(SHOWN.iter().filter(|k| !keys.iter().any(|x| x == *k)).map(|k| (k.to_string(), r.get(*k).cloned().unwrap_or(Value::Null))))
+            .chain(
+                SHOWN
+                    .iter()
+                    .filter(|k| !keys.iter().any(|x| x == *k))
+                    .map(|k| (k.to_string(), r.get(*k).cloned().unwrap_or(Value::Null))),
+            )
             .collect();
-        let id = serde_json::to_string(
-            &keys.iter().map(|k| key[k].clone()).collect::<Vec<_>>(),
-        )?;
+        let id = serde_json::to_string(&keys.iter().map(|k| key[k].clone()).collect::<Vec<_>>())?;
         let g = groups.entry(id).or_insert_with(|| Ranked {
             key,
             worst: None,
@@ -123,7 +132,10 @@ pub fn report(dir: &Path, by: &str) -> Result<Report> {
         if let Some(u) = u {
             g.wind_speeds_mps.push(u);
         }
-        g.surrogate |= r.get("surrogate").and_then(|v| v.as_bool()).unwrap_or(false);
+        g.surrogate |= r
+            .get("surrogate")
+            .and_then(|v| v.as_bool())
+            .unwrap_or(false);
         match (ok, v) {
             (true, Some(v)) => {
                 if g.worst.is_none_or(|w| v > w) {
@@ -132,9 +144,13 @@ pub fn report(dir: &Path, by: &str) -> Result<Report> {
                     g.worst_run_id = r.get("run_id").and_then(|v| v.as_str()).map(String::from);
                 }
                 if let Some(s) = r.get("bending_strain_pp").and_then(|v| v.as_f64()) {
-                    g.worst_bending_strain_pp = Some(g.worst_bending_strain_pp.map_or(s, |w| w.max(s)));
+                    g.worst_bending_strain_pp =
+                        Some(g.worst_bending_strain_pp.map_or(s, |w| w.max(s)));
                 }
-                g.within_endurance_limit = match (g.within_endurance_limit, r.get("within_endurance_limit").and_then(|v| v.as_bool())) {
+                g.within_endurance_limit = match (
+                    g.within_endurance_limit,
+                    r.get("within_endurance_limit").and_then(|v| v.as_bool()),
+                ) {
                     (Some(a), Some(b)) => Some(a && b),
                     _ => None,
                 };
@@ -152,9 +168,11 @@ pub fn report(dir: &Path, by: &str) -> Result<Report> {
     }
     // Whole configurations first, lowest worst case first; then those with failures.
     ranked.sort_by(|a, b| {
-        (a.failed > 0)
-            .cmp(&(b.failed > 0))
-            .then(a.worst.unwrap_or(f64::INFINITY).total_cmp(&b.worst.unwrap_or(f64::INFINITY)))
+        (a.failed > 0).cmp(&(b.failed > 0)).then(
+            a.worst
+                .unwrap_or(f64::INFINITY)
+                .total_cmp(&b.worst.unwrap_or(f64::INFINITY)),
+        )
     });
     Ok(Report {
         by: by.to_string(),
@@ -167,7 +185,10 @@ fn text(v: &Value) -> String {
     match v {
         Value::Null => "—".into(),
         Value::String(s) => s.clone(),
-        Value::Number(n) => n.as_f64().map(|x| format!("{x}")).unwrap_or_else(|| n.to_string()),
+        Value::Number(n) => n
+            .as_f64()
+            .map(|x| format!("{x}"))
+            .unwrap_or_else(|| n.to_string()),
         other => other.to_string(),
     }
 }
@@ -199,8 +220,14 @@ impl Report {
                     m.insert(format!("worst_{}", self.by), json!(g.worst));
                     m.insert("worst_wind_speed_mps".into(), json!(g.worst_wind_speed_mps));
                     m.insert("worst_run_id".into(), json!(g.worst_run_id));
-                    m.insert("worst_bending_strain_pp".into(), json!(g.worst_bending_strain_pp));
-                    m.insert("within_endurance_limit".into(), json!(g.within_endurance_limit));
+                    m.insert(
+                        "worst_bending_strain_pp".into(),
+                        json!(g.worst_bending_strain_pp),
+                    );
+                    m.insert(
+                        "within_endurance_limit".into(),
+                        json!(g.within_endurance_limit),
+                    );
                     m.insert("runs".into(), json!(g.runs));
                     m.insert("failed".into(), json!(g.failed));
                     m.insert("wind_speeds_mps".into(), json!(g.wind_speeds_mps));
@@ -224,9 +251,16 @@ impl Report {
         };
         let mut head: Vec<String> = vec!["rank".into()];
         head.extend(keys.iter().cloned());
-        head.extend(
-            [format!("worst_{}", self.by), "worst_wind_speed_mps".into(), "worst_bending_strain_pp".into(), "within_endurance_limit".into(), "runs".into(), "failed".into(), "surrogate".into(), "worst_run_id".into()],
-        );
+        head.extend([
+            format!("worst_{}", self.by),
+            "worst_wind_speed_mps".into(),
+            "worst_bending_strain_pp".into(),
+            "within_endurance_limit".into(),
+            "runs".into(),
+            "failed".into(),
+            "surrogate".into(),
+            "worst_run_id".into(),
+        ]);
         let _ = writeln!(out, "{}", head.join(","));
         for (i, g) in self.ranked.iter().enumerate() {
             let mut cells: Vec<String> = vec![(i + 1).to_string()];
@@ -238,7 +272,11 @@ impl Report {
             cells.push(opt(g.worst));
             cells.push(opt(g.worst_wind_speed_mps));
             cells.push(opt(g.worst_bending_strain_pp));
-            cells.push(g.within_endurance_limit.map(|b| b.to_string()).unwrap_or_default());
+            cells.push(
+                g.within_endurance_limit
+                    .map(|b| b.to_string())
+                    .unwrap_or_default(),
+            );
             cells.push(g.runs.to_string());
             cells.push(g.failed.to_string());
             cells.push(g.surrogate.to_string());
@@ -263,7 +301,11 @@ impl std::fmt::Display for Report {
         for k in &keys {
             let _ = write!(head, "  {k:<18}");
         }
-        writeln!(f, "{head}  {worst:>16}  {:>8}  {:>10}  {:>9}  {:>5}  {:>6}", "at", "strain pp", "endurance", "runs", "failed")?;
+        writeln!(
+            f,
+            "{head}  {worst:>16}  {:>8}  {:>10}  {:>9}  {:>5}  {:>6}",
+            "at", "strain pp", "endurance", "runs", "failed"
+        )?;
         for (i, g) in self.ranked.iter().enumerate() {
             let mut line = format!("{:>4}", i + 1);
             for k in &keys {
@@ -277,9 +319,17 @@ impl std::fmt::Display for Report {
                 f,
                 "{line}  {:>16}  {:>8}  {:>10}  {:>9}  {:>5}  {:>6}",
                 g.worst.map(|v| format!("{v:.4e}")).unwrap_or("—".into()),
-                g.worst_wind_speed_mps.map(|u| format!("{u} m/s")).unwrap_or("—".into()),
-                g.worst_bending_strain_pp.map(|s| format!("{:.1} µε", s * 1e6)).unwrap_or("—".into()),
-                match g.within_endurance_limit { Some(true) => "within", Some(false) => "OVER", None => "—" },
+                g.worst_wind_speed_mps
+                    .map(|u| format!("{u} m/s"))
+                    .unwrap_or("—".into()),
+                g.worst_bending_strain_pp
+                    .map(|s| format!("{:.1} µε", s * 1e6))
+                    .unwrap_or("—".into()),
+                match g.within_endurance_limit {
+                    Some(true) => "within",
+                    Some(false) => "OVER",
+                    None => "—",
+                },
                 g.runs,
                 g.failed
             )?;

@@ -401,14 +401,16 @@ pub fn run_sweep_with(sweep: &Sweep, opts: &SweepOptions) -> Result<SweepReport>
         sweep.name.clone()
     };
     let quiet = opts.quiet;
-    if !quiet { eprintln!(
+    if !quiet {
+        eprintln!(
         "{label}: {} grid points, {} runs in this shard, {} stored, {} to run on {jobs} threads → {}",
         plan.points,
         mine.len(),
         skipped,
         todo.len(),
         out_dir.display()
-    ); }
+    );
+    }
     if let (Some(first), false) = (invalid.first(), quiet) {
         eprintln!("{label}: {} of the runs to do are not valid scenes and are recorded as \"invalid\"; the first: {}", invalid.len(), first.scene.as_ref().err().unwrap());
     }

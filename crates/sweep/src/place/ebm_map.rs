@@ -48,7 +48,11 @@ impl<'a> EbmMap<'a> {
                 ])
             })
             .collect::<Result<Vec<_>, _>>()?;
-        Ok(EbmMap { study, cand, scenes })
+        Ok(EbmMap {
+            study,
+            cand,
+            scenes,
+        })
     }
 
     /// The objective by the energy balance at each wind, dampers at `xs` (m from the clamp).
@@ -65,7 +69,9 @@ impl<'a> EbmMap<'a> {
                     d.position_m = if d.mirrored { l - x } else { x };
                 }
                 match solve_ebm(&s, &s.ebm) {
-                    Ok(r) => ebm_objective(self.study.objective, &s, r.frequency_hz, r.amplitude_max_m),
+                    Ok(r) => {
+                        ebm_objective(self.study.objective, &s, r.frequency_hz, r.amplitude_max_m)
+                    }
                     Err(_) => f64::INFINITY,
                 }
             })
@@ -231,7 +237,9 @@ mod tests {
                 1.25 + (x - 4.5)
             }
         };
-        let curve: Vec<(f64, f64)> = (0..=12).map(|i| (0.5 * i as f64, f(0.5 * i as f64))).collect();
+        let curve: Vec<(f64, f64)> = (0..=12)
+            .map(|i| (0.5 * i as f64, f(0.5 * i as f64)))
+            .collect();
         let b = brackets_1d(&curve);
         assert_eq!(b.len(), 2, "{b:?}");
         assert_eq!(b[0].at_m, vec![1.0]);

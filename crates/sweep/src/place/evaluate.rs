@@ -111,7 +111,10 @@ impl<'a> TimeDomain<'a> {
         let mut ids = Vec::with_capacity(winds.len());
         for &w in winds {
             let scene = self.study.base.scene_with(&[
-                ("wind.speed_mps", toml::Value::Float(self.study.winds_mps[w])),
+                (
+                    "wind.speed_mps",
+                    toml::Value::Float(self.study.winds_mps[w]),
+                ),
                 ("dampers", c.dampers_value(xs)),
             ])?;
             ids.push(run_id_of(&scene));
@@ -161,10 +164,9 @@ impl<'a> TimeDomain<'a> {
         self.spent[cand].extend(ids.iter().cloned());
         ids.iter()
             .map(|id| {
-                self.stored
-                    .get(id)
-                    .cloned()
-                    .ok_or_else(|| anyhow!("run {id} is not in {} after it ran", self.dir.display()))
+                self.stored.get(id).cloned().ok_or_else(|| {
+                    anyhow!("run {id} is not in {} after it ran", self.dir.display())
+                })
             })
             .collect()
     }
@@ -183,7 +185,13 @@ impl<'a> TimeDomain<'a> {
         );
         top.insert("scene".into(), toml::Value::Table(s.base.base.clone()));
         let mut set = toml::Table::new();
-        for f in s.base.grids.first().map(|g| g.set.as_slice()).unwrap_or(&[]) {
+        for f in s
+            .base
+            .grids
+            .first()
+            .map(|g| g.set.as_slice())
+            .unwrap_or(&[])
+        {
             set.insert(f.path.clone(), f.value.clone());
         }
         if !set.is_empty() {
@@ -239,12 +247,17 @@ impl<'a> TimeDomain<'a> {
             for b in &batches {
                 let c = Cells::new(b);
                 for i in 0..b.num_rows() {
-                    let Some(id) = c.str("run_id", i) else { continue };
+                    let Some(id) = c.str("run_id", i) else {
+                        continue;
+                    };
                     self.stored.entry(id.to_string()).or_insert_with(|| Figure {
                         run_id: id.to_string(),
                         status: c.str("status", i).unwrap_or("").to_string(),
                         value: c.f64(col, i),
-                        error: c.str("error", i).and_then(|e| e.lines().next()).map(String::from),
+                        error: c
+                            .str("error", i)
+                            .and_then(|e| e.lines().next())
+                            .map(String::from),
                     });
                 }
             }

@@ -87,7 +87,9 @@ pub fn place(study_path: &Path, opts: &PlaceOptions) -> Result<PlaceReport> {
             c.label(),
             fmt_positions(&found.positions_m),
             study.objective.display(found.objective),
-            found.worst_wind_speed_mps.map_or("?".into(), |u| format!("{u}")),
+            found
+                .worst_wind_speed_mps
+                .map_or("?".into(), |u| format!("{u}")),
             found.runs
         );
         let surrogate = aeolian_solver::catalogue(&c.kind).is_some_and(|p| p.surrogate);
@@ -154,7 +156,10 @@ pub fn place(study_path: &Path, opts: &PlaceOptions) -> Result<PlaceReport> {
 }
 
 fn fmt_positions(xs: &[f64]) -> String {
-    xs.iter().map(|x| format!("{x:.3}")).collect::<Vec<_>>().join(" + ")
+    xs.iter()
+        .map(|x| format!("{x:.3}"))
+        .collect::<Vec<_>>()
+        .join(" + ")
 }
 
 impl PlaceReport {
@@ -241,7 +246,8 @@ impl PlaceReport {
             let panels = root.split_evenly((n, 1));
             for (c, area) in self.candidates.iter().zip(panels.iter()) {
                 let f = &c.found;
-                let curve: Vec<(f64, f64)> = f.ebm_curve.iter().map(|&(x, y)| (x, y * scale)).collect();
+                let curve: Vec<(f64, f64)> =
+                    f.ebm_curve.iter().map(|&(x, y)| (x, y * scale)).collect();
                 let full: Vec<(f64, f64)> = f
                     .evaluations
                     .iter()
@@ -257,14 +263,21 @@ impl PlaceReport {
                 let label = format!("{} ×{}", c.kind, c.per_end);
                 series.push((format!("{label}: energy balance"), curve.clone()));
                 series.push((format!("{label}: time domain, every wind"), full.clone()));
-                series.push((format!("{label}: time domain, the active winds"), part.clone()));
+                series.push((
+                    format!("{label}: time domain, the active winds"),
+                    part.clone(),
+                ));
                 let ys = curve.iter().chain(&full).chain(&part).map(|p| p.1);
                 let y1 = ys
                     .chain(self.study.limit.map(|l| l * scale))
                     .fold(0.0, f64::max)
                     * 1.1;
                 let y1 = if y1 > 0.0 { y1 } else { 1.0 };
-                let cand = &self.study.candidates[self.candidates.iter().position(|x| std::ptr::eq(x, c)).unwrap_or(0)];
+                let cand = &self.study.candidates[self
+                    .candidates
+                    .iter()
+                    .position(|x| std::ptr::eq(x, c))
+                    .unwrap_or(0)];
                 let title = format!(
                     "{label}{}: optimum {} m, {} (worst over {}–{} m/s)",
                     if c.surrogate { " (surrogate)" } else { "" },
@@ -282,7 +295,11 @@ impl PlaceReport {
                     .map_err(pe)?;
                 chart
                     .configure_mesh()
-                    .x_desc(if c.per_end == 2 { "first damper from the clamp (m), the second at its optimum" } else { "damper from the clamp (m)" })
+                    .x_desc(if c.per_end == 2 {
+                        "first damper from the clamp (m), the second at its optimum"
+                    } else {
+                        "damper from the clamp (m)"
+                    })
                     .y_desc(format!("worst {} ({unit})", o.column()))
                     .x_label_formatter(&|v| tick(*v))
                     .y_label_formatter(&|v| tick(*v))
@@ -293,7 +310,9 @@ impl PlaceReport {
                     .draw_series(LineSeries::new(curve, BLUE.stroke_width(2)))
                     .map_err(pe)?
                     .label("energy balance")
-                    .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLUE.stroke_width(2)));
+                    .legend(|(x, y)| {
+                        PathElement::new(vec![(x, y), (x + 20, y)], BLUE.stroke_width(2))
+                    });
                 chart
                     .draw_series(full.iter().map(|&p| Circle::new(p, 5, RED.filled())))
                     .map_err(pe)?
@@ -307,10 +326,15 @@ impl PlaceReport {
                 if let Some(l) = self.study.limit {
                     let l = l * scale;
                     chart
-                        .draw_series(LineSeries::new(vec![(cand.min_m, l), (cand.max_m, l)], BLACK.stroke_width(1)))
+                        .draw_series(LineSeries::new(
+                            vec![(cand.min_m, l), (cand.max_m, l)],
+                            BLACK.stroke_width(1),
+                        ))
                         .map_err(pe)?
                         .label("limit")
-                        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(1)));
+                        .legend(|(x, y)| {
+                            PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(1))
+                        });
                 }
                 if f.objective.is_finite() {
                     let p = (f.positions_m[0], f.objective * scale);
@@ -354,13 +378,26 @@ impl fmt::Display for PlaceReport {
             s.winds_mps.len(),
             s.winds_mps.first().copied().unwrap_or(0.0),
             s.winds_mps.last().copied().unwrap_or(0.0),
-            match s.method { Method::TimeDomain => "time-domain", Method::Ebm => "energy-balance" },
-            s.limit.map(|l| format!(", limit {}", o.display(l))).unwrap_or_default()
+            match s.method {
+                Method::TimeDomain => "time-domain",
+                Method::Ebm => "energy-balance",
+            },
+            s.limit
+                .map(|l| format!(", limit {}", o.display(l)))
+                .unwrap_or_default()
         )?;
         writeln!(
             f,
             "{:<3} {:<14} {:<18} {:>12} {:>8} {:>12} {:>18} {:>6} {:>6}",
-            "", "damper", "positions (m)", "objective", "worst at", "EBM there", "EBM optimum (m)", "runs", "meets"
+            "",
+            "damper",
+            "positions (m)",
+            "objective",
+            "worst at",
+            "EBM there",
+            "EBM optimum (m)",
+            "runs",
+            "meets"
         )?;
         for (i, c) in self.candidates.iter().enumerate() {
             let r = &c.found;
@@ -368,14 +405,24 @@ impl fmt::Display for PlaceReport {
                 f,
                 "{:<3} {:<14} {:<18} {:>12} {:>8} {:>12} {:>18} {:>6} {:>6}",
                 if Some(i) == self.best { "→" } else { "" },
-                format!("{} ×{}{}", c.kind, c.per_end, if c.surrogate { "*" } else { "" }),
+                format!(
+                    "{} ×{}{}",
+                    c.kind,
+                    c.per_end,
+                    if c.surrogate { "*" } else { "" }
+                ),
                 fmt_positions(&r.positions_m),
                 o.display(r.objective),
-                r.worst_wind_speed_mps.map_or("—".into(), |u| format!("{u} m/s")),
+                r.worst_wind_speed_mps
+                    .map_or("—".into(), |u| format!("{u} m/s")),
                 o.display(r.ebm_objective),
                 fmt_positions(&r.ebm_positions_m),
                 r.runs,
-                match c.meets_limit { Some(true) => "yes", Some(false) => "no", None => "—" },
+                match c.meets_limit {
+                    Some(true) => "yes",
+                    Some(false) => "no",
+                    None => "—",
+                },
             )?;
             if r.winds_predicted > 0 {
                 writeln!(
@@ -388,11 +435,19 @@ impl fmt::Display for PlaceReport {
                 )?;
             }
             if r.failed_at_optimum > 0 {
-                writeln!(f, "    {} runs at the optimum failed: see `aeolian report {}`", r.failed_at_optimum, self.out_dir.display())?;
+                writeln!(
+                    f,
+                    "    {} runs at the optimum failed: see `aeolian report {}`",
+                    r.failed_at_optimum,
+                    self.out_dir.display()
+                )?;
             }
         }
         if self.candidates.iter().any(|c| c.surrogate) {
-            writeln!(f, "* surrogate damper parameters, not the manufacturer's data (docs/physics.md §6)")?;
+            writeln!(
+                f,
+                "* surrogate damper parameters, not the manufacturer's data (docs/physics.md §6)"
+            )?;
         }
         if s.method == Method::TimeDomain {
             writeln!(
@@ -404,7 +459,12 @@ impl fmt::Display for PlaceReport {
                 self.out_dir.join("placement.json").display()
             )?;
         } else {
-            writeln!(f, "energy balance only, {:.2} s; {}", self.wall_s, self.out_dir.join("placement.json").display())?;
+            writeln!(
+                f,
+                "energy balance only, {:.2} s; {}",
+                self.wall_s,
+                self.out_dir.join("placement.json").display()
+            )?;
         }
         for t in &self.stand_ins {
             writeln!(f, "stand-in: {t}")?;

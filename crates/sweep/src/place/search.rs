@@ -26,8 +26,10 @@ pub const ACTIVE_FRACTION: f64 = 0.7;
 /// At the optimum, a wind not run there is run when its predicted value reaches this share of the
 /// objective.
 pub const VERIFY_FRACTION: f64 = 0.6;
-/// Most Brent or Nelder–Mead iterations of one refinement.
+/// Most Brent or Nelder–Mead iterations of one refinement on the time domain (each costs runs),
+/// and on the energy balance alone (each costs milliseconds).
 const MAX_ITERS: u64 = 12;
+const MAX_ITERS_EBM: u64 = 100;
 /// Most refinements (each new worst wind found at the optimum starts one more).
 const MAX_ROUNDS: usize = 3;
 /// A failed run's objective inside an optimiser (finite, so parabolic steps stay defined).
@@ -126,7 +128,11 @@ impl Ctx<'_, '_> {
     /// The values at `xs` for `winds` (running what is missing).
     fn values(&mut self, xs: &[f64], winds: &[usize]) -> Result<Vec<f64>> {
         let have = self.seen.get(&key(xs)).cloned().unwrap_or_default();
-        let missing: Vec<usize> = winds.iter().copied().filter(|w| !have.contains_key(w)).collect();
+        let missing: Vec<usize> = winds
+            .iter()
+            .copied()
+            .filter(|w| !have.contains_key(w))
+            .collect();
         if !missing.is_empty() {
             let got: Vec<f64> = match self.td.as_deref_mut() {
                 Some(td) => td
@@ -150,7 +156,11 @@ impl Ctx<'_, '_> {
 
     /// The worst over the active winds at (the projection of) `xs`.
     fn active_worst(&mut self, xs: &[f64]) -> Result<f64> {
-        let xs = project(&self.study.candidates[self.cand], self.study.spacing_min_m, xs);
+        let xs = project(
+            &self.study.candidates[self.cand],
+            self.study.spacing_min_m,
+            xs,
+        );
         let active = self.active.clone();
         Ok(self.values(&xs, &active)?.into_iter().fold(0.0, f64::max))
     }
@@ -162,9 +172,15 @@ impl Ctx<'_, '_> {
             .filter(|(_, m)| self.active.iter().all(|w| m.contains_key(w)))
             .map(|(k, m)| {
                 let worst = self.active.iter().map(|w| m[w]).fold(0.0, f64::max);
-                (k.iter().map(|b| f64::from_bits(*b)).collect::<Vec<_>>(), worst)
+                (
+                    k.iter().map(|b| f64::from_bits(*b)).collect::<Vec<_>>(),
+                    worst,
+                )
             })
-            .min_by(|a, b| a.1.total_cmp(&b.1).then_with(|| a.0.partial_cmp(&b.0).unwrap()))
+            .min_by(|a, b| {
+                a.1.total_cmp(&b.1)
+                    .then_with(|| a.0.partial_cmp(&b.0).unwrap())
+            })
     }
 }
 
@@ -214,15 +230,23 @@ impl CostFunction for Problem2<'_, '_, '_> {
 fn refine(ctx: &RefCell<Ctx>, start: &[f64], bracket: &Bracket) -> Result<()> {
     let error = RefCell::new(None);
     let tol = ctx.borrow().study.tolerance_m;
+    let iters = if ctx.borrow().td.is_some() {
+        MAX_ITERS
+    } else {
+        MAX_ITERS_EBM
+    };
     let problem = Problem { ctx, error: &error };
     if start.len() == 1 {
-        let (lo, hi) = (bracket.lo_m[0].min(start[0] - tol), bracket.hi_m[0].max(start[0] + tol));
+        let (lo, hi) = (
+            bracket.lo_m[0].min(start[0] - tol),
+            bracket.hi_m[0].max(start[0] + tol),
+        );
         let c = &ctx.borrow().study.candidates[ctx.borrow().cand].clone();
         let (lo, hi) = (lo.max(c.min_m), hi.min(c.max_m));
         // Brent's answer is within 3·tol of a local minimum: tol = tolerance/3.
         let solver = BrentOpt::new(lo, hi).set_tolerance(1e-8, tol / 3.0);
         Executor::new(problem, solver)
-            .configure(|s| s.max_iters(MAX_ITERS))
+            .configure(|s| s.max_iters(iters))
             .run()
             .map_err(|e| anyhow::anyhow!("{e}"))?;
     } else {
@@ -236,7 +260,7 @@ fn refine(ctx: &RefCell<Ctx>, start: &[f64], bracket: &Bracket) -> Result<()> {
             .with_sd_tolerance(1e-3)
             .map_err(|e| anyhow::anyhow!("{e}"))?;
         Executor::new(Problem2(problem), solver)
-            .configure(|s| s.max_iters(MAX_ITERS))
+            .configure(|s| s.max_iters(iters))
             .run()
             .map_err(|e| anyhow::anyhow!("{e}"))?;
     }
@@ -253,13 +277,19 @@ pub fn search(study: &Study, cand: usize, td: Option<&mut TimeDomain>) -> Result
     let brackets = map.brackets();
     let all: Vec<usize> = (0..study.winds_mps.len()).collect();
     let first = brackets.first().cloned().unwrap_or_else(|| Bracket {
-        at_m: (0..c.per_end).map(|j| c.min_m + j as f64 * study.spacing_min_m).collect(),
+        at_m: (0..c.per_end)
+            .map(|j| c.min_m + j as f64 * study.spacing_min_m)
+            .collect(),
         value: f64::INFINITY,
         lo_m: vec![c.min_m; c.per_end],
         hi_m: vec![c.max_m; c.per_end],
     });
     let x0 = project(c, study.spacing_min_m, &first.at_m);
-    let method = if td.is_some() { study.method } else { Method::Ebm };
+    let method = if td.is_some() {
+        study.method
+    } else {
+        Method::Ebm
+    };
     let ctx = RefCell::new(Ctx {
         study,
         cand,
@@ -275,7 +305,11 @@ pub fn search(study: &Study, cand: usize, td: Option<&mut TimeDomain>) -> Result
     let worst0 = v0.iter().copied().fold(0.0, f64::max);
     {
         let mut cx = ctx.borrow_mut();
-        cx.scale = if worst0.is_finite() && worst0 > 0.0 { worst0 } else { 1.0 };
+        cx.scale = if worst0.is_finite() && worst0 > 0.0 {
+            worst0
+        } else {
+            1.0
+        };
         if method == Method::TimeDomain {
             cx.active = all
                 .iter()
@@ -301,7 +335,10 @@ pub fn search(study: &Study, cand: usize, td: Option<&mut TimeDomain>) -> Result
     let mut rounds = 0;
     let (best, predicted) = loop {
         refine(&ctx, &start.0, &start.1)?;
-        let (best, _) = ctx.borrow().best().expect("the start has every active wind");
+        let (best, _) = ctx
+            .borrow()
+            .best()
+            .expect("the start has every active wind");
         if method == Method::Ebm {
             break (best, vec![]);
         }
@@ -315,7 +352,11 @@ pub fn search(study: &Study, cand: usize, td: Option<&mut TimeDomain>) -> Result
             if have.contains_key(&w) {
                 continue;
             }
-            let ratio = if ebm0[w] > 0.0 && ebm0[w].is_finite() { ebm_b[w] / ebm0[w] } else { 1.0 };
+            let ratio = if ebm0[w] > 0.0 && ebm0[w].is_finite() {
+                ebm_b[w] / ebm0[w]
+            } else {
+                1.0
+            };
             let p = v0[w] * ratio;
             if !p.is_finite() || p >= VERIFY_FRACTION * worst_b {
                 to_run.push(w);
@@ -323,7 +364,11 @@ pub fn search(study: &Study, cand: usize, td: Option<&mut TimeDomain>) -> Result
                 predicted.push((w, p));
             }
         }
-        let got = if to_run.is_empty() { vec![] } else { ctx.borrow_mut().values(&best, &to_run)? };
+        let got = if to_run.is_empty() {
+            vec![]
+        } else {
+            ctx.borrow_mut().values(&best, &to_run)?
+        };
         let new_worst: Vec<usize> = to_run
             .iter()
             .zip(&got)
@@ -347,7 +392,13 @@ pub fn search(study: &Study, cand: usize, td: Option<&mut TimeDomain>) -> Result
     let (worst_w, objective) = at
         .iter()
         .map(|(w, v)| (*w, *v))
-        .fold((None, 0.0), |acc, (w, v)| if v > acc.1 || acc.0.is_none() { (Some(w), v) } else { acc });
+        .fold((None, 0.0), |acc, (w, v)| {
+            if v > acc.1 || acc.0.is_none() {
+                (Some(w), v)
+            } else {
+                acc
+            }
+        });
     let failed_at_optimum = at.values().filter(|v| !v.is_finite()).count();
     let evaluations: Vec<Evaluation> = cx
         .seen
@@ -410,7 +461,11 @@ fn ebm_optimum(map: &EbmMap, cand: usize, study: &Study, brackets: &[Bracket]) -
         td: None,
         seen: BTreeMap::new(),
         active: (0..study.winds_mps.len()).collect(),
-        scale: if b.value.is_finite() && b.value > 0.0 { b.value } else { 1.0 },
+        scale: if b.value.is_finite() && b.value > 0.0 {
+            b.value
+        } else {
+            1.0
+        },
     });
     let x0 = project(c, study.spacing_min_m, &b.at_m);
     let _ = ctx.borrow_mut().active_worst(&x0);

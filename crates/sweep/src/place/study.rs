@@ -176,16 +176,22 @@ impl Study {
             key: key.into(),
             message,
         };
-        let text =
-            std::fs::read_to_string(path).map_err(|e| err("(file)", format!("cannot read: {e}")))?;
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| err("(file)", format!("cannot read: {e}")))?;
         let top: toml::Table = text.parse().map_err(|e: toml::de::Error| {
-            err("(file)", format!("not valid TOML: {}", e.to_string().trim()))
+            err(
+                "(file)",
+                format!("not valid TOML: {}", e.to_string().trim()),
+            )
         })?;
         for k in top.keys() {
             if !TOP_KEYS.contains(&k.as_str()) {
                 return Err(err(
                     k,
-                    format!("unknown key; allowed at the top level: {}", TOP_KEYS.join(", ")),
+                    format!(
+                        "unknown key; allowed at the top level: {}",
+                        TOP_KEYS.join(", ")
+                    ),
                 ));
             }
         }
@@ -227,7 +233,13 @@ impl Study {
         let limit = number("limit")?;
         if let Some(l) = limit {
             if l <= 0.0 {
-                return Err(err("limit", format!("{l} is not allowed: limit > 0 (in the objective's unit: {})", objective.unit())));
+                return Err(err(
+                    "limit",
+                    format!(
+                        "{l} is not allowed: limit > 0 (in the objective's unit: {})",
+                        objective.unit()
+                    ),
+                ));
             }
         }
         let tolerance_m = number("tolerance_m")?.unwrap_or(DEFAULT_TOLERANCE_M);
@@ -250,10 +262,16 @@ impl Study {
         let winds = match top.get("winds") {
             Some(toml::Value::Table(w)) => {
                 if let Some(k) = w.keys().find(|k| k.as_str() != "speed_mps") {
-                    return Err(err(&format!("winds.{k}"), "unknown key; [winds] has speed_mps".into()));
+                    return Err(err(
+                        &format!("winds.{k}"),
+                        "unknown key; [winds] has speed_mps".into(),
+                    ));
                 }
                 w.get("speed_mps").cloned().ok_or_else(|| {
-                    err("winds.speed_mps", "is required: a list of wind speeds (m/s) or { start, stop, step }".into())
+                    err(
+                        "winds.speed_mps",
+                        "is required: a list of wind speeds (m/s) or { start, stop, step }".into(),
+                    )
                 })?
             }
             _ => {
@@ -278,13 +296,18 @@ impl Study {
             .map(|s| s.to_string_lossy().into_owned())
             .unwrap_or_else(|| "placement".into());
         let dir = path.parent().unwrap_or(Path::new("."));
-        let probe = Sweep::parse(&toml::to_string(&doc).unwrap_or_default(), &file, dir, &default_name)
-            .map_err(|mut e| {
-                if e.key.contains("wind.speed_mps") {
-                    e.key = "winds.speed_mps".into();
-                }
-                e
-            })?;
+        let probe = Sweep::parse(
+            &toml::to_string(&doc).unwrap_or_default(),
+            &file,
+            dir,
+            &default_name,
+        )
+        .map_err(|mut e| {
+            if e.key.contains("wind.speed_mps") {
+                e.key = "winds.speed_mps".into();
+            }
+            e
+        })?;
         let winds_mps: Vec<f64> = probe.grids[0]
             .dims
             .iter()
@@ -294,17 +317,27 @@ impl Study {
             .map(|v| match v {
                 toml::Value::Integer(i) => Ok(i as f64),
                 toml::Value::Float(f) => Ok(f),
-                other => Err(err("winds.speed_mps", format!("a wind speed must be a number, not {other}"))),
+                other => Err(err(
+                    "winds.speed_mps",
+                    format!("a wind speed must be a number, not {other}"),
+                )),
             })
             .collect::<Result<_, _>>()?;
         if let Some(&u) = winds_mps.iter().find(|u| !(u.is_finite() && **u > 0.0)) {
-            return Err(err("winds.speed_mps", format!("{u} m/s is not allowed: a wind speed > 0")));
+            return Err(err(
+                "winds.speed_mps",
+                format!("{u} m/s is not allowed: a wind speed > 0"),
+            ));
         }
         let mut base = probe.clone();
         for g in &mut base.grids {
             g.dims.clear();
         }
-        if base.base.get("dampers").is_some_and(|d| d.as_array().is_none_or(|a| !a.is_empty())) {
+        if base
+            .base
+            .get("dampers")
+            .is_some_and(|d| d.as_array().is_none_or(|a| !a.is_empty()))
+        {
             return Err(SweepError {
                 file: base.scene_file.clone(),
                 key: "dampers".into(),
@@ -318,41 +351,82 @@ impl Study {
 
         let cands = match top.get("candidates") {
             Some(toml::Value::Array(a)) if !a.is_empty() => a,
-            _ => return Err(err("candidates", "is required: one or more [[candidates]] tables".into())),
+            _ => {
+                return Err(err(
+                    "candidates",
+                    "is required: one or more [[candidates]] tables".into(),
+                ))
+            }
         };
         let mut candidates = Vec::new();
         for (i, c) in cands.iter().enumerate() {
             let ck = |k: &str| format!("candidates[{i}].{k}");
             let toml::Value::Table(t) = c else {
-                return Err(err(&format!("candidates[{i}]"), "must be a table ([[candidates]])".into()));
+                return Err(err(
+                    &format!("candidates[{i}]"),
+                    "must be a table ([[candidates]])".into(),
+                ));
             };
             for k in t.keys() {
                 if !CANDIDATE_KEYS.contains(&k.as_str()) {
-                    return Err(err(&ck(k), format!("unknown key; allowed in [[candidates]]: {}", CANDIDATE_KEYS.join(", "))));
+                    return Err(err(
+                        &ck(k),
+                        format!(
+                            "unknown key; allowed in [[candidates]]: {}",
+                            CANDIDATE_KEYS.join(", ")
+                        ),
+                    ));
                 }
             }
             let kind = match t.get("type") {
                 Some(toml::Value::String(s)) if s != "none" => s.clone(),
-                _ => return Err(err(&ck("type"), format!("is required: a catalogue damper ({}) or \"custom\"", aeolian_solver::CATALOGUE_NAMES.join(", ")))),
+                _ => {
+                    return Err(err(
+                        &ck("type"),
+                        format!(
+                            "is required: a catalogue damper ({}) or \"custom\"",
+                            aeolian_solver::CATALOGUE_NAMES.join(", ")
+                        ),
+                    ))
+                }
             };
             let per_end = match t.get("per_end") {
                 None => 1,
                 Some(toml::Value::Integer(n)) if *n == 1 || *n == 2 => *n as usize,
-                Some(v) => return Err(err(&ck("per_end"), format!("{v} is not allowed: 1 or 2 dampers at each end"))),
+                Some(v) => {
+                    return Err(err(
+                        &ck("per_end"),
+                        format!("{v} is not allowed: 1 or 2 dampers at each end"),
+                    ))
+                }
             };
             let range = match t.get("position_m") {
                 Some(toml::Value::Table(r)) => r,
-                _ => return Err(err(&ck("position_m"), "is required: { min = …, max = … }, m from the clamp".into())),
+                _ => {
+                    return Err(err(
+                        &ck("position_m"),
+                        "is required: { min = …, max = … }, m from the clamp".into(),
+                    ))
+                }
             };
             if let Some(k) = range.keys().find(|k| !["min", "max"].contains(&k.as_str())) {
-                return Err(err(&ck(&format!("position_m.{k}")), "unknown key; a position range is { min, max }".into()));
+                return Err(err(
+                    &ck(&format!("position_m.{k}")),
+                    "unknown key; a position range is { min, max }".into(),
+                ));
             }
             let bound = |k: &str| -> Result<f64, SweepError> {
                 match range.get(k) {
                     Some(toml::Value::Float(f)) if f.is_finite() => Ok(*f),
                     Some(toml::Value::Integer(n)) => Ok(*n as f64),
-                    Some(v) => Err(err(&ck(&format!("position_m.{k}")), format!("must be a finite number (m), not {v}"))),
-                    None => Err(err(&ck(&format!("position_m.{k}")), "is required (m from the clamp)".into())),
+                    Some(v) => Err(err(
+                        &ck(&format!("position_m.{k}")),
+                        format!("must be a finite number (m), not {v}"),
+                    )),
+                    None => Err(err(
+                        &ck(&format!("position_m.{k}")),
+                        "is required (m from the clamp)".into(),
+                    )),
                 }
             };
             let (min_m, max_m) = (bound("min")?, bound("max")?);
@@ -373,9 +447,17 @@ impl Study {
             for k in ["type", "per_end", "position_m"] {
                 extra.remove(k);
             }
-            let cand = Candidate { kind, per_end, min_m, max_m, extra };
+            let cand = Candidate {
+                kind,
+                per_end,
+                min_m,
+                max_m,
+                extra,
+            };
             // The damper itself must resolve (a catalogue name, a custom table's sides).
-            let xs: Vec<f64> = (0..per_end).map(|j| min_m + j as f64 * spacing_min_m).collect();
+            let xs: Vec<f64> = (0..per_end)
+                .map(|j| min_m + j as f64 * spacing_min_m)
+                .collect();
             base.scene_with(&[
                 ("wind.speed_mps", toml::Value::Float(winds_mps[0])),
                 ("dampers", cand.dampers_value(&xs)),

@@ -86,10 +86,7 @@ pub fn resolve(
             sides,
         }
     } else {
-        if d.sides.is_some() || d.clamp_mass_kg.is_some() {
-            return Err(err("sides", format!("only type = \"custom\" takes sides and clamp_mass_kg; \"{kind}\" is a catalogue damper")));
-        }
-        catalogue(&kind).ok_or_else(|| {
+        let params = catalogue(&kind).ok_or_else(|| {
             err(
                 "type",
                 format!(
@@ -97,7 +94,11 @@ pub fn resolve(
                     CATALOGUE_NAMES.join(", ")
                 ),
             )
-        })?
+        })?;
+        if d.sides.is_some() || d.clamp_mass_kg.is_some() {
+            return Err(err("sides", format!("only type = \"custom\" takes sides and clamp_mass_kg; \"{kind}\" is a catalogue damper")));
+        }
+        params
     };
     params
         .validate()

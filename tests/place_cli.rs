@@ -1,0 +1,194 @@
+//! `aeolian place` and `aeolian report` end to end, through the built binary: a study killed
+//! with SIGKILL and run again reuses its stored runs and gives the same answer as one run
+//! straight through; bad studies are refused with the key named, a non-zero exit, and nothing
+//! written.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+const BIN: &str = env!("CARGO_BIN_EXE_aeolian");
+
+/// A 100 m span of the paper's conductor, a light custom damper, two winds (runs of 0.2–2 s).
+const STUDY: &str = "name = \"light\"\nobjective = \"max_amplitude\"\n[winds]\nspeed_mps = [2.0, 2.5]\n[[candidates]]\ntype = \"custom\"\nclamp_mass_kg = 0.1\nsides = [{ mass_kg = 0.3, inertia_kg_m2 = 1e-4, offset_m = 0.01, messenger_length_m = 0.12, messenger_ei_n_m2 = 4.9, loss_factor = 0.13 }]\nposition_m = { min = 0.5, max = 3.0 }\n[scene]\nconductor = { preset = \"LGJ-500/45-paper\" }\nspan = { length_m = 100.0, tension_pct_rts = 18.0 }\nmesh = { element_length_m = 0.5 }\ntime = { duration_s = 200.0, stop_when_steady = true }\nwind = { speed_mps = 2.0 }\nself_damping = { law = \"paper\", h_c = 1000.0 }\n";
+
+fn write(dir: &Path, name: &str, body: &str) -> PathBuf {
+    let p = dir.join(name);
+    std::fs::write(&p, body).unwrap();
+    p
+}
+
+fn p(path: &Path) -> &str {
+    path.to_str().unwrap()
+}
+
+fn placement(dir: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(dir.join("placement.json")).unwrap()).unwrap()
+}
+
+#[test]
+fn a_study_killed_and_run_again_reuses_its_runs_and_gives_the_same_answer() {
+    let dir = tempfile::tempdir().unwrap();
+    let s = write(dir.path(), "light.toml", STUDY);
+    let whole = dir.path().join("whole");
+    let o = Command::new(BIN)
+        .args(["place", p(&s), "--out", p(&whole), "--jobs", "2"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let want = placement(&whole);
+
+    // Killed once a few runs are stored (each run is published as it finishes).
+    let cut = dir.path().join("cut");
+    let mut child = Command::new(BIN)
+        .args(["place", p(&s), "--out", p(&cut), "--jobs", "2"])
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let t = Instant::now();
+    loop {
+        let n = std::fs::read_dir(cut.join("runs"))
+            .map(|d| d.count())
+            .unwrap_or(0);
+        if n >= 4 || t.elapsed() > Duration::from_secs(120) {
+            break;
+        }
+        if child.try_wait().unwrap().is_some() {
+            break;
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let finished_first = child.try_wait().unwrap().is_some();
+    let _ = child.kill();
+    let _ = child.wait();
+    assert!(!finished_first, "the study ended before it could be killed");
+    assert!(!cut.join("placement.json").exists());
+
+    let o = Command::new(BIN)
+        .args(["place", p(&s), "--out", p(&cut), "--jobs", "2", "--json"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let got = placement(&cut);
+    let printed: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(printed["candidates"], got["candidates"]);
+    for k in [
+        "positions_m",
+        "objective",
+        "worst_wind_speed_mps",
+        "ebm_objective",
+        "time_domain_runs",
+        "evaluations",
+    ] {
+        assert_eq!(got["candidates"][0][k], want["candidates"][0][k], "{k}");
+    }
+    let computed = got["time_domain_runs_computed"].as_u64().unwrap();
+    let total = got["time_domain_runs"].as_u64().unwrap();
+    assert!(
+        computed < total,
+        "the resumed study computed {computed} of its {total} runs"
+    );
+    // Every run once, and the dataset whole.
+    let rows = aeolian_sweep::read_runs(&cut).unwrap();
+    assert_eq!(rows.len() as u64, total);
+    let o = Command::new(BIN).args(["check", p(&cut)]).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stdout));
+
+    // The report of the dataset: one configuration per position the search ran (its grid
+    // label), the optimum's worst case the study's objective.
+    let o = Command::new(BIN)
+        .args(["report", p(&cut), "--json"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let ranked: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let ranked = ranked.as_array().unwrap();
+    assert_eq!(
+        ranked.len(),
+        got["candidates"][0]["evaluations"]
+            .as_array()
+            .unwrap()
+            .len()
+    );
+    let x = got["candidates"][0]["positions_m"][0].as_f64().unwrap();
+    let label = format!("custom ×1 at {x:.3} m");
+    let opt = ranked
+        .iter()
+        .find(|g| g["grid"] == label.as_str())
+        .unwrap_or_else(|| panic!("no {label}"));
+    assert_eq!(opt["worst_amplitude_m"], got["candidates"][0]["objective"]);
+}
+
+#[test]
+fn bad_studies_are_refused_with_the_key_named() {
+    let dir = tempfile::tempdir().unwrap();
+    let cases: &[(&str, &str, &str)] = &[
+        (
+            "speed_mps = [2.0, 2.5]",
+            "speed_mps = []",
+            "winds.speed_mps",
+        ),
+        (
+            "speed_mps = [2.0, 2.5]",
+            "speed_mps = { start = 3.0, stop = 1.0, step = 0.5 }",
+            "winds.speed_mps",
+        ),
+        (
+            "position_m = { min = 0.5, max = 3.0 }",
+            "position_m = { min = 0.5, max = 120.0 }",
+            "candidates[0].position_m",
+        ),
+        (
+            "position_m = { min = 0.5, max = 3.0 }",
+            "position_m = { min = 0.5, max = 50.0 }",
+            "candidates[0].position_m",
+        ),
+        (
+            "position_m = { min = 0.5, max = 3.0 }",
+            "position_m = { min = -1.0, max = 3.0 }",
+            "candidates[0].position_m",
+        ),
+        (
+            "type = \"custom\"",
+            "type = \"custom\"\nper_end = 3",
+            "candidates[0].per_end",
+        ),
+        (
+            "objective = \"max_amplitude\"",
+            "objective = \"max_stress\"",
+            "objective",
+        ),
+        ("type = \"custom\"", "type = \"FR-9\"", "candidates[0].type"),
+    ];
+    for (i, (from, to, key)) in cases.iter().enumerate() {
+        assert!(STUDY.contains(from), "{from}");
+        let s = write(
+            dir.path(),
+            &format!("bad{i}.toml"),
+            &STUDY.replacen(from, to, 1),
+        );
+        let out = dir.path().join(format!("out{i}"));
+        let o = Command::new(BIN)
+            .args(["place", p(&s), "--out", p(&out)])
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{to}: {err}");
+        assert!(
+            err.contains(&format!("`{key}`")) && err.contains(&format!("bad{i}.toml")),
+            "{to}: {err}"
+        );
+        assert!(!out.exists(), "{to}: wrote {}", out.display());
+    }
+    // A syntax error names its line.
+    let s = write(
+        dir.path(),
+        "syntax.toml",
+        &STUDY.replacen("[winds]", "[winds", 1),
+    );
+    let o = Command::new(BIN).args(["place", p(&s)]).output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(err.contains("line 3"), "{err}");
+}
