@@ -122,10 +122,10 @@ impl<'a> EbmMap<'a> {
         let s = self.study.spacing_min_m;
         let valid = |i: usize, j: usize| x(j) - x(i) >= s - 1e-12;
         let mut v = vec![vec![f64::NAN; n + 1]; n + 1];
-        for i in 0..=n {
-            for j in 0..=n {
+        for (i, row) in v.iter_mut().enumerate() {
+            for (j, cell) in row.iter_mut().enumerate() {
                 if valid(i, j) {
-                    v[i][j] = self.worst(&[x(i), x(j)]);
+                    *cell = self.worst(&[x(i), x(j)]);
                 }
             }
         }

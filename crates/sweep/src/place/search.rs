@@ -165,22 +165,17 @@ impl Ctx<'_, '_> {
         Ok(self.values(&xs, &active)?.into_iter().fold(0.0, f64::max))
     }
 
-    /// The best position seen with every active wind run, and its worst case.
+    /// The best position seen with every active wind run, and its worst case over every wind
+    /// run there (a point known to be bad at another wind is not the best).
     fn best(&self) -> Option<(Vec<f64>, f64)> {
         self.seen
             .iter()
             .filter(|(_, m)| self.active.iter().all(|w| m.contains_key(w)))
             .map(|(k, m)| {
-                let worst = self.active.iter().map(|w| m[w]).fold(0.0, f64::max);
-                (
-                    k.iter().map(|b| f64::from_bits(*b)).collect::<Vec<_>>(),
-                    worst,
-                )
+                let worst = m.values().copied().fold(0.0, f64::max);
+                (k.iter().map(|b| f64::from_bits(*b)).collect::<Vec<_>>(), worst)
             })
-            .min_by(|a, b| {
-                a.1.total_cmp(&b.1)
-                    .then_with(|| a.0.partial_cmp(&b.0).unwrap())
-            })
+            .min_by(|a, b| a.1.total_cmp(&b.1).then_with(|| a.0.partial_cmp(&b.0).unwrap()))
     }
 }
 
@@ -270,6 +265,50 @@ fn refine(ctx: &RefCell<Ctx>, start: &[f64], bracket: &Bracket) -> Result<()> {
     }
 }
 
+/// Verification at `best` (see the module docs): runs the winds not run there whose prediction
+/// reaches [`VERIFY_FRACTION`] of its worst; returns those that turned out worse than that worst,
+/// and the winds left predicted with their predicted values.
+fn verify(
+    ctx: &RefCell<Ctx>,
+    best: &[f64],
+    v0: &[f64],
+    ebm0: &[f64],
+) -> Result<(Vec<usize>, Vec<(usize, f64)>)> {
+    let ebm_b = ctx.borrow().map.per_wind(best);
+    let have = ctx.borrow().seen[&key(best)].clone();
+    let worst_b = have.values().copied().fold(0.0, f64::max);
+    let mut to_run = Vec::new();
+    let mut predicted = Vec::new();
+    for w in 0..v0.len() {
+        if have.contains_key(&w) {
+            continue;
+        }
+        let ratio = if ebm0[w] > 0.0 && ebm0[w].is_finite() {
+            ebm_b[w] / ebm0[w]
+        } else {
+            1.0
+        };
+        let p = v0[w] * ratio;
+        if !p.is_finite() || p >= VERIFY_FRACTION * worst_b {
+            to_run.push(w);
+        } else {
+            predicted.push((w, p));
+        }
+    }
+    let got = if to_run.is_empty() {
+        vec![]
+    } else {
+        ctx.borrow_mut().values(best, &to_run)?
+    };
+    let new_worst = to_run
+        .iter()
+        .zip(&got)
+        .filter(|(_, v)| **v > worst_b)
+        .map(|(w, _)| *w)
+        .collect();
+    Ok((new_worst, predicted))
+}
+
 /// Searches one candidate. `td` is the time domain (`None` with `method = "ebm"`).
 pub fn search(study: &Study, cand: usize, td: Option<&mut TimeDomain>) -> Result<Found> {
     let c = &study.candidates[cand];
@@ -318,73 +357,74 @@ pub fn search(study: &Study, cand: usize, td: Option<&mut TimeDomain>) -> Result
                 .collect();
         }
     }
-    // The other brackets' minima on the active winds; the search starts from the best.
-    let mut start = (x0.clone(), first.clone());
-    let mut best_v = ctx.borrow_mut().active_worst(&x0)?;
+    let active0 = ctx.borrow().active.clone();
+    // The brackets: the first as found, the others from their minima snapped into the range.
+    let mut bracket_list: Vec<(Vec<f64>, Bracket)> = vec![(x0.clone(), first.clone())];
     for b in brackets.iter().skip(1) {
-        let xb = project(c, study.spacing_min_m, &b.at_m);
-        let v = ctx.borrow_mut().active_worst(&xb)?;
+        bracket_list.push((project(c, study.spacing_min_m, &b.at_m), b.clone()));
+    }
+    // The other brackets' minima on the active winds; the search starts from the best.
+    let mut start = 0;
+    let mut best_v = ctx.borrow_mut().active_worst(&x0)?;
+    for (i, (xb, _)) in bracket_list.iter().enumerate().skip(1) {
+        let v = ctx.borrow_mut().active_worst(xb)?;
         if v < best_v {
             best_v = v;
-            start = (xb, b.clone());
+            start = i;
         }
     }
 
-    let ebm_at = |xs: &[f64]| map.per_wind(xs);
-    let ebm0 = ebm_at(&x0);
-    let mut rounds = 0;
-    let (best, predicted) = loop {
-        refine(&ctx, &start.0, &start.1)?;
-        let (best, _) = ctx
-            .borrow()
-            .best()
-            .expect("the start has every active wind");
-        if method == Method::Ebm {
-            break (best, vec![]);
-        }
-        // Verify the winds not run at the optimum whose prediction comes near the objective.
-        let ebm_b = ebm_at(&best);
-        let have = ctx.borrow().seen[&key(&best)].clone();
-        let worst_b = have.values().copied().fold(0.0, f64::max);
-        let mut to_run = Vec::new();
-        let mut predicted = Vec::new();
-        for &w in &all {
-            if have.contains_key(&w) {
-                continue;
+    let ebm0 = map.per_wind(&x0);
+    // Refine a bracket, verify at its optimum, and refine again while a wind not yet run there
+    // turns out the worst. Then, if the best position found lies in a bracket not yet refined
+    // (another bracket's start looked better on the active winds, but not on all of them),
+    // refine that one too, from the first position's active winds.
+    let mut refined: Vec<usize> = Vec::new();
+    let mut next = Some((bracket_list[start].0.clone(), start));
+    let mut verified: Vec<(Vec<f64>, Vec<(usize, f64)>)> = vec![(x0.clone(), vec![])];
+    while let Some((from, bi)) = next.take() {
+        let mut predicted: Vec<(usize, f64)> = Vec::new();
+        let mut best = from.clone();
+        refined.push(bi);
+        let mut from = from;
+        for round in 0..MAX_ROUNDS {
+            refine(&ctx, &from, &bracket_list[bi].1)?;
+            best = ctx.borrow().best().expect("the start has every active wind").0;
+            if method == Method::Ebm {
+                predicted.clear();
+                break;
             }
-            let ratio = if ebm0[w] > 0.0 && ebm0[w].is_finite() {
-                ebm_b[w] / ebm0[w]
-            } else {
-                1.0
-            };
-            let p = v0[w] * ratio;
-            if !p.is_finite() || p >= VERIFY_FRACTION * worst_b {
-                to_run.push(w);
-            } else {
-                predicted.push((w, p));
+            let (new_worst, pred) = verify(&ctx, &best, &v0, &ebm0)?;
+            predicted = pred;
+            if new_worst.is_empty() || round + 1 == MAX_ROUNDS {
+                break;
             }
+            let mut cx = ctx.borrow_mut();
+            cx.active.extend(new_worst);
+            cx.active.sort();
+            cx.active.dedup();
+            drop(cx);
+            from = best.clone();
         }
-        let got = if to_run.is_empty() {
-            vec![]
-        } else {
-            ctx.borrow_mut().values(&best, &to_run)?
+        verified.push((best.clone(), predicted));
+        let inside = |b: &Bracket| {
+            best.iter()
+                .zip(b.lo_m.iter().zip(&b.hi_m))
+                .all(|(x, (lo, hi))| *lo - 1e-9 <= *x && *x <= *hi + 1e-9)
         };
-        let new_worst: Vec<usize> = to_run
-            .iter()
-            .zip(&got)
-            .filter(|(_, v)| **v > worst_b)
-            .map(|(w, _)| *w)
-            .collect();
-        rounds += 1;
-        if new_worst.is_empty() || rounds >= MAX_ROUNDS {
-            break (best, predicted);
+        if let Some(j) = (0..bracket_list.len()).find(|j| !refined.contains(j) && inside(&bracket_list[*j].1)) {
+            ctx.borrow_mut().active = active0.clone();
+            next = Some((best.clone(), j));
         }
-        let mut cx = ctx.borrow_mut();
-        cx.active.extend(new_worst);
-        cx.active.sort();
-        let b = start.1.clone();
-        drop(cx);
-        start = (best, b);
+    }
+    // The answer: of the points verified (every wind run or predicted low), the lowest.
+    let (best, predicted) = {
+        let cx = ctx.borrow();
+        let worst = |k: &Vec<f64>| cx.seen.get(&key(k)).map_or(f64::INFINITY, |m| m.values().copied().fold(0.0, f64::max));
+        verified
+            .into_iter()
+            .min_by(|a, b| worst(&a.0).total_cmp(&worst(&b.0)))
+            .expect("the first position is verified")
     };
 
     let cx = ctx.into_inner();

@@ -313,7 +313,7 @@ impl Study {
             .iter()
             .flat_map(|d| &d.axes)
             .filter(|a| a.path == "wind.speed_mps")
-            .flat_map(|a| axis_values(a))
+            .flat_map(axis_values)
             .map(|v| match v {
                 toml::Value::Integer(i) => Ok(i as f64),
                 toml::Value::Float(f) => Ok(f),
