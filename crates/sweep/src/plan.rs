@@ -198,10 +198,11 @@ fn precheck(sweep: &Sweep) -> Result<(), SweepError> {
             // One value of each kind is enough to find a key that does not exist or a type it
             // does not take (a number out of range is a point's error, not the file's): numbers
             // by their type, the rest (strings name variants) by value. A set, not a list
-            // searched for each value: an axis of 10⁶ values is checked in linear time.
+            // searched for each value: a list of 10⁶ values is checked in linear time; a range
+            // (of one type) by its first value.
             let mut tried: HashSet<String> = HashSet::new();
-            for v in &a.values {
-                let kind = match v {
+            for v in a.values.samples() {
+                let kind = match &v {
                     toml::Value::Integer(_) => "int".to_string(),
                     toml::Value::Float(_) => "float".to_string(),
                     other => other.to_string(),
@@ -247,23 +248,24 @@ fn axis_columns(sweep: &Sweep, standard: &[&str]) -> Vec<AxisColumn> {
         if standard.contains(&name.as_str()) || standard.contains(&path.as_str()) {
             continue;
         }
-        let values: Vec<&toml::Value> = sweep
+        // Every type the column must hold: a range's first value stands for all of it.
+        let values: Vec<toml::Value> = sweep
             .grids
             .iter()
             .flat_map(|g| {
                 g.set
                     .iter()
                     .filter(|f| f.path == path)
-                    .map(|f| &f.value)
+                    .map(|f| f.value.clone())
                     .chain(g.dims.iter().flat_map(|d| {
                         d.axes
                             .iter()
                             .filter(|a| a.path == path)
-                            .flat_map(|a| a.values.iter())
+                            .flat_map(|a| a.values.samples())
                     }))
             })
             .collect();
-        let all = |f: fn(&toml::Value) -> bool| values.iter().all(|v| f(v));
+        let all = |f: fn(&toml::Value) -> bool| values.iter().all(f);
         let kind = if all(|v| v.is_integer()) {
             AxisKind::Int
         } else if all(|v| v.is_integer() || v.is_float()) {

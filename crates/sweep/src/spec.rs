@@ -48,10 +48,107 @@ impl std::error::Error for SweepError {}
 pub struct Axis {
     /// Dotted scene key, e.g. `wind.speed_mps`.
     pub path: String,
-    /// The values, in order (a range is expanded here).
-    pub values: Vec<toml::Value>,
+    /// The values, in order: a list as written, or a range computed on demand.
+    pub values: Values,
     /// Where the axis is written in the sweep file, for errors.
     pub key: String,
+}
+
+/// An axis's values: a list holds them, a range computes value `i` when asked, so a range of
+/// 10⁷ values takes no more memory than one of two.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Values {
+    /// A list, as written.
+    List(Vec<toml::Value>),
+    /// A `{ start, stop, step }` range.
+    Range(Range),
+}
+
+impl Values {
+    /// The number of values.
+    pub fn len(&self) -> usize {
+        match self {
+            Values::List(l) => l.len(),
+            Values::Range(r) => r.len(),
+        }
+    }
+    /// Never true: empty axes are rejected when parsing.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+    /// Value `i` (< `len()`).
+    pub fn value(&self, i: usize) -> toml::Value {
+        match self {
+            Values::List(l) => l[i].clone(),
+            Values::Range(r) => r.value(i),
+        }
+    }
+    /// The values in order, each computed when reached.
+    pub fn iter(&self) -> impl Iterator<Item = toml::Value> + '_ {
+        (0..self.len()).map(|i| self.value(i))
+    }
+    /// Values enough to see every type the axis takes: a list's every value, a range's first
+    /// (a range's values are all integers or all floats).
+    pub fn samples(&self) -> impl Iterator<Item = toml::Value> + '_ {
+        let n = match self {
+            Values::List(l) => l.len(),
+            Values::Range(_) => 1,
+        };
+        self.iter().take(n)
+    }
+    /// How many values are held in memory: a list's length, none for a range.
+    pub fn stored(&self) -> usize {
+        match self {
+            Values::List(l) => l.len(),
+            Values::Range(_) => 0,
+        }
+    }
+}
+
+/// An inclusive `{ start, stop, step }` range, held as its start, step and number of values.
+/// Value `k` is start + k·step (not accumulated); a float range's is rounded to 12 significant
+/// digits so that 0.1-steps give 0.3, not 0.30000000000000004.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Range {
+    /// Start, stop and step all integers: integer values.
+    Int { start: i64, step: i64, count: usize },
+    /// Otherwise: float values.
+    Float { start: f64, step: f64, count: usize },
+}
+
+impl Range {
+    /// The number of values.
+    pub fn len(&self) -> usize {
+        match *self {
+            Range::Int { count, .. } | Range::Float { count, .. } => count,
+        }
+    }
+    /// Never true: a range has at least its start.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+    /// Value `k` (< `len()`).
+    pub fn value(&self, k: usize) -> toml::Value {
+        match *self {
+            Range::Int { start, step, .. } => toml::Value::Integer(start + k as i64 * step),
+            Range::Float { start, step, .. } => {
+                toml::Value::Float(round12(start + k as f64 * step))
+            }
+        }
+    }
+    /// Whether every value is above the one before (so all are distinct); when false, the
+    /// values still never decrease, so equal values are adjacent. An integer range always
+    /// increases. A float range does when its step is at least 10⁻⁹ of the largest magnitude it
+    /// reaches: the rounding to 12 digits moves two values by under 1.1·10⁻¹¹ of it together.
+    pub fn increases(&self) -> bool {
+        match *self {
+            Range::Int { .. } => true,
+            Range::Float { start, step, count } => {
+                let last = start + count.saturating_sub(1) as f64 * step;
+                step >= 1e-9 * (start.abs().max(last.abs()) + step)
+            }
+        }
+    }
 }
 
 /// One grid dimension: a single axis, or a zipped group whose axes all have the same length.
@@ -314,6 +411,15 @@ impl Sweep {
         )
     }
 
+    /// How many axis values the sweep holds in memory: its lists' lengths (a range holds none).
+    pub fn stored_values(&self) -> usize {
+        self.grids
+            .iter()
+            .flat_map(|g| g.dims.iter().flat_map(|d| &d.axes))
+            .map(|a| a.values.stored())
+            .sum()
+    }
+
     /// Every axis path of every grid, each once, sorted (the runs table's axis columns).
     pub fn axis_paths(&self) -> Vec<String> {
         let mut v: Vec<String> = self
@@ -473,7 +579,7 @@ fn parse_dims(
 }
 
 /// A list of values, or an inclusive `{ start, stop, step }` range.
-fn parse_values(v: &toml::Value, key: &str, file: &str) -> Result<Vec<toml::Value>, SweepError> {
+fn parse_values(v: &toml::Value, key: &str, file: &str) -> Result<Values, SweepError> {
     let err = |message: String| SweepError {
         file: file.into(),
         key: key.into(),
@@ -485,17 +591,16 @@ fn parse_values(v: &toml::Value, key: &str, file: &str) -> Result<Vec<toml::Valu
             if let Some(t) = a.iter().find(|x| x.is_table()) {
                 return Err(err(format!("an axis value must be a value, not a table ({t})")));
             }
-            Ok(a.clone())
+            Ok(Values::List(a.clone()))
         }
-        toml::Value::Table(t) => range(t).map_err(err),
+        toml::Value::Table(t) => range(t).map(Values::Range).map_err(err),
         _ => Err(err("must be a list of values, e.g. [2.0, 3.0], or an inclusive range { start = 2.0, stop = 4.0, step = 0.5 }".into())),
     }
 }
 
-/// Expands an inclusive range. Values are start + k·step (not accumulated), rounded to 12
-/// significant digits so that 0.1-steps give 0.3, not 0.30000000000000004; the stop is included
-/// when it lies on the grid within 1e-9 of a step.
-fn range(t: &toml::Table) -> Result<Vec<toml::Value>, String> {
+/// Parses an inclusive range ([`Range`]): the stop is included when it lies on the grid
+/// within 1e-9 of a step.
+fn range(t: &toml::Table) -> Result<Range, String> {
     for k in t.keys() {
         if !["start", "stop", "step"].contains(&k.as_str()) {
             return Err(format!(
@@ -530,16 +635,32 @@ fn range(t: &toml::Table) -> Result<Vec<toml::Value>, String> {
         ));
     }
     let n = count as usize + 1;
-    let ints = a.is_integer() && b.is_integer() && s.is_integer();
-    Ok((0..n)
-        .map(|k| {
-            if ints {
-                toml::Value::Integer(a.as_integer().unwrap() + k as i64 * s.as_integer().unwrap())
-            } else {
-                toml::Value::Float(round12(start + k as f64 * step))
+    if let (Some(a), Some(s)) = (a.as_integer(), s.as_integer()) {
+        if b.is_integer() {
+            // The largest value must fit in 64 bits (then every other does).
+            if (n as i64 - 1)
+                .checked_mul(s)
+                .and_then(|d| d.checked_add(a))
+                .is_none()
+            {
+                return Err(format!(
+                    "range's last value {a} + {}·{s} is past the largest integer, {}",
+                    n - 1,
+                    i64::MAX
+                ));
             }
-        })
-        .collect())
+            return Ok(Range::Int {
+                start: a,
+                step: s,
+                count: n,
+            });
+        }
+    }
+    Ok(Range::Float {
+        start,
+        step,
+        count: n,
+    })
 }
 
 /// Rounds to 12 significant digits (via the decimal form, which is exact about it).
@@ -592,13 +713,56 @@ mod tests {
         ))
         .unwrap();
         assert_eq!(
-            s.grids[0].dims[0].axes[0].values,
+            s.grids[0].dims[0].axes[0].values.iter().collect::<Vec<_>>(),
             vec![
                 toml::Value::Integer(1),
                 toml::Value::Integer(4),
                 toml::Value::Integer(7)
             ]
         );
+    }
+
+    #[test]
+    fn a_range_that_increases_says_so_and_none_decreases() {
+        let range = |a: f64, b: f64, step: f64| {
+            let mut t = toml::Table::new();
+            for (k, v) in [("start", a), ("stop", b), ("step", step)] {
+                t.insert(k.into(), toml::Value::Float(v));
+            }
+            range(&t).unwrap()
+        };
+        // Steps from far above to far below 10⁻⁹ of the magnitude, where rounding to 12
+        // digits makes neighbours equal.
+        for (a, step) in [
+            (0.1, 0.1),
+            (-3.0, 0.25),
+            (1000.0, 1e-6),
+            (1000.0, 1e-9),
+            (1000.0, 1e-10),
+            (2.0, 4e-12),
+            (1e6, 1e-7),
+        ] {
+            let r = range(a, a + 5000.5 * step, step);
+            let v: Vec<f64> = (0..r.len())
+                .map(|k| r.value(k).as_float().unwrap())
+                .collect();
+            assert!(v.windows(2).all(|w| w[0] <= w[1]), "{a} by {step}");
+            if r.increases() {
+                assert!(v.windows(2).all(|w| w[0] < w[1]), "{a} by {step}");
+            }
+        }
+        assert!(range(0.0, 9999999.0, 1.0).increases());
+        assert!(!range(2.0, 2.00000000004, 4e-12).increases());
+    }
+
+    #[test]
+    fn an_integer_range_past_64_bits_is_an_error() {
+        let e = parse(&format!(
+            "[axes]\n\"x.y\" = {{ start = -9223372036854775808, stop = 9223372036854775807, step = 4611686018427387904 }}\n{SCENE}"
+        ))
+        .unwrap_err();
+        assert_eq!(e.key, "axes.\"x.y\"");
+        assert!(e.message.contains("past the largest integer"), "{e}");
     }
 
     #[test]

@@ -3,6 +3,7 @@
 
 mod common;
 
+use aeolian_sweep::grid::GridIndex;
 use aeolian_sweep::plan::Plan;
 use aeolian_sweep::row::STANDARD_COLUMNS;
 use aeolian_sweep::{read_histories, read_runs, run_sweep, Sweep, SweepOptions};
@@ -892,5 +893,89 @@ fn a_ten_million_point_grid_plans_one_shard_cheaply() {
         let mut want: Vec<String> = whole.runs.iter().map(|r| r.run_id.clone()).collect();
         want.sort();
         assert_eq!(ids, want, "{n} shards");
+    }
+}
+
+#[test]
+fn a_range_axis_of_ten_million_values_plans_one_shard_cheaply() {
+    let dir = tempfile::tempdir().unwrap();
+    for (name, range) in [
+        (
+            "small-step",
+            "{ start = 1.0, stop = 10.9999999, step = 0.000001 }",
+        ),
+        ("unit-step", "{ start = 0.0, stop = 9999999.0, step = 1.0 }"),
+    ] {
+        let p = write_sweep(
+            dir.path(),
+            name,
+            &format!("[axes]\n\"wind.speed_mps\" = {range}\n{TINY_SCENE}"),
+        );
+        let sweep = Sweep::load(&p).unwrap();
+        // Memory that cannot go with the grid: no value held, none tabulated per index.
+        let axis = &sweep.grids[0].dims[0].axes[0].values;
+        assert_eq!(axis.len(), 10_000_000, "{name}");
+        assert_eq!(sweep.stored_values(), 0, "{name}");
+        assert_eq!(GridIndex::new(&sweep.grids[0]).held(), 0, "{name}");
+        let plan = Plan::for_shard(&sweep, STANDARD_COLUMNS, (7, 2000)).unwrap();
+        assert_eq!(plan.points, 10_000_000, "{name}");
+        assert_eq!(plan.runs.len(), 5_000, "{name}");
+        for (j, r) in plan.runs.iter().enumerate() {
+            assert_eq!(r.point.values["wind.speed_mps"], axis.value(7 + 2000 * j));
+        }
+        let text = sweep.self_contained_text();
+        assert!(text.len() < 2000, "{name}: the range is written as a range");
+        let back = Sweep::parse(&text, "sweep.toml", Path::new("/nonexistent"), name).unwrap();
+        assert_eq!(back.hash, sweep.hash, "{name}");
+    }
+}
+
+#[test]
+fn a_range_plans_as_the_list_of_its_values() {
+    // Each sweep with ranges, then with each range written out as its values: the same points,
+    // the same runs in the same order, the same columns, whole or by shards. The last two have
+    // neighbours that rounding to 12 digits makes equal (kept once, as in a list).
+    let cases = [
+        (
+            "[axes]\n\"wind.speed_mps\" = { start = 0.1, stop = 0.7, step = 0.1 }\n\"dampers.type\" = [\"none\", \"FR-3\"]\n\"dampers.position_m\" = { start = 1, stop = 3, step = 1 }\n[[zip]]\n\"span.tension_pct_rts\" = { start = 15, stop = 25, step = 5 }\n\"time.duration_s\" = [0.5, 0.6, 0.5]\n",
+            "[axes]\n\"wind.speed_mps\" = [0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7]\n\"dampers.type\" = [\"none\", \"FR-3\"]\n\"dampers.position_m\" = [1, 2, 3]\n[[zip]]\n\"span.tension_pct_rts\" = [15, 20, 25]\n\"time.duration_s\" = [0.5, 0.6, 0.5]\n",
+        ),
+        (
+            "[axes]\n\"wind.speed_mps\" = { start = 2.0, stop = 2.00000000000055, step = 0.0000000000001 }\n[[grid]]\nlabel = \"a\"\naxes = { \"span.tension_pct_rts\" = { start = 15.0, stop = 25.0, step = 2.5 } }\n[[grid]]\nlabel = \"b\"\nset = { \"dampers.type\" = \"none\" }\naxes = { \"dampers.position_m\" = { start = 1.0, stop = 1.5, step = 0.5 } }\n",
+            "[axes]\n\"wind.speed_mps\" = [2.0, 2.0, 2.0, 2.0, 2.0, 2.0]\n[[grid]]\nlabel = \"a\"\naxes = { \"span.tension_pct_rts\" = [15.0, 17.5, 20.0, 22.5, 25.0] }\n[[grid]]\nlabel = \"b\"\nset = { \"dampers.type\" = \"none\" }\naxes = { \"dampers.position_m\" = [1.0, 1.5] }\n",
+        ),
+        (
+            "[axes]\n\"dampers.type\" = [\"FR-3\", \"none\"]\n[[zip]]\n\"wind.speed_mps\" = { start = 2.0, stop = 2.000000000034, step = 0.000000000004 }\n\"span.tension_pct_rts\" = { start = 20.0, stop = 20.000000000221, step = 0.000000000026 }\n",
+            "[axes]\n\"dampers.type\" = [\"FR-3\", \"none\"]\n[[zip]]\n\"wind.speed_mps\" = [2.0, 2.0, 2.00000000001, 2.00000000001, 2.00000000002, 2.00000000002, 2.00000000002, 2.00000000003, 2.00000000003]\n\"span.tension_pct_rts\" = [20.0, 20.0, 20.0000000001, 20.0000000001, 20.0000000001, 20.0000000001, 20.0000000002, 20.0000000002, 20.0000000002]\n",
+        ),
+    ];
+    let dir = tempfile::tempdir().unwrap();
+    for (ranges, lists) in cases {
+        let load = |name: &str, axes: &str| {
+            Sweep::load(&write_sweep(
+                dir.path(),
+                name,
+                &format!("{axes}{TINY_SCENE}"),
+            ))
+            .unwrap()
+        };
+        let (r, l) = (load("ranges", ranges), load("lists", lists));
+        assert!(r.stored_values() < l.stored_values(), "{ranges}");
+        let ids = |p: &Plan| -> Vec<String> { p.runs.iter().map(|r| r.run_id.clone()).collect() };
+        let (pr, pl) = (
+            Plan::new(&r, STANDARD_COLUMNS).unwrap(),
+            Plan::new(&l, STANDARD_COLUMNS).unwrap(),
+        );
+        assert_eq!(pr.points, pl.points, "{ranges}");
+        assert_eq!(ids(&pr), ids(&pl), "{ranges}");
+        assert_eq!(pr.axes, pl.axes, "{ranges}");
+        for k in 0..3 {
+            let (sr, sl) = (
+                Plan::for_shard(&r, STANDARD_COLUMNS, (k, 3)).unwrap(),
+                Plan::for_shard(&l, STANDARD_COLUMNS, (k, 3)).unwrap(),
+            );
+            assert_eq!((sr.points, sl.points), (pr.points, pl.points), "{ranges}");
+            assert_eq!(ids(&sr), ids(&sl), "{ranges} shard {k}/3");
+        }
     }
 }
