@@ -491,7 +491,7 @@ impl Study {
 
 /// An axis's values (the one place that reads how a parsed axis holds them).
 fn axis_values(a: &crate::spec::Axis) -> Vec<toml::Value> {
-    a.values.clone()
+    a.values.iter().collect()
 }
 
 impl Sweep {
