@@ -152,9 +152,6 @@ enum Cmd {
         /// Print placement.json instead of the table.
         #[arg(long)]
         json: bool,
-        /// Add the study's runs to a directory that holds a sweep's dataset (its runs are reused).
-        #[arg(long)]
-        force: bool,
     },
     /// Any dataset's configurations (every input that varies, except the wind) ranked by their
     /// worst case over wind speed, lowest first.
@@ -251,21 +248,18 @@ fn main() -> ExitCode {
             out,
             jobs,
             json,
-            force,
         } => {
             if jobs == Some(0) {
                 Err(anyhow::anyhow!("--jobs 0 is not allowed: at least 1"))
             } else {
-                aeolian_sweep::place(&study, &aeolian_sweep::PlaceOptions { out, jobs, force }).map(
-                    |r| {
-                        if json {
-                            emit(format!("{:#}\n", r.json()));
-                        } else {
-                            emit(&r);
-                        }
-                        ExitCode::SUCCESS
-                    },
-                )
+                aeolian_sweep::place(&study, &aeolian_sweep::PlaceOptions { out, jobs }).map(|r| {
+                    if json {
+                        emit(format!("{:#}\n", r.json()));
+                    } else {
+                        emit(&r);
+                    }
+                    ExitCode::SUCCESS
+                })
             }
         }
         Cmd::Report { dir, by, json, csv } => aeolian_sweep::report::report(&dir, &by).map(|r| {

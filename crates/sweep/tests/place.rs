@@ -262,6 +262,20 @@ fn report_ranks_configurations_by_their_worst_wind() {
     assert_eq!(csv.lines().count(), 5);
     assert_eq!(r.json().as_array().unwrap().len(), 4);
     assert!(aeolian_sweep::report::report(&out, "no_such_column").is_err());
+
+    // `place` does not write into a sweep's dataset (one dataset, one schema).
+    let st = study(dir.path(), "into_sweep", &format!("[winds]\nspeed_mps = [2.0]\n[[candidates]]\ntype = \"FR-3\"\nposition_m = {{ min = 0.5, max = 3.0 }}\n{TINY_SCENE}"));
+    let e = place(
+        &st,
+        &PlaceOptions {
+            out: Some(out.clone()),
+            ..Default::default()
+        },
+    )
+    .err()
+    .expect("refused");
+    assert!(e.to_string().contains("holds a sweep's dataset"), "{e}");
+    assert!(!out.join("study.toml").exists());
 }
 
 /// `tables` is the paper's comparison: a dataset with no run on the paper's scene is refused,

@@ -68,13 +68,15 @@ pub fn config_label(study: &Study, cand: usize, xs: &[f64]) -> String {
 }
 
 impl<'a> TimeDomain<'a> {
-    /// Opens (creating) the dataset directory and reads what it already holds. A directory made
-    /// by a sweep rather than by `place` is refused unless `force`.
-    pub fn open(study: &'a Study, dir: &Path, jobs: Option<usize>, force: bool) -> Result<Self> {
+    /// Opens (creating) the dataset directory and reads what it already holds. Any placement
+    /// study's directory is taken (a study edited and run again reuses every run still asked
+    /// for); a sweep's is refused (its axis columns are not a study's, and one dataset has one
+    /// schema).
+    pub fn open(study: &'a Study, dir: &Path, jobs: Option<usize>) -> Result<Self> {
         let marker = dir.join(STUDY_FILE);
-        if dir.join("sweep.toml").exists() && !marker.exists() && !force {
+        if dir.join("sweep.toml").exists() && !marker.exists() {
             return Err(anyhow!(
-                "{} holds a sweep's dataset, not a placement study's: write into a new --out directory, or pass --force to add the study's runs to it (its stored runs are reused; its sweep.toml is replaced by the study's)",
+                "{} holds a sweep's dataset, not a placement study's: write into a new --out directory (run ids are the same in both, so the datasets join on run_id)",
                 dir.display()
             ));
         }

@@ -31,8 +31,6 @@ pub struct PlaceOptions {
     pub out: Option<PathBuf>,
     /// Worker threads for the runs (default: all cores).
     pub jobs: Option<usize>,
-    /// Add the study's runs to a directory that holds a sweep's dataset.
-    pub force: bool,
 }
 
 /// One candidate's answer.
@@ -72,7 +70,7 @@ pub fn place(study_path: &Path, opts: &PlaceOptions) -> Result<PlaceReport> {
         .clone()
         .unwrap_or_else(|| PathBuf::from("results").join(&study.name));
     let mut td = match study.method {
-        Method::TimeDomain => Some(TimeDomain::open(&study, &out_dir, opts.jobs, opts.force)?),
+        Method::TimeDomain => Some(TimeDomain::open(&study, &out_dir, opts.jobs)?),
         Method::Ebm => {
             std::fs::create_dir_all(&out_dir)?;
             None

@@ -173,9 +173,15 @@ impl Ctx<'_, '_> {
             .filter(|(_, m)| self.active.iter().all(|w| m.contains_key(w)))
             .map(|(k, m)| {
                 let worst = m.values().copied().fold(0.0, f64::max);
-                (k.iter().map(|b| f64::from_bits(*b)).collect::<Vec<_>>(), worst)
+                (
+                    k.iter().map(|b| f64::from_bits(*b)).collect::<Vec<_>>(),
+                    worst,
+                )
             })
-            .min_by(|a, b| a.1.total_cmp(&b.1).then_with(|| a.0.partial_cmp(&b.0).unwrap()))
+            .min_by(|a, b| {
+                a.1.total_cmp(&b.1)
+                    .then_with(|| a.0.partial_cmp(&b.0).unwrap())
+            })
     }
 }
 
@@ -389,7 +395,11 @@ pub fn search(study: &Study, cand: usize, td: Option<&mut TimeDomain>) -> Result
         let mut from = from;
         for round in 0..MAX_ROUNDS {
             refine(&ctx, &from, &bracket_list[bi].1)?;
-            best = ctx.borrow().best().expect("the start has every active wind").0;
+            best = ctx
+                .borrow()
+                .best()
+                .expect("the start has every active wind")
+                .0;
             if method == Method::Ebm {
                 predicted.clear();
                 break;
@@ -412,7 +422,9 @@ pub fn search(study: &Study, cand: usize, td: Option<&mut TimeDomain>) -> Result
                 .zip(b.lo_m.iter().zip(&b.hi_m))
                 .all(|(x, (lo, hi))| *lo - 1e-9 <= *x && *x <= *hi + 1e-9)
         };
-        if let Some(j) = (0..bracket_list.len()).find(|j| !refined.contains(j) && inside(&bracket_list[*j].1)) {
+        if let Some(j) =
+            (0..bracket_list.len()).find(|j| !refined.contains(j) && inside(&bracket_list[*j].1))
+        {
             ctx.borrow_mut().active = active0.clone();
             next = Some((best.clone(), j));
         }
@@ -420,7 +432,11 @@ pub fn search(study: &Study, cand: usize, td: Option<&mut TimeDomain>) -> Result
     // The answer: of the points verified (every wind run or predicted low), the lowest.
     let (best, predicted) = {
         let cx = ctx.borrow();
-        let worst = |k: &Vec<f64>| cx.seen.get(&key(k)).map_or(f64::INFINITY, |m| m.values().copied().fold(0.0, f64::max));
+        let worst = |k: &Vec<f64>| {
+            cx.seen
+                .get(&key(k))
+                .map_or(f64::INFINITY, |m| m.values().copied().fold(0.0, f64::max))
+        };
         verified
             .into_iter()
             .min_by(|a, b| worst(&a.0).total_cmp(&worst(&b.0)))
