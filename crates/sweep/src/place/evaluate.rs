@@ -13,6 +13,7 @@ use crate::store::read_part;
 use anyhow::{anyhow, Result};
 use std::collections::{HashMap, HashSet};
 use std::path::{Path, PathBuf};
+use std::sync::mpsc::{channel, Receiver, Sender};
 
 /// One run's figure for the objective.
 #[derive(Clone, Debug, PartialEq)]
@@ -35,6 +36,141 @@ impl Figure {
             _ => f64::INFINITY,
         }
     }
+}
+
+/// One ask of a search: candidate index, positions (m from the clamp), winds (indices).
+#[derive(Clone, Debug)]
+pub struct Ask {
+    pub cand: usize,
+    pub xs: Vec<f64>,
+    pub winds: Vec<usize>,
+}
+
+/// What a search asks the time domain: the figures of one configuration at some winds. The
+/// dataset itself ([`TimeDomain`]) answers one search; a [`Client`] lets searches run side by side.
+pub trait Runner {
+    fn eval(&mut self, cand: usize, xs: &[f64], winds: &[usize]) -> Result<Vec<Figure>>;
+    /// Distinct runs candidate `cand` asked for so far.
+    fn runs_spent(&self, cand: usize) -> usize;
+}
+
+impl Runner for TimeDomain<'_> {
+    fn eval(&mut self, cand: usize, xs: &[f64], winds: &[usize]) -> Result<Vec<Figure>> {
+        let mut r = self.eval_many(&[Ask {
+            cand,
+            xs: xs.to_vec(),
+            winds: winds.to_vec(),
+        }])?;
+        Ok(r.remove(0))
+    }
+    fn runs_spent(&self, cand: usize) -> usize {
+        self.spent[cand].len()
+    }
+}
+
+/// One search's end of the channel to the thread that owns the dataset ([`serve`]).
+pub struct Client {
+    id: usize,
+    tx: Sender<(usize, Option<Ask>)>,
+    rx: Receiver<Result<Vec<Figure>, String>>,
+    spent: HashSet<String>,
+}
+
+impl Runner for Client {
+    fn eval(&mut self, cand: usize, xs: &[f64], winds: &[usize]) -> Result<Vec<Figure>> {
+        self.tx
+            .send((
+                self.id,
+                Some(Ask {
+                    cand,
+                    xs: xs.to_vec(),
+                    winds: winds.to_vec(),
+                }),
+            ))
+            .map_err(|_| anyhow!("the dataset's thread has stopped"))?;
+        let figs = self
+            .rx
+            .recv()
+            .map_err(|_| anyhow!("the dataset's thread has stopped"))?
+            .map_err(|e| anyhow!(e))?;
+        self.spent.extend(figs.iter().map(|f| f.run_id.clone()));
+        Ok(figs)
+    }
+    fn runs_spent(&self, _cand: usize) -> usize {
+        self.spent.len()
+    }
+}
+
+impl Drop for Client {
+    /// A search that ends (or fails) says so, so the batches stop waiting for it.
+    fn drop(&mut self) {
+        let _ = self.tx.send((self.id, None));
+    }
+}
+
+/// Runs `searches` (one per client) side by side, answering their asks from `td`: each batch
+/// holds one ask of every search still going, run as one sweep. Every search asks what it would
+/// ask alone (its asks depend only on its own answers), so the answers do not depend on the
+/// batching.
+pub fn serve<T: Send>(
+    td: &mut TimeDomain,
+    n: usize,
+    search: impl Fn(usize, Client) -> T + Sync,
+) -> Vec<T> {
+    let (req_tx, req_rx) = channel::<(usize, Option<Ask>)>();
+    let mut replies = Vec::new();
+    let mut clients = Vec::new();
+    for id in 0..n {
+        let (tx, rx) = channel();
+        replies.push(tx);
+        clients.push(Client {
+            id,
+            tx: req_tx.clone(),
+            rx,
+            spent: HashSet::new(),
+        });
+    }
+    drop(req_tx);
+    std::thread::scope(|scope| {
+        let search = &search;
+        let handles: Vec<_> = clients
+            .into_iter()
+            .enumerate()
+            .map(|(i, c)| scope.spawn(move || search(i, c)))
+            .collect();
+        let mut live = n;
+        let mut pending: Vec<(usize, Ask)> = Vec::new();
+        while live > 0 {
+            while pending.len() < live {
+                match req_rx.recv() {
+                    Ok((c, Some(a))) => pending.push((c, a)),
+                    Ok((_, None)) => live -= 1,
+                    Err(_) => live = 0,
+                }
+            }
+            if pending.is_empty() {
+                continue;
+            }
+            pending.sort_by_key(|(c, _)| *c);
+            let asks: Vec<Ask> = pending.iter().map(|(_, a)| a.clone()).collect();
+            match td.eval_many(&asks) {
+                Ok(results) => {
+                    for ((c, _), r) in pending.drain(..).zip(results) {
+                        let _ = replies[c].send(Ok(r));
+                    }
+                }
+                Err(e) => {
+                    for (c, _) in pending.drain(..) {
+                        let _ = replies[c].send(Err(format!("{e:#}")));
+                    }
+                }
+            }
+        }
+        handles
+            .into_iter()
+            .map(|h| h.join().expect("a search panicked"))
+            .collect()
+    })
 }
 
 /// A damper configuration asked for: candidate index, positions (m from the clamp), and the
@@ -95,51 +231,55 @@ impl<'a> TimeDomain<'a> {
         Ok(td)
     }
 
-    /// Runs asked by candidate `cand` so far (stored or computed).
-    pub fn runs_spent(&self, cand: usize) -> usize {
-        self.spent[cand].len()
-    }
-
-    /// Distinct runs asked by all candidates.
+    /// Distinct runs asked by all candidates (as the dataset counts them).
     pub fn runs_total(&self) -> usize {
         let all: HashSet<&String> = self.spent.iter().flatten().collect();
         all.len()
     }
 
-    /// The figures of candidate `cand` with dampers at `xs` at the study's winds `winds`
-    /// (indices), computing those not stored (in parallel, as one sweep).
-    pub fn eval(&mut self, cand: usize, xs: &[f64], winds: &[usize]) -> Result<Vec<Figure>> {
-        let c = &self.study.candidates[cand];
-        let mut ids = Vec::with_capacity(winds.len());
-        for &w in winds {
-            let scene = self.study.base.scene_with(&[
-                (
-                    "wind.speed_mps",
-                    toml::Value::Float(self.study.winds_mps[w]),
-                ),
-                ("dampers", c.dampers_value(xs)),
-            ])?;
-            ids.push(run_id_of(&scene));
-        }
-        let label = config_label(self.study, cand, xs);
-        let i = match self.asked.iter().position(|a| a.label == label) {
-            Some(i) => i,
-            None => {
-                self.asked.push(Asked {
-                    label,
-                    cand,
-                    xs: xs.to_vec(),
-                    winds: vec![],
-                });
-                self.asked.len() - 1
+    /// The figures of several asks at once (candidate, positions, winds), computing those not
+    /// stored as one sweep (in parallel over the cores): the asks of searches that run side by
+    /// side share the cores.
+    pub fn eval_many(&mut self, asks: &[Ask]) -> Result<Vec<Vec<Figure>>> {
+        let mut all_ids = Vec::with_capacity(asks.len());
+        for ask in asks {
+            let c = &self.study.candidates[ask.cand];
+            let mut ids = Vec::with_capacity(ask.winds.len());
+            for &w in &ask.winds {
+                let scene = self.study.base.scene_with(&[
+                    (
+                        "wind.speed_mps",
+                        toml::Value::Float(self.study.winds_mps[w]),
+                    ),
+                    ("dampers", c.dampers_value(&ask.xs)),
+                ])?;
+                ids.push(run_id_of(&scene));
             }
-        };
-        for &w in winds {
-            if !self.asked[i].winds.contains(&w) {
-                self.asked[i].winds.push(w);
+            let label = config_label(self.study, ask.cand, &ask.xs);
+            let i = match self.asked.iter().position(|a| a.label == label) {
+                Some(i) => i,
+                None => {
+                    self.asked.push(Asked {
+                        label,
+                        cand: ask.cand,
+                        xs: ask.xs.clone(),
+                        winds: vec![],
+                    });
+                    self.asked.len() - 1
+                }
+            };
+            for &w in &ask.winds {
+                if !self.asked[i].winds.contains(&w) {
+                    self.asked[i].winds.push(w);
+                }
             }
+            all_ids.push(ids);
         }
-        if ids.iter().any(|id| !self.stored.contains_key(id)) {
+        if all_ids
+            .iter()
+            .flatten()
+            .any(|id| !self.stored.contains_key(id))
+        {
             // The dataset's sweep.toml is the sweep of everything asked so far, written first so
             // the store finds its own sweep there (no earlier one is kept aside).
             let sweep = self.sweep()?;
@@ -163,12 +303,17 @@ impl<'a> TimeDomain<'a> {
             self.computed += report.ran;
             self.refresh()?;
         }
-        self.spent[cand].extend(ids.iter().cloned());
-        ids.iter()
-            .map(|id| {
-                self.stored.get(id).cloned().ok_or_else(|| {
-                    anyhow!("run {id} is not in {} after it ran", self.dir.display())
-                })
+        asks.iter()
+            .zip(all_ids)
+            .map(|(ask, ids)| {
+                self.spent[ask.cand].extend(ids.iter().cloned());
+                ids.iter()
+                    .map(|id| {
+                        self.stored.get(id).cloned().ok_or_else(|| {
+                            anyhow!("run {id} is not in {} after it ran", self.dir.display())
+                        })
+                    })
+                    .collect()
             })
             .collect()
     }

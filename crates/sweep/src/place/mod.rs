@@ -76,9 +76,19 @@ pub fn place(study_path: &Path, opts: &PlaceOptions) -> Result<PlaceReport> {
             None
         }
     };
+    // The candidates' searches side by side (their runs share the cores), each as it would
+    // run alone.
+    let founds: Vec<Result<Found>> = match td.as_mut() {
+        Some(td) => evaluate::serve(td, study.candidates.len(), |i, mut client| {
+            search::search(&study, i, Some(&mut client))
+        }),
+        None => (0..study.candidates.len())
+            .map(|i| search::search(&study, i, None))
+            .collect(),
+    };
     let mut candidates = Vec::new();
-    for (i, c) in study.candidates.iter().enumerate() {
-        let found = search::search(&study, i, td.as_mut())?;
+    for (c, found) in study.candidates.iter().zip(founds) {
+        let found = found?;
         eprintln!(
             "{}: {} at {} m: {} (worst at {} m/s), {} runs",
             study.name,

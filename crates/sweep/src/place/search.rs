@@ -11,7 +11,7 @@
 //! their largest predicted share.
 
 use super::ebm_map::{Bracket, EbmMap};
-use super::evaluate::TimeDomain;
+use super::evaluate::Runner;
 use super::study::{Candidate, Method, Study};
 use anyhow::Result;
 use argmin::core::{CostFunction, Executor};
@@ -112,7 +112,7 @@ struct Ctx<'s, 't> {
     study: &'s Study,
     cand: usize,
     map: &'s EbmMap<'s>,
-    td: Option<&'s mut TimeDomain<'t>>,
+    td: Option<&'t mut dyn Runner>,
     /// Positions (mm-snapped, as bits) → wind → objective.
     seen: BTreeMap<Vec<u64>, BTreeMap<usize, f64>>,
     active: Vec<usize>,
@@ -316,7 +316,7 @@ fn verify(
 }
 
 /// Searches one candidate. `td` is the time domain (`None` with `method = "ebm"`).
-pub fn search(study: &Study, cand: usize, td: Option<&mut TimeDomain>) -> Result<Found> {
+pub fn search(study: &Study, cand: usize, td: Option<&mut dyn Runner>) -> Result<Found> {
     let c = &study.candidates[cand];
     let map = EbmMap::new(study, c)?;
     let brackets = map.brackets();
