@@ -97,7 +97,11 @@ pub fn report(dir: &Path, by: &str) -> Result<Report> {
         }
         Err(_) => FALLBACK_KEYS.iter().map(|s| s.to_string()).collect(),
     };
-    keys.retain(|k| k != "wind_speed_mps" && rows[0].contains_key(k));
+    // Inputs every row leaves null (the grid label of a sweep without [[grid]] blocks) tell no
+    // configuration apart.
+    keys.retain(|k| {
+        k != "wind_speed_mps" && rows.iter().any(|r| r.get(k).is_some_and(|v| !v.is_null()))
+    });
     keys.dedup();
 
     let mut groups: BTreeMap<String, Ranked> = BTreeMap::new();
@@ -251,16 +255,21 @@ impl Report {
         };
         let mut head: Vec<String> = vec!["rank".into()];
         head.extend(keys.iter().cloned());
-        head.extend([
-            format!("worst_{}", self.by),
-            "worst_wind_speed_mps".into(),
-            "worst_bending_strain_pp".into(),
-            "within_endurance_limit".into(),
-            "runs".into(),
-            "failed".into(),
-            "surrogate".into(),
-            "worst_run_id".into(),
-        ]);
+        head.extend([format!("worst_{}", self.by), "worst_wind_speed_mps".into()]);
+        let strain_too = self.by != "bending_strain_pp";
+        if strain_too {
+            head.push("worst_bending_strain_pp".into());
+        }
+        head.extend(
+            [
+                "within_endurance_limit",
+                "runs",
+                "failed",
+                "surrogate",
+                "worst_run_id",
+            ]
+            .map(String::from),
+        );
         let _ = writeln!(out, "{}", head.join(","));
         for (i, g) in self.ranked.iter().enumerate() {
             let mut cells: Vec<String> = vec![(i + 1).to_string()];
@@ -271,7 +280,9 @@ impl Report {
             let opt = |v: Option<f64>| v.map(|x| format!("{x}")).unwrap_or_default();
             cells.push(opt(g.worst));
             cells.push(opt(g.worst_wind_speed_mps));
-            cells.push(opt(g.worst_bending_strain_pp));
+            if strain_too {
+                cells.push(opt(g.worst_bending_strain_pp));
+            }
             cells.push(
                 g.within_endurance_limit
                     .map(|b| b.to_string())

@@ -107,6 +107,35 @@ fn the_time_domain_optimum_beats_a_dense_grid_and_reruns_to_its_objective() {
     let found = &r.candidates[0].found;
     assert_eq!(found.failed_at_optimum, 0);
 
+    // Beside a second candidate (the same damper through its impedance), the first's search asks
+    // the same runs and finds the same answer: the batching of side-by-side searches changes
+    // nothing.
+    let body2 = body.replace(
+        "position_m = { min = 0.5, max = 3.0 }\n",
+        &format!("position_m = {{ min = 0.5, max = 3.0 }}\n[[candidates]]\ntype = \"custom\"\ncoupling = \"impedance\"\n{LIGHT_DAMPER}position_m = {{ min = 0.5, max = 3.0 }}\n"),
+    );
+    assert_ne!(body2, body);
+    let p2 = study(dir.path(), "light2", &body2);
+    let r2 = place(
+        &p2,
+        &PlaceOptions {
+            out: Some(dir.path().join("place2")),
+            jobs: Some(2),
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    assert_eq!(r2.candidates.len(), 2);
+    let f2 = &r2.candidates[0].found;
+    assert_eq!(
+        (&f2.positions_m, f2.objective, f2.runs),
+        (&found.positions_m, found.objective, found.runs)
+    );
+    assert_eq!(
+        format!("{:?}", f2.evaluations),
+        format!("{:?}", found.evaluations)
+    );
+
     // The dense grid: the same damper as `[[dampers]]` keys, so its scenes (and run ids) are the
     // ones `place` resolves.
     let damper_keys = LIGHT_DAMPER

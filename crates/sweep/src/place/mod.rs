@@ -36,6 +36,8 @@ pub struct PlaceOptions {
 /// One candidate's answer.
 #[derive(Clone, Debug)]
 pub struct CandidateResult {
+    /// The candidate's name (its `label`, or its type and dampers an end).
+    pub name: String,
     /// The candidate's `type`.
     pub kind: String,
     pub per_end: usize,
@@ -106,6 +108,7 @@ pub fn place(study_path: &Path, opts: &PlaceOptions) -> Result<PlaceReport> {
             _ => None,
         };
         candidates.push(CandidateResult {
+            name: c.label(),
             kind: c.kind.clone(),
             per_end: c.per_end,
             surrogate,
@@ -181,6 +184,7 @@ impl PlaceReport {
                 let f = &c.found;
                 let finite = |v: f64| v.is_finite().then_some(v);
                 json!({
+                    "label": c.name,
                     "type": c.kind,
                     "per_end": c.per_end,
                     "positions_m": f.positions_m,
@@ -218,7 +222,7 @@ impl PlaceReport {
             "candidates": cands,
             "best": self.best.map(|i| {
                 let c = &self.candidates[i];
-                json!({"type": c.kind, "per_end": c.per_end, "positions_m": c.found.positions_m,
+                json!({"label": c.name, "type": c.kind, "per_end": c.per_end, "positions_m": c.found.positions_m,
                        "objective": c.found.objective, "meets_limit": c.meets_limit})
             }),
             "time_domain_runs": self.runs,
@@ -268,7 +272,7 @@ impl PlaceReport {
                     .filter(|e| e.winds_run < self.study.winds_mps.len() && e.worst.is_finite())
                     .map(|e| (e.positions_m[0], e.worst * scale))
                     .collect();
-                let label = format!("{} ×{}", c.kind, c.per_end);
+                let label = c.name.clone();
                 series.push((format!("{label}: energy balance"), curve.clone()));
                 series.push((format!("{label}: time domain, every wind"), full.clone()));
                 series.push((

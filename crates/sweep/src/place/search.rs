@@ -154,7 +154,10 @@ impl Ctx<'_, '_> {
         Ok(winds.iter().map(|w| e[w]).collect())
     }
 
-    /// The worst over the active winds at (the projection of) `xs`.
+    /// The worst over the active winds at (the projection of) `xs`, lazily on the time domain:
+    /// the winds are run one at a time, the likeliest worst first (by their order at the best
+    /// point so far), and once one exceeds the best point's worst the point cannot be the best,
+    /// so the rest are not run and that value (a lower bound of the worst) is returned.
     fn active_worst(&mut self, xs: &[f64]) -> Result<f64> {
         let xs = project(
             &self.study.candidates[self.cand],
@@ -162,7 +165,40 @@ impl Ctx<'_, '_> {
             xs,
         );
         let active = self.active.clone();
-        Ok(self.values(&xs, &active)?.into_iter().fold(0.0, f64::max))
+        if self.td.is_none() {
+            return Ok(self.values(&xs, &active)?.into_iter().fold(0.0, f64::max));
+        }
+        let (order, bound) = match self.best_active() {
+            Some((k, v)) => {
+                let m = &self.seen[&k];
+                let mut o = active.clone();
+                o.sort_by(|a, b| m[b].total_cmp(&m[a]).then(a.cmp(b)));
+                (o, v)
+            }
+            None => (active, f64::INFINITY),
+        };
+        let mut worst: f64 = 0.0;
+        for w in order {
+            worst = worst.max(self.values(&xs, &[w])?[0]);
+            if worst > bound {
+                break;
+            }
+        }
+        Ok(worst)
+    }
+
+    /// The point with every active wind run whose worst over them is lowest, and that worst.
+    fn best_active(&self) -> Option<(Vec<u64>, f64)> {
+        self.seen
+            .iter()
+            .filter(|(_, m)| self.active.iter().all(|w| m.contains_key(w)))
+            .map(|(k, m)| {
+                (
+                    k.clone(),
+                    self.active.iter().map(|w| m[w]).fold(0.0, f64::max),
+                )
+            })
+            .min_by(|a, b| a.1.total_cmp(&b.1).then_with(|| a.0.cmp(&b.0)))
     }
 
     /// The best position seen with every active wind run, and its worst case over every wind
@@ -538,6 +574,7 @@ mod tests {
 
     fn cand() -> Candidate {
         Candidate {
+            name: "FR-3 ×2".into(),
             kind: "FR-3".into(),
             per_end: 2,
             min_m: 0.5,

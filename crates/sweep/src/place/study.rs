@@ -80,6 +80,9 @@ pub enum Method {
 /// One damper candidate.
 #[derive(Clone, Debug)]
 pub struct Candidate {
+    /// Its name in the outputs: `label` as written, or "FR-3 ×1" (the type and the dampers an
+    /// end, with " #N" where two candidates would share it).
+    pub name: String,
     /// `type` as written (a catalogue name or "custom").
     pub kind: String,
     /// Dampers at each end: 1 or 2 (mirrored about mid-span).
@@ -92,9 +95,9 @@ pub struct Candidate {
 }
 
 impl Candidate {
-    /// "FR-3 ×1", "FR-4 ×2": the type and the dampers at each end.
+    /// Its name in the outputs (see [`Candidate::name`]).
     pub fn label(&self) -> String {
-        format!("{} ×{}", self.kind, self.per_end)
+        self.name.clone()
     }
 
     /// The scene's `dampers` array for positions `xs` (m from the clamp, one per damper of an
@@ -159,6 +162,7 @@ const TOP_KEYS: &[&str] = &[
     "candidates",
 ];
 const CANDIDATE_KEYS: &[&str] = &[
+    "label",
     "type",
     "per_end",
     "position_m",
@@ -443,11 +447,17 @@ impl Study {
                     format!("a range of {} m cannot hold two dampers {spacing_min_m} m apart (spacing_min_m): widen it, or set per_end = 1", max_m - min_m),
                 ));
             }
+            let name = match t.get("label") {
+                None => format!("{kind} ×{per_end}"),
+                Some(toml::Value::String(l)) if !l.is_empty() => l.clone(),
+                Some(_) => return Err(err(&ck("label"), "must be a non-empty string".into())),
+            };
             let mut extra = t.clone();
-            for k in ["type", "per_end", "position_m"] {
+            for k in ["label", "type", "per_end", "position_m"] {
                 extra.remove(k);
             }
             let cand = Candidate {
+                name,
                 kind,
                 per_end,
                 min_m,
@@ -471,6 +481,22 @@ impl Study {
                 message: e.message,
             })?;
             candidates.push(cand);
+        }
+        // Names are unique: the runs of each candidate are a grid labelled by it.
+        let names: Vec<String> = candidates.iter().map(|c| c.name.clone()).collect();
+        for (i, c) in candidates.iter_mut().enumerate() {
+            if names.iter().filter(|n| **n == c.name).count() > 1 {
+                if cands[i].get("label").is_some() {
+                    return Err(err(
+                        &format!("candidates[{i}].label"),
+                        format!(
+                            "\"{}\" names another candidate too: labels must be unique",
+                            c.name
+                        ),
+                    ));
+                }
+                c.name = format!("{} #{}", c.name, i + 1);
+            }
         }
         Ok(Study {
             name: probe.name.clone(),
