@@ -247,17 +247,7 @@ impl Sweep {
             )
         })?;
         const TOP_KEYS: &[&str] = &["name", "description", "scene", "set", "axes", "zip", "grid"];
-        for k in top.keys() {
-            if !TOP_KEYS.contains(&k.as_str()) {
-                return Err(err(
-                    k,
-                    format!(
-                        "unknown key; allowed at the top level: {}",
-                        TOP_KEYS.join(", ")
-                    ),
-                ));
-            }
-        }
+        check_top_keys(&top, TOP_KEYS, file)?;
 
         let name = match top.get("name") {
             None => default_name.to_string(),
@@ -461,6 +451,18 @@ fn check_path(path: &str, key: &str, file: &str) -> Result<(), SweepError> {
             message: "is not a scene key: dotted names like \"wind.speed_mps\" or \"dampers.type\""
                 .into(),
         })
+    }
+}
+
+/// A top-level key not in `allowed` is refused, the allowed ones listed (sweep and study files).
+pub(crate) fn check_top_keys(top: &toml::Table, allowed: &[&str], file: &str) -> Result<(), SweepError> {
+    match top.keys().find(|k| !allowed.contains(&k.as_str())) {
+        Some(k) => Err(SweepError {
+            file: file.into(),
+            key: k.clone(),
+            message: format!("unknown key; allowed at the top level: {}", allowed.join(", ")),
+        }),
+        None => Ok(()),
     }
 }
 

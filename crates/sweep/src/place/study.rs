@@ -188,17 +188,7 @@ impl Study {
                 format!("not valid TOML: {}", e.to_string().trim()),
             )
         })?;
-        for k in top.keys() {
-            if !TOP_KEYS.contains(&k.as_str()) {
-                return Err(err(
-                    k,
-                    format!(
-                        "unknown key; allowed at the top level: {}",
-                        TOP_KEYS.join(", ")
-                    ),
-                ));
-            }
-        }
+        crate::spec::check_top_keys(&top, TOP_KEYS, &file)?;
         let objective = match top.get("objective").map(|v| v.as_str()) {
             None => Objective::MaxBendingStrain,
             Some(Some("max_bending_strain")) => Objective::MaxBendingStrain,
