@@ -455,12 +455,19 @@ fn check_path(path: &str, key: &str, file: &str) -> Result<(), SweepError> {
 }
 
 /// A top-level key not in `allowed` is refused, the allowed ones listed (sweep and study files).
-pub(crate) fn check_top_keys(top: &toml::Table, allowed: &[&str], file: &str) -> Result<(), SweepError> {
+pub(crate) fn check_top_keys(
+    top: &toml::Table,
+    allowed: &[&str],
+    file: &str,
+) -> Result<(), SweepError> {
     match top.keys().find(|k| !allowed.contains(&k.as_str())) {
         Some(k) => Err(SweepError {
             file: file.into(),
             key: k.clone(),
-            message: format!("unknown key; allowed at the top level: {}", allowed.join(", ")),
+            message: format!(
+                "unknown key; allowed at the top level: {}",
+                allowed.join(", ")
+            ),
         }),
         None => Ok(()),
     }

@@ -253,7 +253,7 @@ impl PlaceReport {
         let tmp = hidden_tmp(out_png);
         let mut series: Vec<(String, Vec<(f64, f64)>)> = Vec::new();
         {
-            let root = BitMapBackend::new(&tmp, (1000, 380 * n as u32)).into_drawing_area();
+            let root = BitMapBackend::new(&tmp, (1260, 380 * n as u32)).into_drawing_area();
             root.fill(&WHITE).map_err(pe)?;
             let panels = root.split_evenly((n, 1));
             for (c, area) in self.candidates.iter().zip(panels.iter()) {
@@ -298,7 +298,9 @@ impl PlaceReport {
                     self.study.winds_mps.first().copied().unwrap_or(0.0),
                     self.study.winds_mps.last().copied().unwrap_or(0.0),
                 );
-                let mut chart = ChartBuilder::on(area)
+                // The legend has its own panel beside the chart, off the data.
+                let (area, legend) = area.split_horizontally(1000);
+                let mut chart = ChartBuilder::on(&area)
                     .caption(title, (FONT, 17))
                     .margin(12)
                     .x_label_area_size(40)
@@ -356,14 +358,50 @@ impl PlaceReport {
                         .label("optimum")
                         .legend(|(x, y)| TriangleMarker::new((x + 10, y), 7, GREEN.filled()));
                 }
-                chart
-                    .configure_series_labels()
-                    .position(SeriesLabelPosition::UpperMiddle)
-                    .label_font((FONT, 12))
-                    .background_style(WHITE.mix(0.85))
-                    .border_style(BLACK)
-                    .draw()
+                let entries: &[(&str, u8)] = if self.study.method == Method::Ebm {
+                    &[
+                        ("energy balance", 0),
+                        ("positions searched", 1),
+                        ("optimum", 3),
+                    ]
+                } else {
+                    &[
+                        ("energy balance", 0),
+                        ("time domain, every wind", 1),
+                        ("time domain, the winds", 2),
+                        ("that can be the worst", 9),
+                        ("optimum", 3),
+                    ]
+                };
+                let mut y = 60;
+                for &(text, kind) in entries {
+                    match kind {
+                        0 => legend.draw(&PathElement::new(
+                            vec![(4, y), (24, y)],
+                            BLUE.stroke_width(2),
+                        )),
+                        1 => legend.draw(&Circle::new((14, y), 5, RED.filled())),
+                        2 => legend.draw(&Circle::new((14, y), 4, RED.stroke_width(2))),
+                        3 => legend.draw(&TriangleMarker::new((14, y), 7, GREEN.filled())),
+                        _ => Ok(()),
+                    }
                     .map_err(pe)?;
+                    legend
+                        .draw(&Text::new(text.to_string(), (32, y - 7), (FONT, 13)))
+                        .map_err(pe)?;
+                    y += if kind == 2 { 16 } else { 24 };
+                }
+                if self.study.limit.is_some() {
+                    legend
+                        .draw(&PathElement::new(
+                            vec![(4, y), (24, y)],
+                            BLACK.stroke_width(1),
+                        ))
+                        .map_err(pe)?;
+                    legend
+                        .draw(&Text::new("limit".to_string(), (32, y - 7), (FONT, 13)))
+                        .map_err(pe)?;
+                }
             }
             root.present().map_err(pe)?;
         }
