@@ -79,16 +79,31 @@ impl StringChain {
 /// Δx (s²/2 − s⁴/8 + s⁶/16) in the slope s = Δy/Δx: its first neglected term, 5s⁸/128, is below
 /// 4e-10 of the sum for slopes up to 0.1 (aeolian slopes are below 0.01), and it needs no square
 /// root or division.
-#[inline(always)]
 fn stretch(y: &[f64], dx: f64) -> f64 {
     let ne = y.len() - 1;
     let inv_dx2 = 1.0 / (dx * dx);
-    let term = |a: f64, b: f64| {
-        let d = b - a;
-        let s2 = d * d * inv_dx2;
-        s2 * (0.5 - s2 * (0.125 - s2 * 0.0625))
-    };
-    lane_sum(&y[..ne], &y[1..ne + 1], term) * dx
+    lane_sum(&y[..ne], &y[1..ne + 1], |a, b| stretch_term(b - a, inv_dx2)) * dx
+}
+
+/// One bar's term of [`stretch`] over Δx, from its Δy and 1/Δx².
+#[inline(always)]
+fn stretch_term(d: f64, inv_dx2: f64) -> f64 {
+    let s2 = d * d * inv_dx2;
+    s2 * (0.5 - s2 * (0.125 - s2 * 0.0625))
+}
+
+/// [`stretch`], leaving every bar's Δy_j = y_{j+1} − y_j in `dy`: the step's pass 1, whose lane
+/// sum then reads one array (reading y twice, offset by one, vectorises badly) and whose Δy the
+/// update reuses; the same operations, so the same bits, as from y.
+#[inline(always)]
+fn stretch_into(y: &[f64], dy: &mut [f64], dx: f64) -> f64 {
+    let ne = y.len() - 1;
+    let (a, b, dy) = (&y[..ne], &y[1..ne + 1], &mut dy[..ne]);
+    for j in 0..ne {
+        dy[j] = b[j] - a[j];
+    }
+    let inv_dx2 = 1.0 / (dx * dx);
+    lane_sum(dy, dy, |d, _| stretch_term(d, inv_dx2)) * dx
 }
 
 /// Σ_i f(a_i, b_i) in [`LANES`] fixed lanes, added pairwise at the end: the same order (and so
@@ -117,12 +132,12 @@ fn lane_sum(a: &[f64], b: &[f64], f: impl Fn(f64, f64) -> f64) -> f64 {
     acc[0]
 }
 
-/// Pass 2 on slices: y_{n+1} of every interior particle over y_{n−1} (`yp`), and on a measuring
-/// step the central velocity into `v`.
+/// Pass 2 on slices (the Δy of the bars left and right of every interior particle, its y and
+/// wind force): y_{n+1} over y_{n−1} (`yp`), and on a measuring step the central velocity into `v`.
 #[inline(always)]
 fn update(
     g: f64,
-    [yl, y, yr, fw]: [&[f64]; 4],
+    [dl, dr, y, fw]: [&[f64]; 4],
     yp: &mut [f64],
     v: &mut [f64],
     co: &Coef,
@@ -130,11 +145,11 @@ fn update(
     measure: bool,
 ) {
     let n = yp.len();
-    let (yl, y, yr, fw, v) = (&yl[..n], &y[..n], &yr[..n], &fw[..n], &mut v[..n]);
+    let (dl, dr, y, fw, v) = (&dl[..n], &dr[..n], &y[..n], &fw[..n], &mut v[..n]);
     let (a, b, c) = (co.a, co.b, co.c);
     let half_inv_dt = 0.5 / co.dt_s;
     for i in 0..n {
-        let mut f = g * ((yr[i] - y[i]) - (y[i] - yl[i]));
+        let mut f = g * (dr[i] - dl[i]);
         if wind {
             f += fw[i];
         }
@@ -152,8 +167,9 @@ pub fn string_step_limit_s(element_length_m: f64, transverse_wave_speed_mps: f64
     element_length_m / transverse_wave_speed_mps
 }
 
-/// One step of the string tier: the tension from the stretch at step n (pass 1), the wind, then
-/// the update of every interior particle (pass 2). Point loads come after, from the caller.
+/// One step of the string tier: the bars' Δy and the tension from the stretch at step n (pass 1),
+/// the wind, then the update of every interior particle (pass 2). Point loads come after, from the
+/// caller.
 #[inline(always)]
 pub fn string_step<W: WindForce, const MEASURE: bool>(
     s: &mut StringChain,
@@ -166,18 +182,19 @@ pub fn string_step<W: WindForce, const MEASURE: bool>(
     let ch = &mut s.c;
     let ne = ch.elements();
     let n = ne - 1;
-    let tension = s.h0_n + s.k_span_n_per_m * stretch(&ch.y, ch.l0_m);
+    // The bar scratch `fx` (unused by this tier) holds the bars' Δy.
+    let tension = s.h0_n + s.k_span_n_per_m * stretch_into(&ch.y, &mut ch.fx, ch.l0_m);
     s.tension_n = tension;
     if W::ACTIVE {
         wind.forces(t_s, &ch.y[1..ne], &ch.yp[1..ne], &mut fw[..n]);
     }
     let g = tension / ch.l0_m;
-    let (yl, y, yr) = (&ch.y[..n], &ch.y[1..ne], &ch.y[2..ne + 1]);
+    let (dl, dr) = (&ch.fx[..n], &ch.fx[1..ne]);
     // On a measuring step the central velocity of every particle goes into the bar scratch
     // `fy` (unused by this tier), and the power sums are lane sums over it.
     update(
         g,
-        [yl, y, yr, &fw[..n]],
+        [dl, dr, &ch.y[1..ne], &fw[..n]],
         &mut ch.yp[1..ne],
         &mut ch.fy[..n],
         co,

@@ -3,30 +3,38 @@
 //! the probe histories and the energy books (docs/physics.md §2, "How amplitude, frequency and
 //! steady are measured").
 
-use crate::config::Scene;
+use crate::config::{AxialModel, Scene};
 use crate::kernel::body::Body;
 use crate::kernel::chain::Chain;
 use crate::kernel::coef::PowerSums;
 use crate::kernel::isa::Isa;
 use crate::run::outcome::ProbeHistory;
-use crate::run::probe::{dominant_frequency, Envelope, Peaks, Ring};
+use crate::run::probe::{Envelope, Peaks, Ring, Spectrum};
 use crate::run::start::StartPlan;
 
 /// Stations (fractions of the span) sampled for the frequency estimate besides the probes:
 /// irrational-looking, so no standing wave has a node at all of them.
 const FREQ_STATIONS: [f64; 7] = [0.0731, 0.1597, 0.2711, 0.3833, 0.5279, 0.6561, 0.8123];
 
-/// Frequency samples are taken on every this many envelope samples.
-const FREQ_EVERY: u64 = 4;
-
-/// When the loop samples: envelope ≥ 64 samples per period of f_ref; windows of ≥ 20 periods and
-/// at least one wave round trip 2L/c (a standing wave needs that long to form).
+/// When the loop samples (docs/physics.md §2.4): the envelope and the power sums every
+/// `envelope_stride` steps, the frequency ring on every `freq_every`-th of those; windows of
+/// ≥ 20 periods of f_ref and at least one wave round trip 2L/c (a standing wave needs that long to
+/// form). Every filter, window and ring is set from the envelope's own rate, 1/(stride·Δt).
+///
+/// The dynamic tier samples ≥ 64 times a period, the ring every fourth sample. The string tier's
+/// default step is a 60th of a period, where that would be every step: it samples ≥ 24 times a
+/// period (every second step there), and never below 2(f_top + f_ref), f_top the highest frequency
+/// its mesh carries, so that the power sums cannot alias the mesh's highest modes to a mean; its
+/// ring keeps the chain's ~16 samples a period (docs/performance.md, "The string tier against the
+/// dynamic tier").
 #[derive(Clone, Copy, Debug)]
 pub struct Sampling {
     /// Steps of the whole run.
     pub steps: u64,
     /// Steps between envelope samples.
     pub envelope_stride: u64,
+    /// Envelope samples between frequency samples.
+    pub freq_every: u64,
     /// Envelope sampling rate, Hz.
     pub envelope_rate_hz: f64,
     /// Lower edge of the measured band (f_ref/10), Hz.
@@ -47,18 +55,32 @@ impl Sampling {
         let dt = scene.time.step_s;
         let l = scene.span.length_m;
         let c = scene.wave_speed_mps();
-        let envelope_stride = ((1.0 / (64.0 * f_ref_hz * dt)).floor() as u64).max(1);
+        let every = |rate_hz: f64| (1.0 / (rate_hz * dt)).floor() as u64;
+        let (envelope_stride, freq_every) = match scene.model.axial {
+            AxialModel::Dynamic => (every(64.0 * f_ref_hz).max(1), 4),
+            AxialModel::QuasiStatic => {
+                // The top mode of the discrete string under the central difference.
+                let dx = l / scene.mesh.elements as f64;
+                let f_top = (c * dt / dx).min(1.0).asin() / (std::f64::consts::PI * dt);
+                let k = every(24.0 * f_ref_hz)
+                    .min(every(2.0 * (f_top + f_ref_hz)))
+                    .max(1);
+                let samples_per_period = 1.0 / (k as f64 * dt * f_ref_hz);
+                (k, ((samples_per_period / 16.0).round() as u64).max(1))
+            }
+        };
         let fs = 1.0 / (envelope_stride as f64 * dt);
         let window_wanted_s = (20.0 / f_ref_hz).max(2.0 * l / c);
         let window_samples = ((window_wanted_s * fs).ceil() as u64).max(4);
         let window_s = window_samples as f64 / fs;
-        let ring_rate = fs / FREQ_EVERY as f64;
+        let ring_rate = fs / freq_every as f64;
         let freq_span_s = (4.0 * window_s)
             .max(20.0 / f_ref_hz)
             .min(scene.time.duration_s / 2.0);
         Sampling {
             steps: (scene.time.duration_s / dt).round().max(1.0) as u64,
             envelope_stride,
+            freq_every,
             envelope_rate_hz: fs,
             band_low_hz: f_ref_hz / 10.0,
             window_samples,
@@ -135,7 +157,7 @@ impl SpanEnvelope {
 /// Envelopes at fixed points: the probes, mid-span, each damper's clamp, then the first particle
 /// from each support clamp (its slope there gives the fatigue indicators).
 pub struct PointEnvelope {
-    stations_m: Vec<f64>,
+    stations: Stations,
     buf: Vec<f64>,
     env: Envelope,
     probes: usize,
@@ -155,8 +177,9 @@ impl PointEnvelope {
             .chain(scene.dampers.iter().map(|d| d.position_m))
             .chain([chain.station_m(1), chain.station_m(ne - 1)])
             .collect();
+        let stations = Stations::new(chain, &stations_m);
         let mut buf = vec![0.0; stations_m.len()];
-        sample_at(chain, &stations_m, &mut buf);
+        stations.sample(&chain.y, &mut buf);
         let mut env = Envelope::new(&buf, plan.band_low_hz, plan.envelope_rate_hz);
         if let Some(f) = start.frequency_hz {
             let prev: Vec<f64> = stations_m
@@ -170,16 +193,16 @@ impl PointEnvelope {
         }
         PointEnvelope {
             env,
-            stations_m,
+            stations,
             buf,
             probes: probes.len(),
             dampers: scene.dampers.len(),
         }
     }
-    /// Samples every point.
-    pub fn sample(&mut self, chain: &Chain) {
-        sample_at(chain, &self.stations_m, &mut self.buf);
-        self.env.sample(&self.buf);
+    /// Samples every point, the envelope compiled for `isa`.
+    pub fn sample(&mut self, isa: Isa, chain: &Chain) {
+        self.stations.sample(&chain.y, &mut self.buf);
+        self.env.sample_with(isa, &self.buf);
     }
     /// Ends the window.
     pub fn close_window(&mut self) {
@@ -205,24 +228,40 @@ impl PointEnvelope {
     }
 }
 
-fn sample_at(ch: &Chain, stations_m: &[f64], out: &mut [f64]) {
-    for (o, &s) in out.iter_mut().zip(stations_m) {
-        *o = ch.y_at(s);
+/// Fixed stations on a chain, each as its element and fraction ([`Chain::locate`]), found once:
+/// a sample is then [`Chain::y_at`]'s interpolation, bit for bit, without its division and floor.
+struct Stations {
+    at: Vec<(usize, f64)>,
+}
+
+impl Stations {
+    fn new(chain: &Chain, stations_m: &[f64]) -> Stations {
+        Stations {
+            at: stations_m.iter().map(|&s| chain.locate(s)).collect(),
+        }
+    }
+    /// The values of `v` (one per particle) at the stations, into `out`.
+    #[inline]
+    fn sample(&self, v: &[f64], out: &mut [f64]) {
+        for (o, &(i, w)) in out.iter_mut().zip(&self.at) {
+            *o = v[i] * (1.0 - w) + v[i + 1] * w;
+        }
     }
 }
 
 /// The displacement at the probes and seven fixed stations, kept for the frequency estimate.
 pub struct FrequencyRing {
-    stations_m: Vec<f64>,
+    stations: Stations,
     buf: Vec<f64>,
     ring: Ring,
     capacity: usize,
+    every: u64,
     calls: u64,
 }
 
 impl FrequencyRing {
-    /// The stations of `scene`.
-    pub fn new(scene: &Scene, plan: &Sampling) -> FrequencyRing {
+    /// The stations of `scene` on `chain`.
+    pub fn new(scene: &Scene, chain: &Chain, plan: &Sampling) -> FrequencyRing {
         let l = scene.span.length_m;
         let stations_m: Vec<f64> = scene
             .output
@@ -236,24 +275,26 @@ impl FrequencyRing {
             ring: Ring::new(
                 stations_m.len(),
                 plan.ring_capacity,
-                plan.envelope_rate_hz / FREQ_EVERY as f64,
+                plan.envelope_rate_hz / plan.freq_every as f64,
             ),
-            stations_m,
+            stations: Stations::new(chain, &stations_m),
             capacity: plan.ring_capacity,
+            every: plan.freq_every,
             calls: 0,
         }
     }
-    /// Called on every envelope sample; keeps every fourth.
+    /// Called on every envelope sample; keeps one in [`Sampling::freq_every`].
     pub fn sample(&mut self, chain: &Chain) {
         self.calls += 1;
-        if self.calls % FREQ_EVERY == 0 {
-            sample_at(chain, &self.stations_m, &mut self.buf);
+        if self.calls.is_multiple_of(self.every) {
+            self.stations.sample(&chain.y, &mut self.buf);
             self.ring.push(&self.buf);
         }
     }
-    /// (dominant frequency, bin width) above `f_low_hz`, Hz.
-    pub fn dominant(&self, f_low_hz: f64) -> Option<(f64, f64)> {
-        dominant_frequency(&self.ring, self.capacity, f_low_hz)
+    /// (dominant frequency, bin width) above each of `f_low_hz`, Hz, from one spectrum.
+    pub fn dominant<const N: usize>(&self, f_low_hz: [f64; N]) -> [Option<(f64, f64)>; N] {
+        let spectrum = Spectrum::of(&self.ring, self.capacity);
+        f_low_hz.map(|f| spectrum.as_ref().and_then(|s| s.dominant(f)))
     }
 }
 
@@ -261,13 +302,18 @@ impl FrequencyRing {
 pub struct Histories {
     /// One per probe.
     pub probes: Vec<ProbeHistory>,
+    stations: Stations,
+    buf: Vec<f64>,
 }
 
 impl Histories {
     /// Room for the whole run, so recording never reallocates.
-    pub fn new<B: Body>(scene: &Scene, plan: &Sampling) -> Histories {
+    pub fn new<B: Body>(scene: &Scene, chain: &Chain, plan: &Sampling) -> Histories {
         let len = (plan.steps / plan.history_stride + 2) as usize;
+        let probes_m = &scene.output.probes_m;
         Histories {
+            stations: Stations::new(chain, probes_m),
+            buf: vec![0.0; probes_m.len()],
             probes: scene
                 .output
                 .probes_m
@@ -283,11 +329,15 @@ impl Histories {
     }
     /// Records the body at time `t_s`.
     pub fn record<B: Body>(&mut self, body: &B, t_s: f64) {
-        for p in self.probes.iter_mut() {
+        self.stations.sample(&body.chain().y, &mut self.buf);
+        for (p, &y) in self.probes.iter_mut().zip(&self.buf) {
             p.t_s.push(t_s);
-            p.y_m.push(body.chain().y_at(p.position_m));
-            if B::LATERAL {
-                p.z_m.push(body.z_at(p.position_m));
+            p.y_m.push(y);
+        }
+        if B::LATERAL {
+            self.stations.sample(body.lateral(), &mut self.buf);
+            for (p, &z) in self.probes.iter_mut().zip(&self.buf) {
+                p.z_m.push(z);
             }
         }
     }

@@ -146,11 +146,11 @@ impl Envelope {
         let n = v.len();
         let [x1, x2, m1, m2, o1, o2] = &mut self.st;
         let (x1, x2, m1, m2, o1, o2) = (
-            &mut x1[..n],
+            &x1[..n],
             &mut x2[..n],
-            &mut m1[..n],
+            &m1[..n],
             &mut m2[..n],
-            &mut o1[..n],
+            &o1[..n],
             &mut o2[..n],
         );
         let (bmax, bmin, rmax, rmin, sq) = (
@@ -172,20 +172,24 @@ impl Envelope {
             let x = v[i];
             let m = h.b0 * x + h.b1 * x1[i] + h.b2 * x2[i] - h.a1 * m1[i] - h.a2 * m2[i];
             let o = h.b0 * m + h.b1 * m1[i] + h.b2 * m2[i] - h.a1 * o1[i] - h.a2 * o2[i];
-            x2[i] = x1[i];
-            x1[i] = x;
-            m2[i] = m1[i];
-            m1[i] = m;
-            o2[i] = o1[i];
-            o1[i] = o;
-            bmax[i] = bmax[i].max(o);
-            bmin[i] = bmin[i].min(o);
-            rmax[i] = rmax[i].max(x);
-            rmin[i] = rmin[i].min(x);
+            // The newest over the oldest; the states' halves are swapped after the loop.
+            x2[i] = x;
+            m2[i] = m;
+            o2[i] = o;
+            // Compare-and-select: one instruction each; a NaN sample leaves the extremes as they
+            // are, as `f64::max`/`min` would (the extremes start at ∓∞ and are never NaN).
+            bmax[i] = if o > bmax[i] { o } else { bmax[i] };
+            bmin[i] = if o < bmin[i] { o } else { bmin[i] };
+            rmax[i] = if x > rmax[i] { x } else { rmax[i] };
+            rmin[i] = if x < rmin[i] { x } else { rmin[i] };
             sq[i] += o * o;
             max_bits = max_bits.max(x.to_bits() & ABS);
             band_bits = band_bits.max(o.to_bits() & ABS);
         }
+        let st = &mut self.st;
+        st.swap(0, 1);
+        st.swap(2, 3);
+        st.swap(4, 5);
         Peaks {
             raw: if max_bits >= INF {
                 f64::NAN
@@ -275,85 +279,160 @@ impl Ring {
 /// golden-section search, which resolves a single tone far below the bin width.
 /// Returns (frequency, bin width) or None when there is nothing to measure.
 pub fn dominant_frequency(ring: &Ring, n: usize, f_low_hz: f64) -> Option<(f64, f64)> {
-    let n = n.min(ring.len());
-    if n < 16 {
-        return None;
-    }
-    let fs = ring.rate_hz;
-    let window: Vec<f64> = (0..n)
-        .map(|k| 0.5 - 0.5 * (2.0 * std::f64::consts::PI * k as f64 / (n - 1) as f64).cos())
-        .collect();
-    let series: Vec<Vec<f64>> = (0..ring.channels)
-        .map(|c| {
-            let s = ring.series(c, n);
-            let mean = s.iter().sum::<f64>() / n as f64;
-            s.iter().zip(&window).map(|(v, w)| (v - mean) * w).collect()
-        })
-        .collect();
-    let nfft = (4 * n).next_power_of_two();
-    let fft = FftPlanner::<f64>::new().plan_fft_forward(nfft);
-    let mut power = vec![0.0; nfft / 2];
-    let mut buf = vec![Complex::new(0.0, 0.0); nfft];
-    for s in &series {
-        buf.iter_mut().for_each(|c| *c = Complex::new(0.0, 0.0));
-        for (b, &v) in buf.iter_mut().zip(s) {
-            b.re = v;
+    Spectrum::of(ring, n)?.dominant(f_low_hz)
+}
+
+/// The Hann-windowed series of a ring's last samples and their power spectrum summed over the
+/// channels: what [`dominant_frequency`] searches, made once for any number of searches.
+pub struct Spectrum {
+    series: Vec<Vec<f64>>,
+    n: usize,
+    power: Vec<f64>,
+    fs: f64,
+    df: f64,
+}
+
+impl Spectrum {
+    /// The last `n` samples of `ring` (None below 16).
+    pub fn of(ring: &Ring, n: usize) -> Option<Spectrum> {
+        let n = n.min(ring.len());
+        if n < 16 {
+            return None;
         }
-        fft.process(&mut buf);
-        for (p, c) in power.iter_mut().zip(&buf) {
-            *p += c.norm_sqr();
-        }
-    }
-    let df = fs / nfft as f64;
-    let k_low = ((f_low_hz / df).ceil() as usize).max(1);
-    let (kmax, pmax) =
-        power.iter().enumerate().skip(k_low).fold(
-            (0, 0.0),
-            |(k, m), (i, &p)| if p > m { (i, p) } else { (k, m) },
-        );
-    if pmax <= 0.0 || kmax == 0 {
-        return None;
-    }
-    let dtft = |f: f64| -> f64 {
-        let w = 2.0 * std::f64::consts::PI * f / fs;
-        let (c, s) = (w.cos(), w.sin());
-        series
-            .iter()
-            .map(|x| {
-                // Goertzel-free phasor recursion: Σ x_k e^{-iwk}.
-                let (mut re, mut im) = (0.0, 0.0);
-                let (mut pr, mut pi) = (1.0, 0.0);
-                for &v in x {
-                    re += v * pr;
-                    im -= v * pi;
-                    let npr = pr * c - pi * s;
-                    pi = pr * s + pi * c;
-                    pr = npr;
-                }
-                re * re + im * im
+        let fs = ring.rate_hz;
+        let window: Vec<f64> = (0..n)
+            .map(|k| 0.5 - 0.5 * (2.0 * std::f64::consts::PI * k as f64 / (n - 1) as f64).cos())
+            .collect();
+        let series: Vec<Vec<f64>> = (0..ring.channels)
+            .map(|c| {
+                let s = ring.series(c, n);
+                let mean = s.iter().sum::<f64>() / n as f64;
+                s.iter().zip(&window).map(|(v, w)| (v - mean) * w).collect()
             })
-            .sum()
-    };
-    let (mut a, mut b) = ((kmax as f64 - 1.0) * df, (kmax as f64 + 1.0) * df);
-    let g = 0.5 * (5f64.sqrt() - 1.0);
-    let (mut c, mut d) = (b - g * (b - a), a + g * (b - a));
-    let (mut fc, mut fd) = (dtft(c), dtft(d));
-    for _ in 0..40 {
-        if fc > fd {
-            b = d;
-            d = c;
-            fd = fc;
-            c = b - g * (b - a);
-            fc = dtft(c);
-        } else {
-            a = c;
-            c = d;
-            fc = fd;
-            d = a + g * (b - a);
-            fd = dtft(d);
+            .collect();
+        let nfft = (4 * n).next_power_of_two();
+        let fft = FftPlanner::<f64>::new().plan_fft_forward(nfft);
+        let mut power = vec![0.0; nfft / 2];
+        let mut buf = vec![Complex::new(0.0, 0.0); nfft];
+        for s in &series {
+            buf.iter_mut().for_each(|c| *c = Complex::new(0.0, 0.0));
+            for (b, &v) in buf.iter_mut().zip(s) {
+                b.re = v;
+            }
+            fft.process(&mut buf);
+            for (p, c) in power.iter_mut().zip(&buf) {
+                *p += c.norm_sqr();
+            }
+        }
+        Some(Spectrum {
+            series,
+            n,
+            power,
+            fs,
+            df: fs / nfft as f64,
+        })
+    }
+
+    /// (dominant frequency, bin width) above `f_low_hz`, Hz (see [`dominant_frequency`]).
+    pub fn dominant(&self, f_low_hz: f64) -> Option<(f64, f64)> {
+        let (fs, df, n) = (self.fs, self.df, self.n);
+        let k_low = ((f_low_hz / df).ceil() as usize).max(1);
+        let (kmax, pmax) =
+            self.power
+                .iter()
+                .enumerate()
+                .skip(k_low)
+                .fold(
+                    (0, 0.0),
+                    |(k, m), (i, &p)| if p > m { (i, p) } else { (k, m) },
+                );
+        if pmax <= 0.0 || kmax == 0 {
+            return None;
+        }
+        let mut dtft = Dtft::new(n, self.series.len());
+        let mut at = |f: f64| dtft.power(&self.series, 2.0 * std::f64::consts::PI * f / fs);
+        let (mut a, mut b) = ((kmax as f64 - 1.0) * df, (kmax as f64 + 1.0) * df);
+        let g = 0.5 * (5f64.sqrt() - 1.0);
+        let (mut c, mut d) = (b - g * (b - a), a + g * (b - a));
+        let (mut fc, mut fd) = (at(c), at(d));
+        for _ in 0..40 {
+            if fc > fd {
+                b = d;
+                d = c;
+                fd = fc;
+                c = b - g * (b - a);
+                fc = at(c);
+            } else {
+                a = c;
+                c = d;
+                fc = fd;
+                d = a + g * (b - a);
+                fd = at(d);
+            }
+        }
+        Some((0.5 * (a + b), fs / n as f64))
+    }
+}
+
+/// |Σ_k x_k e^{-iwk}|² summed over the channels, by the Goertzel-free phasor recursion. The
+/// phasors are made once per frequency and the channels summed [`ABREAST`] at a time, each in its
+/// own order: the same result, bit for bit, as each channel on its own recursion, without that
+/// recursion's latency on every channel.
+struct Dtft {
+    pr: Vec<f64>,
+    pi: Vec<f64>,
+    powers: Vec<f64>,
+}
+
+/// Channels summed side by side in [`Dtft::power`].
+const ABREAST: usize = 4;
+
+impl Dtft {
+    fn new(n: usize, channels: usize) -> Dtft {
+        Dtft {
+            pr: vec![0.0; n],
+            pi: vec![0.0; n],
+            powers: vec![0.0; channels],
         }
     }
-    Some((0.5 * (a + b), fs / n as f64))
+    fn power(&mut self, series: &[Vec<f64>], w: f64) -> f64 {
+        let (c, s) = (w.cos(), w.sin());
+        let (mut pr, mut pi) = (1.0, 0.0);
+        for (r, i) in self.pr.iter_mut().zip(self.pi.iter_mut()) {
+            (*r, *i) = (pr, pi);
+            let npr = pr * c - pi * s;
+            pi = pr * s + pi * c;
+            pr = npr;
+        }
+        for (xs, out) in series.chunks(ABREAST).zip(self.powers.chunks_mut(ABREAST)) {
+            match xs.len() {
+                4 => abreast::<4>(xs, &self.pr, &self.pi, out),
+                3 => abreast::<3>(xs, &self.pr, &self.pi, out),
+                2 => abreast::<2>(xs, &self.pr, &self.pi, out),
+                _ => abreast::<1>(xs, &self.pr, &self.pi, out),
+            }
+        }
+        self.powers.iter().sum()
+    }
+}
+
+/// |Σ_k x_k (pr_k − i pi_k)|² of each of the `B` channels `xs` into `out`.
+#[inline(always)]
+fn abreast<const B: usize>(xs: &[Vec<f64>], pr: &[f64], pi: &[f64], out: &mut [f64]) {
+    let n = pr.len();
+    let pi = &pi[..n];
+    let xs: [&[f64]; B] = std::array::from_fn(|j| &xs[j][..n]);
+    let (mut re, mut im) = ([0.0f64; B], [0.0f64; B]);
+    for k in 0..n {
+        for j in 0..B {
+            let v = xs[j][k];
+            re[j] += v * pr[k];
+            im[j] -= v * pi[k];
+        }
+    }
+    for j in 0..B {
+        out[j] = re[j] * re[j] + im[j] * im[j];
+    }
 }
 
 #[cfg(test)]

@@ -116,8 +116,8 @@ pub fn run_loop<B: Body, W: WindForce, P: PointLoads>(
     // Observers.
     let mut span = SpanEnvelope::new(&body, &plan, start, dt);
     let mut points = PointEnvelope::new(scene, body.chain(), &plan, start);
-    let mut freq = FrequencyRing::new(scene, &plan);
-    let mut histories = Histories::new::<B>(scene, &plan);
+    let mut freq = FrequencyRing::new(scene, body.chain(), &plan);
+    let mut histories = Histories::new::<B>(scene, body.chain(), &plan);
     histories.record(&body, 0.0);
     let mut books = EnergyBooks::default();
 
@@ -187,7 +187,7 @@ pub fn run_loop<B: Body, W: WindForce, P: PointLoads>(
         }
         next_envelope += plan.envelope_stride;
         let peak = span.sample(isa, &body);
-        points.sample(body.chain());
+        points.sample(isa, body.chain());
         freq.sample(body.chain());
 
         // Decide.
@@ -246,8 +246,7 @@ pub fn run_loop<B: Body, W: WindForce, P: PointLoads>(
 
     let (amp, imax) = span.y.band_peak();
     let amplitude_eq = span.amplitude_eq_m();
-    let band = freq.dominant(plan.band_low_hz);
-    let broadband = freq.dominant(0.0);
+    let [band, broadband] = freq.dominant([plan.band_low_hz, 0.0]);
     let ch = body.chain();
     let particles = ch.particles();
     let f = band.map_or(f_ref, |f| f.0);

@@ -500,11 +500,13 @@ impl WindForce for ScanlanCurve {
         let (yf1, yf2, ym2) = (&mut self.yf1[..n], &mut self.yf2[..n], &mut self.ym2[..n]);
         let y1 = &mut self.y1[..n];
         if self.since_refresh == 0 {
+            // Two passes: the envelope² (vectorised), then the look-up (a gather where there is one).
             for i in 0..n {
                 let yf = b0 * (y[i] - ym2[i]) - a1 * yf1[i] - a2 * yf2[i];
                 let vf = vq_now * yf - vq_before * yf1[i];
-                y1[i] = table.eval_a2(yf * yf * inv_d2 + vf * vf * inv_wd2);
+                y1[i] = yf * yf * inv_d2 + vf * vf * inv_wd2;
             }
+            table.eval_a2_in_place(y1);
         }
         self.since_refresh += 1;
         if self.since_refresh == self.refresh_steps {

@@ -265,15 +265,19 @@ impl Y1Table {
     /// as the index into 64 linear sub-segments per octave of Â² (a 20 KB table), two loads and a
     /// mul-add. Matches [`Self::y1`]`(√a2)` to better than 1e-3 relative over Â = 1e-6…1.
     #[inline(always)]
-    #[allow(clippy::manual_clamp)] // max/min, not clamp: a NaN envelope reads as the floor
     pub fn eval_a2(&self, a2: f64) -> f64 {
-        let x = a2.max(A2_FLOOR).min(A2_TOP);
-        let bits = x.to_bits();
-        let i = ((bits >> FRAC_BITS).wrapping_sub(OFFSET) as usize).min(TABLE_LEN - 2);
-        let t = (f64::from_bits((bits & FRAC_MASK) | ONE_BITS) - 1.0) * K as f64;
-        let y0 = self.table[i];
-        let y1 = self.table[i + 1];
-        y0 + t * (y1 - y0)
+        eval_on(&self.table, a2)
+    }
+
+    /// [`Self::eval_a2`] of every value of `a2`, in place: the table held in a local, so the loop
+    /// vectorises (to a gather where the instruction set has one) with the same arithmetic, so the
+    /// same bits, as one value at a time.
+    #[inline(always)]
+    pub fn eval_a2_in_place(&self, a2: &mut [f64]) {
+        let table: &[f64; TABLE_LEN] = &self.table;
+        for v in a2.iter_mut() {
+            *v = eval_on(table, *v);
+        }
     }
 
     /// The reduced power `P/(f³D⁴)` that the table puts into one standing wave of reduced antinode
@@ -343,6 +347,19 @@ fn node_set(first: f64, kinks: &[f64]) -> Vec<f64> {
     u.sort_by(f64::total_cmp);
     u.dedup_by(|a, b| (*a - *b).abs() < 1e-3 * du);
     u
+}
+
+/// The body of [`Y1Table::eval_a2`] on its table.
+#[inline(always)]
+#[allow(clippy::manual_clamp)] // max/min, not clamp: a NaN envelope reads as the floor
+fn eval_on(table: &[f64; TABLE_LEN], a2: f64) -> f64 {
+    let x = a2.max(A2_FLOOR).min(A2_TOP);
+    let bits = x.to_bits();
+    let i = ((bits >> FRAC_BITS).wrapping_sub(OFFSET) as usize).min(TABLE_LEN - 2);
+    let t = (f64::from_bits((bits & FRAC_MASK) | ONE_BITS) - 1.0) * K as f64;
+    let y0 = table[i];
+    let y1 = table[i + 1];
+    y0 + t * (y1 - y0)
 }
 
 /// The eval table of `f(Â²)`: grid point i at the f64 whose bits are `(OFFSET + i) << FRAC_BITS`
