@@ -100,7 +100,6 @@ fn the_time_domain_optimum_beats_a_dense_grid_and_reruns_to_its_objective() {
         &PlaceOptions {
             out: Some(dir.path().join("place")),
             jobs: Some(2),
-            ..Default::default()
         },
     )
     .unwrap();
@@ -121,7 +120,6 @@ fn the_time_domain_optimum_beats_a_dense_grid_and_reruns_to_its_objective() {
         &PlaceOptions {
             out: Some(dir.path().join("place2")),
             jobs: Some(2),
-            ..Default::default()
         },
     )
     .unwrap();

@@ -256,7 +256,12 @@ impl PlaceReport {
             let root = BitMapBackend::new(&tmp, (1260, 380 * n as u32)).into_drawing_area();
             root.fill(&WHITE).map_err(pe)?;
             let panels = root.split_evenly((n, 1));
-            for (c, area) in self.candidates.iter().zip(panels.iter()) {
+            for ((c, cand), area) in self
+                .candidates
+                .iter()
+                .zip(&self.study.candidates)
+                .zip(panels.iter())
+            {
                 let f = &c.found;
                 let curve: Vec<(f64, f64)> =
                     f.ebm_curve.iter().map(|&(x, y)| (x, y * scale)).collect();
@@ -285,11 +290,6 @@ impl PlaceReport {
                     .fold(0.0, f64::max)
                     * 1.1;
                 let y1 = if y1 > 0.0 { y1 } else { 1.0 };
-                let cand = &self.study.candidates[self
-                    .candidates
-                    .iter()
-                    .position(|x| std::ptr::eq(x, c))
-                    .unwrap_or(0)];
                 let title = format!(
                     "{label}{}: optimum {} m, {} (worst over {}–{} m/s)",
                     if c.surrogate { " (surrogate)" } else { "" },

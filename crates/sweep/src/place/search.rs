@@ -124,6 +124,28 @@ fn key(xs: &[f64]) -> Vec<u64> {
     xs.iter().map(|x| x.to_bits()).collect()
 }
 
+/// The positions a [`key`] stands for.
+fn unkey(k: &[u64]) -> Vec<f64> {
+    k.iter().map(|b| f64::from_bits(*b)).collect()
+}
+
+/// Winds not run at a position, with their predicted values there.
+type Predicted = Vec<(usize, f64)>;
+
+/// The points with every active wind run, with what each wind gave there.
+fn complete<'a>(
+    seen: &'a BTreeMap<Vec<u64>, BTreeMap<usize, f64>>,
+    active: &'a [usize],
+) -> impl Iterator<Item = (&'a Vec<u64>, &'a BTreeMap<usize, f64>)> + 'a {
+    seen.iter()
+        .filter(move |(_, m)| active.iter().all(|w| m.contains_key(w)))
+}
+
+/// The worst of some values (0 for none; infinite when one is).
+fn worst_of(v: impl IntoIterator<Item = f64>) -> f64 {
+    v.into_iter().fold(0.0, f64::max)
+}
+
 impl Ctx<'_, '_> {
     /// The values at `xs` for `winds` (running what is missing).
     fn values(&mut self, xs: &[f64], winds: &[usize]) -> Result<Vec<f64>> {
@@ -166,7 +188,7 @@ impl Ctx<'_, '_> {
         );
         let active = self.active.clone();
         if self.td.is_none() {
-            return Ok(self.values(&xs, &active)?.into_iter().fold(0.0, f64::max));
+            return Ok(worst_of(self.values(&xs, &active)?));
         }
         let (order, bound) = match self.best_active() {
             Some((k, v)) => {
@@ -189,31 +211,16 @@ impl Ctx<'_, '_> {
 
     /// The point with every active wind run whose worst over them is lowest, and that worst.
     fn best_active(&self) -> Option<(Vec<u64>, f64)> {
-        self.seen
-            .iter()
-            .filter(|(_, m)| self.active.iter().all(|w| m.contains_key(w)))
-            .map(|(k, m)| {
-                (
-                    k.clone(),
-                    self.active.iter().map(|w| m[w]).fold(0.0, f64::max),
-                )
-            })
+        complete(&self.seen, &self.active)
+            .map(|(k, m)| (k.clone(), worst_of(self.active.iter().map(|w| m[w]))))
             .min_by(|a, b| a.1.total_cmp(&b.1).then_with(|| a.0.cmp(&b.0)))
     }
 
     /// The best position seen with every active wind run, and its worst case over every wind
     /// run there (a point known to be bad at another wind is not the best).
     fn best(&self) -> Option<(Vec<f64>, f64)> {
-        self.seen
-            .iter()
-            .filter(|(_, m)| self.active.iter().all(|w| m.contains_key(w)))
-            .map(|(k, m)| {
-                let worst = m.values().copied().fold(0.0, f64::max);
-                (
-                    k.iter().map(|b| f64::from_bits(*b)).collect::<Vec<_>>(),
-                    worst,
-                )
-            })
+        complete(&self.seen, &self.active)
+            .map(|(k, m)| (unkey(k), worst_of(m.values().copied())))
             .min_by(|a, b| {
                 a.1.total_cmp(&b.1)
                     .then_with(|| a.0.partial_cmp(&b.0).unwrap())
@@ -315,10 +322,10 @@ fn verify(
     best: &[f64],
     v0: &[f64],
     ebm0: &[f64],
-) -> Result<(Vec<usize>, Vec<(usize, f64)>)> {
+) -> Result<(Vec<usize>, Predicted)> {
     let ebm_b = ctx.borrow().map.per_wind(best);
     let have = ctx.borrow().seen[&key(best)].clone();
-    let worst_b = have.values().copied().fold(0.0, f64::max);
+    let worst_b = worst_of(have.values().copied());
     let mut to_run = Vec::new();
     let mut predicted = Vec::new();
     for w in 0..v0.len() {
@@ -383,7 +390,7 @@ pub fn search(study: &Study, cand: usize, td: Option<&mut dyn Runner>) -> Result
 
     // The first position, every wind: the active winds.
     let v0 = ctx.borrow_mut().values(&x0, &all)?;
-    let worst0 = v0.iter().copied().fold(0.0, f64::max);
+    let worst0 = worst_of(v0.iter().copied());
     {
         let mut cx = ctx.borrow_mut();
         cx.scale = if worst0.is_finite() && worst0 > 0.0 {
@@ -423,35 +430,35 @@ pub fn search(study: &Study, cand: usize, td: Option<&mut dyn Runner>) -> Result
     // refine that one too, from the first position's active winds.
     let mut refined: Vec<usize> = Vec::new();
     let mut next = Some((bracket_list[start].0.clone(), start));
-    let mut verified: Vec<(Vec<f64>, Vec<(usize, f64)>)> = vec![(x0.clone(), vec![])];
+    let mut verified: Vec<(Vec<f64>, Predicted)> = vec![(x0.clone(), vec![])];
     while let Some((from, bi)) = next.take() {
-        let mut predicted: Vec<(usize, f64)> = Vec::new();
-        let mut best = from.clone();
+        let mut predicted: Predicted = Vec::new();
         refined.push(bi);
         let mut from = from;
-        for round in 0..MAX_ROUNDS {
+        let mut round = 0;
+        let best = loop {
             refine(&ctx, &from, &bracket_list[bi].1)?;
-            best = ctx
+            let best = ctx
                 .borrow()
                 .best()
                 .expect("the start has every active wind")
                 .0;
             if method == Method::Ebm {
-                predicted.clear();
-                break;
+                break best;
             }
             let (new_worst, pred) = verify(&ctx, &best, &v0, &ebm0)?;
             predicted = pred;
-            if new_worst.is_empty() || round + 1 == MAX_ROUNDS {
-                break;
+            round += 1;
+            if new_worst.is_empty() || round >= MAX_ROUNDS {
+                break best;
             }
             let mut cx = ctx.borrow_mut();
             cx.active.extend(new_worst);
             cx.active.sort();
             cx.active.dedup();
             drop(cx);
-            from = best.clone();
-        }
+            from = best;
+        };
         verified.push((best.clone(), predicted));
         let inside = |b: &Bracket| {
             best.iter()
@@ -471,7 +478,7 @@ pub fn search(study: &Study, cand: usize, td: Option<&mut dyn Runner>) -> Result
         let worst = |k: &Vec<f64>| {
             cx.seen
                 .get(&key(k))
-                .map_or(f64::INFINITY, |m| m.values().copied().fold(0.0, f64::max))
+                .map_or(f64::INFINITY, |m| worst_of(m.values().copied()))
         };
         verified
             .into_iter()
@@ -496,8 +503,8 @@ pub fn search(study: &Study, cand: usize, td: Option<&mut dyn Runner>) -> Result
         .seen
         .iter()
         .map(|(k, m)| Evaluation {
-            positions_m: k.iter().map(|b| f64::from_bits(*b)).collect(),
-            worst: m.values().copied().fold(0.0, f64::max),
+            positions_m: unkey(k),
+            worst: worst_of(m.values().copied()),
             winds_run: m.len(),
         })
         .collect();
