@@ -4,9 +4,10 @@
 For plane and sagged spans (300 m at 18 % RTS, 200 m at 25 %, 500 m at 15 %) at three wind speeds,
 each tier (`model.axial = "dynamic"` and `"quasi-static"`) at two mesh sizes (λ/10 and λ/20 at
 f_st), against the most complete model on the same scene (3-D, gravity, dynamic axial, the
-finest mesh, λ/40): steady span-max amplitude error, frequency error, wall time, and the `auto`
+finest mesh, λ/40): steady amplitude (a_eq, `amplitude_m`) error, frequency error, wall time, and the `auto`
 choice that follows (the string tier for a kind of scene where every row of it is within 1 % in
-amplitude and frequency). Every run starts on the Strouhal mode at 10 mm and runs until steady or
+amplitude and frequency). Every run starts on its Strouhal mode at the energy-balance amplitude (the
+default start) and runs until steady or
 `--duration` s. The sagged runs have `wind.drag_coefficient = 0` (the string tier models the
 vertical plane only, so the lateral drag is left out of every sagged run, the reference's
 included).
@@ -16,6 +17,7 @@ included).
 `--quick`: one wind speed (2 m/s), the λ/10 mesh only and a λ/20 reference: minutes, not hours.
 """
 import json
+import os
 import math
 import subprocess
 import sys
@@ -42,18 +44,39 @@ def scene(length, pct, u, sagged, axial, per_wavelength, mode, f_st):
     return (
         f'[conductor]\npreset = "LGJ-500/45-paper"\n[span]\n{span}[mesh]\nelement_length_m = {dx:.6f}\n'
         f'[time]\nduration_s = {DURATION}\nstop_when_steady = true\n[wind]\n{wind}'
-        f'[model]\naxial = "{axial}"\n[initial]\nkind = "mode"\nmode = {mode}\namplitude_m = 0.01\n'
+        f'[model]\naxial = "{axial}"\n[initial]\nkind = "strouhal"\n'
     )
 
 
+# Every run's summary is kept by its scene text, so an interrupted study resumes where it stopped.
+CACHE = os.environ.get("TIER_STUDY_CACHE", "target/tier_study_cache.jsonl")
+cache = {}
+if os.path.exists(CACHE):
+    for line in open(CACHE):
+        e = json.loads(line)
+        cache[e["scene"]] = e["summary"]
+
+
 def run(text):
-    path = "target/tier_study.toml"
+    if text in cache:
+        return cache[text]
+    path = os.environ.get("TIER_STUDY_TOML", "target/tier_study.toml")
     open(path, "w").write(text)
     p = subprocess.run([BIN, "run", path, "--json"], capture_output=True, text=True, check=False)
     try:
-        return json.loads(p.stdout)
+        o = json.loads(p.stdout)
     except json.JSONDecodeError:
-        return {"status": "error", "error": p.stderr.strip()}
+        o = {"status": "error", "error": p.stderr.strip()}
+    cache[text] = o
+    with open(CACHE, "a") as f:
+        f.write(json.dumps({"scene": text, "summary": o}) + "\n")
+    return o
+
+
+def num(o, key, scale=1.0):
+    """A figure of a summary, NaN where it is missing or null (a failed or diverged run)."""
+    v = o.get(key)
+    return scale * v if isinstance(v, (int, float)) else float("nan")
 
 
 def strouhal(u):
@@ -69,28 +92,35 @@ for length, pct in SPANS:
     for u in WINDS:
         f_st = strouhal(u)
         mode = max(1, round(2.0 * length * f_st / c))
-        ref = run(scene(length, pct, u, True, "dynamic", REF_MESH, mode, f_st))
+        # The reference on the finest mesh whose static solve converges (the dynamic relaxation
+        # of a long span on a fine mesh can run out of its step budget): λ/40, else λ/30, else λ/20.
+        for ref_mesh in [m for m in (40, 30, 20) if m <= REF_MESH]:
+            ref = run(scene(length, pct, u, True, "dynamic", ref_mesh, mode, f_st))
+            if ref.get("status") == "ok":
+                break
         for sagged in [False, True]:
             kind = ("sagged" if sagged else "plane", length, pct)
             for axial in ["dynamic", "quasi-static"]:
                 for n in MESHES:
                     o = run(scene(length, pct, u, sagged, axial, n, mode, f_st))
-                    ok = o.get("status") == "ok" and ref.get("status") == "ok"
-                    ea = 100 * (o["amplitude_max_m"] / ref["amplitude_max_m"] - 1) if ok else float("nan")
-                    ef = 100 * (o["frequency_hz"] / ref["frequency_hz"] - 1) if ok and o.get("frequency_hz") else float("nan")
-                    rows.append((kind[0], length, pct, u, f_st, axial, n, o.get("dt_s", float("nan")),
-                                 1e3 * o.get("amplitude_max_m", float("nan")), ea, o.get("frequency_hz") or float("nan"), ef,
-                                 o.get("wall_s", float("nan")), o.get("steady"), 1e3 * ref.get("amplitude_max_m", float("nan")),
-                                 ref.get("wall_s", float("nan")), o.get("status"), ref.get("status")))
+                    ea = 100 * (num(o, "amplitude_m") / num(ref, "amplitude_m") - 1)
+                    ef = 100 * (num(o, "frequency_hz") / num(ref, "frequency_hz") - 1)
+                    ok = o.get("status") == "ok" and ref.get("status") == "ok" and not math.isnan(ea + ef)
+                    rows.append((kind[0], length, pct, u, f_st, axial, n, num(o, "dt_s"),
+                                 num(o, "amplitude_m", 1e3), ea, num(o, "frequency_hz"), ef,
+                                 num(o, "wall_s"), o.get("stop_reason"), num(ref, "amplitude_m", 1e3),
+                                 num(ref, "wall_s"), o.get("status"), ref.get("status"),
+                                 num(o, "amplitude_max_m") / num(o, "amplitude_m"), ref_mesh))
                     if axial == "quasi-static":
                         within = ok and abs(ea) <= 1.0 and abs(ef) <= 1.0
                         auto[kind] = auto.get(kind, True) and within
                     print(rows[-1], file=sys.stderr, flush=True)
 
-print(f"| span | L (m) | % RTS | U (m/s) | f_st (Hz) | tier | λ/Δx | Δt (s) | status | amplitude (mm) | vs reference | frequency (Hz) | vs reference | wall (s) | steady | reference | reference (mm) | reference wall (s) |")
-print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+print("| span | L (m) | % RTS | U (m/s) | f_st (Hz) | tier | λ/Δx | Δt (s) | status | a_eq (mm) | vs reference | span max / a_eq | frequency (Hz) | vs reference | wall (s) | stop | reference λ/Δx | reference a_eq (mm) | reference wall (s) |")
+print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
 for r in rows:
-    print(f"| {r[0]} | {r[1]:.0f} | {r[2]:.0f} | {r[3]} | {r[4]:.1f} | {r[5]} | {r[6]} | {r[7]:.2e} | {r[16]} | {r[8]:.2f} | {r[9]:+.2f} % | {r[10]:.3f} | {r[11]:+.3f} % | {r[12]:.1f} | {r[13]} | {r[17]} | {r[14]:.2f} | {r[15]:.1f} |")
+    status = r[16] if r[17] == "ok" else f"{r[16]} (reference {r[17]})"
+    print(f"| {r[0]} | {r[1]:.0f} | {r[2]:.0f} | {r[3]} | {r[4]:.1f} | {r[5]} | {r[6]} | {r[7]:.2e} | {status} | {r[8]:.2f} | {r[9]:+.2f} % | {r[18]:.2f} | {r[10]:.3f} | {r[11]:+.3f} % | {r[12]:.2f} | {r[13]} | {r[19]} | {r[14]:.2f} | {r[15]:.1f} |")
 print()
 print("| span | L (m) | % RTS | `auto` |")
 print("|---|---|---|---|")
