@@ -199,24 +199,119 @@ fn the_time_domain_optimum_beats_a_dense_grid_and_reruns_to_its_objective() {
         .map(|r| num(&r["amplitude_m"]))
         .fold(0.0, f64::max);
     assert_eq!(again, found.objective, "rerun at {:?}", found.positions_m);
-    // The optimum's runs are in place's own dataset too, under the same run ids.
-    let ids: Vec<String> = read_runs(&rr_out)
-        .unwrap()
-        .iter()
-        .map(|r| r["run_id"].as_str().unwrap().to_string())
-        .collect();
+    // The optimum's runs are in place's own dataset too, under the same run ids: every wind run
+    // there; a wind it predicted instead is not stored, and the rerun shows it below the
+    // objective (it was not the worst).
     let stored: Vec<String> = read_runs(&dir.path().join("place"))
         .unwrap()
         .iter()
         .map(|r| r["run_id"].as_str().unwrap().to_string())
         .collect();
-    assert!(
-        ids.iter().all(|i| stored.contains(i)),
-        "{ids:?} not all in place's dataset"
+    let predicted: Vec<f64> = found.predicted.iter().map(|p| p.0).collect();
+    assert_eq!(
+        found.winds_run_at_optimum + found.winds_predicted,
+        2,
+        "{found:?}"
     );
+    for row in read_runs(&rr_out).unwrap() {
+        let id = row["run_id"].as_str().unwrap().to_string();
+        let u = num(&row["wind_speed_mps"]);
+        if predicted.contains(&u) {
+            assert!(!stored.contains(&id), "{u} m/s predicted but stored");
+            assert!(num(&row["amplitude_m"]) < found.objective, "{row:?}");
+        } else {
+            assert!(
+                stored.contains(&id),
+                "{id} ({u} m/s) not in place's dataset"
+            );
+        }
+    }
     assert!(aeolian_sweep::check::check(&dir.path().join("place"))
         .unwrap()
         .ok());
+}
+
+/// The model-based wind cut (docs/placement.md §2): with five winds, the search runs only some of
+/// them at most positions and predicts the rest from the energy balance scaled by the time
+/// domain's ratio beside them. Rerun at the optimum as a plain sweep, every wind it left
+/// predicted is below the objective (the prediction was right that it is not the worst), the
+/// worst of the rerun is the objective bit for bit, and each skipped bracket's minimum, run at
+/// every wind, is worse than the optimum. It costs fewer runs than the five winds at every
+/// position it tried.
+#[test]
+fn the_winds_left_predicted_are_below_the_objective_when_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let winds = "[1.0, 1.5, 2.0, 2.5, 3.0]";
+    let body = format!(
+        "name = \"cut\"\nobjective = \"max_amplitude\"\n[winds]\nspeed_mps = {winds}\n[[candidates]]\ntype = \"custom\"\n{LIGHT_DAMPER}position_m = {{ min = 0.5, max = 3.0 }}\n{SPAN_100}"
+    );
+    let p = study(dir.path(), "cut", &body);
+    let r = place(
+        &p,
+        &PlaceOptions {
+            out: Some(dir.path().join("place")),
+            jobs: Some(2),
+        },
+    )
+    .unwrap();
+    let found = &r.candidates[0].found;
+    assert_eq!(found.failed_at_optimum, 0);
+    assert!(found.winds_predicted > 0, "nothing predicted: {found:?}");
+    assert_eq!(found.winds_run_at_optimum + found.winds_predicted, 5);
+    let tried: usize = found.evaluations.len();
+    assert!(
+        found.runs < 5 * tried,
+        "{} runs for {tried} positions",
+        found.runs
+    );
+    let damper_keys = LIGHT_DAMPER
+        .replace("clamp_mass_kg", "\"dampers.clamp_mass_kg\"")
+        .replace("sides", "\"dampers.sides\"");
+    let at = |name: &str, x: f64| {
+        let body = format!(
+            "name = \"{name}\"\n[set]\n\"dampers.type\" = \"custom\"\n\"dampers.mirror\" = true\n{damper_keys}[axes]\n\"wind.speed_mps\" = {winds}\n\"dampers.position_m\" = [{x}]\n{SPAN_100}"
+        );
+        let g = write_sweep(dir.path(), name, &body);
+        let out = dir.path().join(name);
+        run_sweep(
+            &g,
+            &SweepOptions {
+                out: Some(out.clone()),
+                jobs: Some(2),
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        read_runs(&out).unwrap()
+    };
+    let rows = at("rerun", found.positions_m[0]);
+    assert_eq!(rows.len(), 5);
+    let mut worst: f64 = 0.0;
+    for row in &rows {
+        let (u, a) = (num(&row["wind_speed_mps"]), num(&row["amplitude_m"]));
+        worst = worst.max(a);
+        if let Some((_, p)) = found.predicted.iter().find(|p| p.0 == u) {
+            assert!(
+                a < found.objective,
+                "{u} m/s, predicted {p}, is {a} ≥ the objective {}",
+                found.objective
+            );
+        }
+    }
+    assert_eq!(worst, found.objective, "at {:?}", found.positions_m);
+    for (i, b) in found
+        .brackets
+        .iter()
+        .filter(|b| b.outcome == "skipped")
+        .enumerate()
+    {
+        let rows = at(&format!("skipped{i}"), b.at_m[0]);
+        let w = rows
+            .iter()
+            .map(|r| num(&r["amplitude_m"]))
+            .fold(0.0, f64::max);
+        assert!(w > found.objective, "skipped {b:?}: {w}");
+    }
 }
 
 /// `report` groups by every axis but the wind and ranks by the worst over the winds, computed

@@ -197,13 +197,24 @@ impl PlaceReport {
                     "time_domain_runs": f.runs,
                     "winds_run_at_optimum": f.winds_run_at_optimum,
                     "winds_predicted": f.winds_predicted,
+                    "predicted_winds": f.predicted.iter().map(|(u, p)| json!({
+                        "wind_speed_mps": u,
+                        "predicted": finite(*p),
+                    })).collect::<Vec<_>>(),
                     "largest_predicted_share": f.largest_predicted_share,
                     "failed_runs_at_optimum": f.failed_at_optimum,
                     "surrogate": c.surrogate,
+                    "brackets": f.brackets.iter().map(|b| json!({
+                        "ebm_positions_m": b.at_m,
+                        "ebm_objective": finite(b.ebm_value),
+                        "outcome": b.outcome,
+                        "lower_bound": b.lower_bound,
+                    })).collect::<Vec<_>>(),
                     "evaluations": f.evaluations.iter().map(|e| json!({
                         "positions_m": e.positions_m,
                         "worst": finite(e.worst),
                         "winds_run": e.winds_run,
+                        "verified": e.verified,
                     })).collect::<Vec<_>>(),
                 })
             })
@@ -233,8 +244,8 @@ impl PlaceReport {
     }
 
     /// `placement.png`: per candidate, the energy balance's worst case against the first
-    /// damper's position (the line), the time-domain positions (points: filled where every wind
-    /// ran), the limit, and the optimum.
+    /// damper's position (the line), the time-domain positions (points: filled where verified,
+    /// every wind run or predicted low), the limit, and the optimum.
     pub fn plot(&self, out_png: &Path) -> Result<()> {
         ensure_font()?;
         let o = self.study.objective;
@@ -268,18 +279,21 @@ impl PlaceReport {
                 let full: Vec<(f64, f64)> = f
                     .evaluations
                     .iter()
-                    .filter(|e| e.winds_run == self.study.winds_mps.len() && e.worst.is_finite())
+                    .filter(|e| e.verified && e.worst.is_finite())
                     .map(|e| (e.positions_m[0], e.worst * scale))
                     .collect();
                 let part: Vec<(f64, f64)> = f
                     .evaluations
                     .iter()
-                    .filter(|e| e.winds_run < self.study.winds_mps.len() && e.worst.is_finite())
+                    .filter(|e| !e.verified && e.worst.is_finite())
                     .map(|e| (e.positions_m[0], e.worst * scale))
                     .collect();
                 let label = c.name.clone();
                 series.push((format!("{label}: energy balance"), curve.clone()));
-                series.push((format!("{label}: time domain, every wind"), full.clone()));
+                series.push((
+                    format!("{label}: time domain, verified (every wind run or predicted low)"),
+                    full.clone(),
+                ));
                 series.push((
                     format!("{label}: time domain, the active winds"),
                     part.clone(),
@@ -330,7 +344,7 @@ impl PlaceReport {
                 chart
                     .draw_series(full.iter().map(|&p| Circle::new(p, 5, RED.filled())))
                     .map_err(pe)?
-                    .label("time domain, every wind")
+                    .label("time domain, verified")
                     .legend(|(x, y)| Circle::new((x + 10, y), 5, RED.filled()));
                 chart
                     .draw_series(part.iter().map(|&p| Circle::new(p, 4, RED.stroke_width(2))))
@@ -367,7 +381,7 @@ impl PlaceReport {
                 } else {
                     &[
                         ("energy balance", 0),
-                        ("time domain, every wind", 1),
+                        ("time domain, verified", 1),
                         ("time domain, the winds", 2),
                         ("that can be the worst", 9),
                         ("optimum", 3),
@@ -475,13 +489,22 @@ impl fmt::Display for PlaceReport {
                 },
             )?;
             if r.winds_predicted > 0 {
+                let winds: Vec<String> = r.predicted.iter().map(|(u, _)| format!("{u}")).collect();
                 writeln!(
                     f,
-                    "    {} of {} winds run at the optimum; the other {} are predicted at most {:.0} % of it (from the first position's runs, scaled by the energy balance)",
+                    "    {} of {} winds run at the optimum; not run there: {} m/s, predicted at most {:.0} % of the objective (the energy balance scaled by the time domain's ratio at the winds run beside them)",
                     r.winds_run_at_optimum,
                     s.winds_mps.len(),
-                    r.winds_predicted,
+                    winds.join(", "),
                     100.0 * r.largest_predicted_share.unwrap_or(0.0)
+                )?;
+            }
+            for b in r.brackets.iter().filter(|b| b.outcome == "skipped") {
+                writeln!(
+                    f,
+                    "    bracket at {} m not run: its lower bound {} is above the optimum",
+                    fmt_positions(&b.at_m),
+                    o.display(b.lower_bound.unwrap_or(f64::NAN))
                 )?;
             }
             if r.failed_at_optimum > 0 {

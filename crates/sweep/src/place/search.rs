@@ -2,13 +2,21 @@
 //! domain decides; Brent (one damper per end) or Nelder–Mead (two) from argmin refine the
 //! position on the worst case over the winds that can be the worst.
 //!
-//! Winds that cannot be the worst are not run at every position: after the first position has
-//! every wind, the *active* winds are those within [`ACTIVE_FRACTION`] of its worst. The search
-//! runs only them. At the optimum every other wind whose value, predicted from its run at the
-//! first position scaled by the energy balance's change between the two positions, reaches
-//! [`VERIFY_FRACTION`] of the objective is run; if one of them turns out the worst, it joins the
-//! active winds and the search goes on from there. The rest are reported as predicted, with
-//! their largest predicted share.
+//! Winds that cannot be the worst are not run at every position. At the first position the
+//! winds the energy balance puts within [`SCREEN_FRACTION`] of its worst are run; every other
+//! wind is *predicted* — its energy-balance value scaled by the largest time-domain/EBM ratio
+//! measured beside it (at the neighbouring winds run at that position, and at that wind at the
+//! nearest position where it ran) — and run when the prediction reaches [`VERIFY_FRACTION`] of
+//! the worst run there, until no prediction does. The *active* winds are those run there within
+//! [`ACTIVE_FRACTION`] of its worst; the search runs only them. At the optimum the same
+//! prediction picks the winds to run; if one of them turns out the worst, it joins the active
+//! winds and the search goes on from there. The winds left predicted are reported, with their
+//! predicted values.
+//!
+//! A bracket other than the first is not run when the energy balance's worst case there, scaled
+//! by the smallest time-domain/EBM ratio measured on the candidate and less
+//! [`SKIP_MARGIN`], is still above the best time-domain worst case found: its lower bound cannot
+//! beat the optimum.
 
 use super::ebm_map::{Bracket, EbmMap};
 use super::evaluate::Runner;
@@ -20,17 +28,27 @@ use argmin::solver::neldermead::NelderMead;
 use std::cell::RefCell;
 use std::collections::BTreeMap;
 
+/// At the first position, the winds run first are those whose energy-balance value is at least
+/// this share of the balance's worst there: the time-domain/EBM ratio varies between winds by
+/// well under a factor of two on the spans measured (docs/performance.md), so a wind under half
+/// the balance's worst is not expected to be the worst; the prediction checks it.
+pub const SCREEN_FRACTION: f64 = 0.5;
 /// A wind joins the active set when its value at the first position is at least this share of
 /// that position's worst.
 pub const ACTIVE_FRACTION: f64 = 0.7;
-/// At the optimum, a wind not run there is run when its predicted value reaches this share of the
-/// objective.
+/// A wind not run at a position is run when its predicted value reaches this share of the worst
+/// run there (at the first position and at each optimum).
 pub const VERIFY_FRACTION: f64 = 0.6;
+/// A bracket is skipped when its lower bound (its energy-balance worst case times the smallest
+/// time-domain/EBM ratio measured) less this share still exceeds the best time-domain worst case:
+/// room for the ratio to be lower there than anywhere measured.
+pub const SKIP_MARGIN: f64 = 0.1;
 /// Most Brent or Nelder–Mead iterations of one refinement on the time domain (each costs runs),
 /// and on the energy balance alone (each costs milliseconds).
-const MAX_ITERS: u64 = 12;
+const MAX_ITERS: u64 = 10;
 const MAX_ITERS_EBM: u64 = 100;
-/// Most refinements (each new worst wind found at the optimum starts one more).
+/// Most refinements of one bracket (each new worst wind found at the optimum starts one more,
+/// searched around that optimum).
 const MAX_ROUNDS: usize = 3;
 /// A failed run's objective inside an optimiser (finite, so parabolic steps stay defined).
 const FAILED: f64 = 1e30;
@@ -44,6 +62,23 @@ pub struct Evaluation {
     pub worst: f64,
     /// How many of the study's winds were run there.
     pub winds_run: usize,
+    /// Verified: every wind run there, or every wind not run there predicted below
+    /// [`VERIFY_FRACTION`] of `worst` (the first position and each optimum); the others had only
+    /// some active winds run.
+    pub verified: bool,
+}
+
+/// What the search did with one of the energy balance's brackets.
+#[derive(Clone, Debug)]
+pub struct BracketOutcome {
+    /// The bracket's minimum on the energy balance's map (m from the clamp), and its value.
+    pub at_m: Vec<f64>,
+    pub ebm_value: f64,
+    /// "refined", "worse" (its minimum, run on the active winds, was worse than the best) or
+    /// "skipped" (its lower bound was above the best: nothing run).
+    pub outcome: &'static str,
+    /// For "skipped": the lower bound (see the module docs).
+    pub lower_bound: Option<f64>,
 }
 
 /// What the search found for one candidate.
@@ -64,11 +99,16 @@ pub struct Found {
     /// Winds run at the optimum; the others were predicted (see the module docs).
     pub winds_run_at_optimum: usize,
     pub winds_predicted: usize,
+    /// The winds not run at the optimum: each wind speed (m/s) and its predicted value there
+    /// (never part of `objective`).
+    pub predicted: Vec<(f64, f64)>,
     /// The largest predicted value of a wind not run, as a share of the objective.
     pub largest_predicted_share: Option<f64>,
     /// Runs at the optimum that failed (their wind counts as infinitely bad).
     pub failed_at_optimum: usize,
     pub evaluations: Vec<Evaluation>,
+    /// What became of each of the energy balance's brackets.
+    pub brackets: Vec<BracketOutcome>,
     /// The energy balance's worst case along the first damper's position (the others at the
     /// optimum), for the plot.
     pub ebm_curve: Vec<(f64, f64)>,
@@ -115,6 +155,8 @@ struct Ctx<'s, 't> {
     td: Option<&'t mut dyn Runner>,
     /// Positions (mm-snapped, as bits) → wind → objective.
     seen: BTreeMap<Vec<u64>, BTreeMap<usize, f64>>,
+    /// Positions → the energy balance's value at each wind (computed once a position).
+    ebm: BTreeMap<Vec<u64>, Vec<f64>>,
     active: Vec<usize>,
     /// Scale of the costs the optimisers see (the first worst case), so tolerances are relative.
     scale: f64,
@@ -146,7 +188,21 @@ fn worst_of(v: impl IntoIterator<Item = f64>) -> f64 {
     v.into_iter().fold(0.0, f64::max)
 }
 
+/// The time-domain/EBM ratio of one run (none where either is not a positive finite number).
+fn ratio(td: f64, ebm: f64) -> Option<f64> {
+    (td.is_finite() && ebm.is_finite() && ebm > 0.0).then(|| td / ebm)
+}
+
 impl Ctx<'_, '_> {
+    /// The energy balance's value at each wind at `xs`.
+    fn ebm_at(&mut self, xs: &[f64]) -> Vec<f64> {
+        let map = self.map;
+        self.ebm
+            .entry(key(xs))
+            .or_insert_with(|| map.per_wind(xs))
+            .clone()
+    }
+
     /// The values at `xs` for `winds` (running what is missing).
     fn values(&mut self, xs: &[f64], winds: &[usize]) -> Result<Vec<f64>> {
         let have = self.seen.get(&key(xs)).cloned().unwrap_or_default();
@@ -163,7 +219,7 @@ impl Ctx<'_, '_> {
                     .map(|f| f.objective())
                     .collect(),
                 None => {
-                    let all = self.map.per_wind(xs);
+                    let all = self.ebm_at(xs);
                     missing.iter().map(|&w| all[w]).collect()
                 }
             };
@@ -176,10 +232,116 @@ impl Ctx<'_, '_> {
         Ok(winds.iter().map(|w| e[w]).collect())
     }
 
+    /// The time-domain/EBM ratio of wind `w` at the nearest position (other than `xs`) where it
+    /// ran.
+    fn nearest_ratio(&mut self, xs: &[f64], w: usize) -> Option<f64> {
+        let dist = |k: &[u64]| {
+            unkey(k)
+                .iter()
+                .zip(xs)
+                .map(|(a, b)| (a - b).powi(2))
+                .sum::<f64>()
+        };
+        let (k, v) = self
+            .seen
+            .iter()
+            .filter(|(k, m)| **k != key(xs) && m.get(&w).is_some_and(|v| v.is_finite()))
+            .map(|(k, m)| (k.clone(), m[&w]))
+            .min_by(|a, b| dist(&a.0).total_cmp(&dist(&b.0)).then(a.0.cmp(&b.0)))?;
+        let e = self.ebm_at(&unkey(&k));
+        ratio(v, e[w])
+    }
+
+    /// The predicted value of wind `w` at `xs`, where it has not run: the energy balance's
+    /// value there times the largest time-domain/EBM ratio beside it — at the nearest winds
+    /// below and above run at `xs`, and at `w` itself at the nearest position where it ran.
+    /// Infinite when no ratio is known (so the wind is run).
+    fn predict(&mut self, xs: &[f64], w: usize) -> f64 {
+        let e = self.ebm_at(xs);
+        let here = self.seen.get(&key(xs)).cloned().unwrap_or_default();
+        let r_at = |u: &usize| here.get(u).and_then(|v| ratio(*v, e[*u]));
+        let below = here.keys().rev().filter(|u| **u < w).find_map(r_at);
+        let above = here.keys().filter(|u| **u > w).find_map(r_at);
+        let same = self.nearest_ratio(xs, w);
+        match [below, above, same].into_iter().flatten().reduce(f64::max) {
+            Some(r) if e[w].is_finite() => e[w] * r,
+            _ => f64::INFINITY,
+        }
+    }
+
+    /// Runs at `xs` every wind not run there whose prediction reaches [`VERIFY_FRACTION`] of
+    /// the worst run there, until none does. Returns the winds it ran whose value exceeded the
+    /// worst before them, and the winds left predicted with their predictions.
+    fn verify(&mut self, xs: &[f64]) -> Result<(Vec<usize>, Predicted)> {
+        let n = self.study.winds_mps.len();
+        let before = worst_of(self.seen[&key(xs)].values().copied());
+        let mut ran = Vec::new();
+        loop {
+            let have = self.seen[&key(xs)].clone();
+            let worst = worst_of(have.values().copied());
+            let mut to_run = Vec::new();
+            let mut predicted = Vec::new();
+            for w in (0..n).filter(|w| !have.contains_key(w)) {
+                let p = self.predict(xs, w);
+                if !p.is_finite() || p >= VERIFY_FRACTION * worst {
+                    to_run.push(w);
+                } else {
+                    predicted.push((w, p));
+                }
+            }
+            if to_run.is_empty() || !worst.is_finite() {
+                let m = &self.seen[&key(xs)];
+                let new_worst = ran.into_iter().filter(|w| m[w] > before).collect();
+                return Ok((new_worst, predicted));
+            }
+            self.values(xs, &to_run)?;
+            ran.extend(to_run);
+        }
+    }
+
+    /// The first position (step 2): on the time domain, the winds the energy balance puts
+    /// within [`SCREEN_FRACTION`] of its worst, then [`Ctx::verify`]; on the balance alone,
+    /// every wind. Returns the winds left predicted.
+    fn first(&mut self, xs: &[f64]) -> Result<Predicted> {
+        let n = self.study.winds_mps.len();
+        if self.td.is_none() {
+            self.values(xs, &(0..n).collect::<Vec<_>>())?;
+            return Ok(vec![]);
+        }
+        let e = self.ebm_at(xs);
+        let top = worst_of(e.iter().copied().filter(|v| v.is_finite()));
+        let screened: Vec<usize> = (0..n)
+            .filter(|&w| !e[w].is_finite() || e[w] >= SCREEN_FRACTION * top)
+            .collect();
+        self.values(xs, &screened)?;
+        Ok(self.verify(xs)?.1)
+    }
+
+    /// The lower bound of the time domain's worst case at `xs` before any run there: the energy
+    /// balance's worst case times the smallest time-domain/EBM ratio measured on this
+    /// candidate, less [`SKIP_MARGIN`].
+    fn lower_bound(&mut self, xs: &[f64]) -> f64 {
+        let runs: Vec<(Vec<f64>, usize, f64)> = self
+            .seen
+            .iter()
+            .flat_map(|(k, m)| m.iter().map(move |(w, v)| (unkey(k), *w, *v)))
+            .collect();
+        let r_min = runs
+            .into_iter()
+            .filter_map(|(x, w, v)| ratio(v, self.ebm_at(&x)[w]))
+            .fold(f64::INFINITY, f64::min);
+        if !r_min.is_finite() {
+            return 0.0;
+        }
+        let e = self.ebm_at(xs);
+        (1.0 - SKIP_MARGIN) * r_min * worst_of(e.iter().copied().filter(|v| v.is_finite()))
+    }
+
     /// The worst over the active winds at (the projection of) `xs`, lazily on the time domain:
-    /// the winds are run one at a time, the likeliest worst first (by their order at the best
-    /// point so far), and once one exceeds the best point's worst the point cannot be the best,
-    /// so the rest are not run and that value (a lower bound of the worst) is returned.
+    /// the winds are run one at a time, the likeliest worst first (by the energy balance's value
+    /// there times that wind's ratio at the nearest position where it ran), and once one
+    /// exceeds the best point's worst the point cannot be the best, so the rest are not run and
+    /// that value (a lower bound of the worst) is returned.
     fn active_worst(&mut self, xs: &[f64]) -> Result<f64> {
         let xs = project(
             &self.study.candidates[self.cand],
@@ -190,17 +352,25 @@ impl Ctx<'_, '_> {
         if self.td.is_none() {
             return Ok(worst_of(self.values(&xs, &active)?));
         }
-        let (order, bound) = match self.best_active() {
-            Some((k, v)) => {
-                let m = &self.seen[&k];
-                let mut o = active.clone();
-                o.sort_by(|a, b| m[b].total_cmp(&m[a]).then(a.cmp(b)));
-                (o, v)
-            }
-            None => (active, f64::INFINITY),
-        };
+        let bound = self.best_active().map_or(f64::INFINITY, |b| b.1);
+        let e = self.ebm_at(&xs);
+        let mut order: Vec<(usize, f64)> = active
+            .iter()
+            .map(|&w| {
+                let r = self.nearest_ratio(&xs, w).unwrap_or(1.0);
+                (
+                    w,
+                    if e[w].is_finite() {
+                        e[w] * r
+                    } else {
+                        f64::INFINITY
+                    },
+                )
+            })
+            .collect();
+        order.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
         let mut worst: f64 = 0.0;
-        for w in order {
+        for (w, _) in order {
             worst = worst.max(self.values(&xs, &[w])?[0]);
             if worst > bound {
                 break;
@@ -270,8 +440,8 @@ impl CostFunction for Problem2<'_, '_, '_> {
     }
 }
 
-/// Refines around `start` inside `bracket` on the active winds.
-fn refine(ctx: &RefCell<Ctx>, start: &[f64], bracket: &Bracket) -> Result<()> {
+/// Refines around `start` inside `lo`–`hi` (per damper of an end) on the active winds.
+fn refine(ctx: &RefCell<Ctx>, start: &[f64], lo: &[f64], hi: &[f64]) -> Result<()> {
     let error = RefCell::new(None);
     let tol = ctx.borrow().study.tolerance_m;
     let iters = if ctx.borrow().td.is_some() {
@@ -281,20 +451,17 @@ fn refine(ctx: &RefCell<Ctx>, start: &[f64], bracket: &Bracket) -> Result<()> {
     };
     let problem = Problem { ctx, error: &error };
     if start.len() == 1 {
-        let (lo, hi) = (
-            bracket.lo_m[0].min(start[0] - tol),
-            bracket.hi_m[0].max(start[0] + tol),
-        );
+        let (a, b) = (lo[0].min(start[0] - tol), hi[0].max(start[0] + tol));
         let c = &ctx.borrow().study.candidates[ctx.borrow().cand].clone();
-        let (lo, hi) = (lo.max(c.min_m), hi.min(c.max_m));
+        let (a, b) = (a.max(c.min_m), b.min(c.max_m));
         // Brent's answer is within 3·tol of a local minimum: tol = tolerance/3.
-        let solver = BrentOpt::new(lo, hi).set_tolerance(1e-8, tol / 3.0);
+        let solver = BrentOpt::new(a, b).set_tolerance(1e-8, tol / 3.0);
         Executor::new(problem, solver)
             .configure(|s| s.max_iters(iters))
             .run()
             .map_err(|e| anyhow::anyhow!("{e}"))?;
     } else {
-        let d = (0.25 * (bracket.hi_m[0] - bracket.lo_m[0])).max(4.0 * tol);
+        let d = (0.25 * (hi[0] - lo[0])).max(4.0 * tol);
         let simplex = vec![
             start.to_vec(),
             vec![start[0] + d, start[1]],
@@ -312,50 +479,6 @@ fn refine(ctx: &RefCell<Ctx>, start: &[f64], bracket: &Bracket) -> Result<()> {
         Some(e) => Err(e),
         None => Ok(()),
     }
-}
-
-/// Verification at `best` (see the module docs): runs the winds not run there whose prediction
-/// reaches [`VERIFY_FRACTION`] of its worst; returns those that turned out worse than that worst,
-/// and the winds left predicted with their predicted values.
-fn verify(
-    ctx: &RefCell<Ctx>,
-    best: &[f64],
-    v0: &[f64],
-    ebm0: &[f64],
-) -> Result<(Vec<usize>, Predicted)> {
-    let ebm_b = ctx.borrow().map.per_wind(best);
-    let have = ctx.borrow().seen[&key(best)].clone();
-    let worst_b = worst_of(have.values().copied());
-    let mut to_run = Vec::new();
-    let mut predicted = Vec::new();
-    for w in 0..v0.len() {
-        if have.contains_key(&w) {
-            continue;
-        }
-        let ratio = if ebm0[w] > 0.0 && ebm0[w].is_finite() {
-            ebm_b[w] / ebm0[w]
-        } else {
-            1.0
-        };
-        let p = v0[w] * ratio;
-        if !p.is_finite() || p >= VERIFY_FRACTION * worst_b {
-            to_run.push(w);
-        } else {
-            predicted.push((w, p));
-        }
-    }
-    let got = if to_run.is_empty() {
-        vec![]
-    } else {
-        ctx.borrow_mut().values(best, &to_run)?
-    };
-    let new_worst = to_run
-        .iter()
-        .zip(&got)
-        .filter(|(_, v)| **v > worst_b)
-        .map(|(w, _)| *w)
-        .collect();
-    Ok((new_worst, predicted))
 }
 
 /// Searches one candidate. `td` is the time domain (`None` with `method = "ebm"`).
@@ -384,60 +507,83 @@ pub fn search(study: &Study, cand: usize, td: Option<&mut dyn Runner>) -> Result
         map: &map,
         td,
         seen: BTreeMap::new(),
+        ebm: BTreeMap::new(),
         active: all.clone(),
         scale: 1.0,
     });
 
-    // The first position, every wind: the active winds.
-    let v0 = ctx.borrow_mut().values(&x0, &all)?;
-    let worst0 = worst_of(v0.iter().copied());
+    // Step 2: the first position, its active winds.
+    let predicted0 = ctx.borrow_mut().first(&x0)?;
     {
         let mut cx = ctx.borrow_mut();
+        let v0 = cx.seen[&key(&x0)].clone();
+        let worst0 = worst_of(v0.values().copied());
         cx.scale = if worst0.is_finite() && worst0 > 0.0 {
             worst0
         } else {
             1.0
         };
         if method == Method::TimeDomain {
-            cx.active = all
+            cx.active = v0
                 .iter()
-                .copied()
-                .filter(|&w| !v0[w].is_finite() || v0[w] >= ACTIVE_FRACTION * worst0)
+                .filter(|(_, v)| !v.is_finite() || **v >= ACTIVE_FRACTION * worst0)
+                .map(|(w, _)| *w)
                 .collect();
         }
     }
-    let active0 = ctx.borrow().active.clone();
     // The brackets: the first as found, the others from their minima snapped into the range.
     let mut bracket_list: Vec<(Vec<f64>, Bracket)> = vec![(x0.clone(), first.clone())];
     for b in brackets.iter().skip(1) {
         bracket_list.push((project(c, study.spacing_min_m, &b.at_m), b.clone()));
     }
-    // The other brackets' minima on the active winds; the search starts from the best.
-    let mut start = 0;
-    let mut best_v = ctx.borrow_mut().active_worst(&x0)?;
-    for (i, (xb, _)) in bracket_list.iter().enumerate().skip(1) {
-        let v = ctx.borrow_mut().active_worst(xb)?;
-        if v < best_v {
-            best_v = v;
-            start = i;
-        }
-    }
 
-    let ebm0 = map.per_wind(&x0);
-    // Refine a bracket, verify at its optimum, and refine again while a wind not yet run there
-    // turns out the worst. Then, if the best position found lies in a bracket not yet refined
-    // (another bracket's start looked better on the active winds, but not on all of them),
-    // refine that one too, from the first position's active winds.
-    let mut refined: Vec<usize> = Vec::new();
-    let mut next = Some((bracket_list[start].0.clone(), start));
-    let mut verified: Vec<(Vec<f64>, Predicted)> = vec![(x0.clone(), vec![])];
-    while let Some((from, bi)) = next.take() {
-        let mut predicted: Predicted = Vec::new();
-        refined.push(bi);
-        let mut from = from;
+    // Step 3, bracket by bracket (best by the energy balance first): a bracket other than the
+    // first is skipped when its lower bound is above the best found, and not refined when its
+    // minimum, run on the active winds, is worse than the best; a bracket refined is verified
+    // at its optimum, and refined again around it while a wind not yet run there turns out the
+    // worst.
+    let mut outcomes: Vec<BracketOutcome> = Vec::new();
+    let mut verified: Vec<(Vec<f64>, Predicted)> = vec![(x0.clone(), predicted0)];
+    let best_worst = |ctx: &RefCell<Ctx>, verified: &[(Vec<f64>, Predicted)]| {
+        let cx = ctx.borrow();
+        verified
+            .iter()
+            .map(|(x, _)| worst_of(cx.seen[&key(x)].values().copied()))
+            .fold(f64::INFINITY, f64::min)
+    };
+    for (bi, (xb, bracket)) in bracket_list.iter().enumerate() {
+        let mut outcome = BracketOutcome {
+            at_m: bracket.at_m.clone(),
+            ebm_value: bracket.value,
+            outcome: "refined",
+            lower_bound: None,
+        };
+        if bi > 0 && method == Method::TimeDomain {
+            let best = best_worst(&ctx, &verified);
+            let lb = ctx.borrow_mut().lower_bound(xb);
+            if lb > best {
+                outcome.outcome = "skipped";
+                outcome.lower_bound = Some(lb);
+                outcomes.push(outcome);
+                continue;
+            }
+            let v = ctx.borrow_mut().active_worst(xb)?;
+            let best_active = ctx.borrow().best_active().map_or(f64::INFINITY, |b| b.1);
+            if v > best_active || v > best {
+                outcome.outcome = "worse";
+                outcomes.push(outcome);
+                continue;
+            }
+        } else if bi > 0 {
+            // The energy balance alone: every bracket is refined (it costs milliseconds).
+            ctx.borrow_mut().active_worst(xb)?;
+        }
+        let mut from = xb.clone();
+        let (mut lo, mut hi) = (bracket.lo_m.clone(), bracket.hi_m.clone());
         let mut round = 0;
+        let mut predicted: Predicted = Vec::new();
         let best = loop {
-            refine(&ctx, &from, &bracket_list[bi].1)?;
+            refine(&ctx, &from, &lo, &hi)?;
             let best = ctx
                 .borrow()
                 .best()
@@ -446,7 +592,7 @@ pub fn search(study: &Study, cand: usize, td: Option<&mut dyn Runner>) -> Result
             if method == Method::Ebm {
                 break best;
             }
-            let (new_worst, pred) = verify(&ctx, &best, &v0, &ebm0)?;
+            let (new_worst, pred) = ctx.borrow_mut().verify(&best)?;
             predicted = pred;
             round += 1;
             if new_worst.is_empty() || round >= MAX_ROUNDS {
@@ -457,22 +603,20 @@ pub fn search(study: &Study, cand: usize, td: Option<&mut dyn Runner>) -> Result
             cx.active.sort();
             cx.active.dedup();
             drop(cx);
+            // The next round searches around this optimum: a quarter of the basin each side
+            // (at least four tolerances), inside the basin.
+            for j in 0..best.len() {
+                let d = (0.25 * (bracket.hi_m[j] - bracket.lo_m[j])).max(4.0 * study.tolerance_m);
+                lo[j] = (best[j] - d).max(bracket.lo_m[j]);
+                hi[j] = (best[j] + d).min(bracket.hi_m[j]);
+            }
             from = best;
         };
-        verified.push((best.clone(), predicted));
-        let inside = |b: &Bracket| {
-            best.iter()
-                .zip(b.lo_m.iter().zip(&b.hi_m))
-                .all(|(x, (lo, hi))| *lo - 1e-9 <= *x && *x <= *hi + 1e-9)
-        };
-        if let Some(j) =
-            (0..bracket_list.len()).find(|j| !refined.contains(j) && inside(&bracket_list[*j].1))
-        {
-            ctx.borrow_mut().active = active0.clone();
-            next = Some((best.clone(), j));
-        }
+        outcomes.push(outcome);
+        verified.push((best, predicted));
     }
     // The answer: of the points verified (every wind run or predicted low), the lowest.
+    let verified_at: Vec<Vec<u64>> = verified.iter().map(|(x, _)| key(x)).collect();
     let (best, predicted) = {
         let cx = ctx.borrow();
         let worst = |k: &Vec<f64>| {
@@ -506,6 +650,7 @@ pub fn search(study: &Study, cand: usize, td: Option<&mut dyn Runner>) -> Result
             positions_m: unkey(k),
             worst: worst_of(m.values().copied()),
             winds_run: m.len(),
+            verified: verified_at.contains(k) || m.len() == study.winds_mps.len(),
         })
         .collect();
     let runs = cx.td.as_deref().map_or(0, |td| td.runs_spent(cand));
@@ -539,9 +684,14 @@ pub fn search(study: &Study, cand: usize, td: Option<&mut dyn Runner>) -> Result
         runs,
         winds_run_at_optimum: at.len(),
         winds_predicted: predicted.len(),
+        predicted: predicted
+            .iter()
+            .map(|(w, p)| (study.winds_mps[*w], *p))
+            .collect(),
         largest_predicted_share,
         failed_at_optimum,
         evaluations,
+        brackets: outcomes,
         ebm_curve,
     })
 }
@@ -559,6 +709,7 @@ fn ebm_optimum(map: &EbmMap, cand: usize, study: &Study, brackets: &[Bracket]) -
         map,
         td: None,
         seen: BTreeMap::new(),
+        ebm: BTreeMap::new(),
         active: (0..study.winds_mps.len()).collect(),
         scale: if b.value.is_finite() && b.value > 0.0 {
             b.value
@@ -568,7 +719,7 @@ fn ebm_optimum(map: &EbmMap, cand: usize, study: &Study, brackets: &[Bracket]) -
     });
     let x0 = project(c, study.spacing_min_m, &b.at_m);
     let _ = ctx.borrow_mut().active_worst(&x0);
-    if refine(&ctx, &x0, b).is_err() {
+    if refine(&ctx, &x0, &b.lo_m, &b.hi_m).is_err() {
         return (x0, b.value);
     }
     let best = ctx.borrow().best();
