@@ -29,9 +29,10 @@ use std::cell::RefCell;
 use std::collections::BTreeMap;
 
 /// At the first position, the winds run first are those whose energy-balance value is at least
-/// this share of the balance's worst there: the time-domain/EBM ratio varies between winds by
-/// well under a factor of two on the spans measured (docs/performance.md), so a wind under half
-/// the balance's worst is not expected to be the worst; the prediction checks it.
+/// this share of the balance's worst there: the EBM ranks the winds well even where its values
+/// are off (at each of the 13 configurations of the placement study's range run at every wind,
+/// the time domain's worst wind is one of these; docs/performance.md), and the prediction that
+/// follows runs any other wind that could come near the worst.
 pub const SCREEN_FRACTION: f64 = 0.5;
 /// A wind joins the active set when its value at the first position is at least this share of
 /// that position's worst.
