@@ -19,10 +19,10 @@ ratios and the largest and mean errors per configuration.
 
     python3 scripts/overnight_accuracy.py target/release/aeolian
 """
-import json
 import os
-import subprocess
 import sys
+
+from study_runs import Runs, num
 
 BIN = sys.argv[1] if len(sys.argv) > 1 else "target/release/aeolian"
 CACHE = os.environ.get("OVERNIGHT_ACCURACY_CACHE", "target/overnight_accuracy_cache.jsonl")
@@ -71,37 +71,8 @@ CONFIGS = {
     ),
 }
 
-cache = {}
-if os.path.exists(CACHE):
-    for line in open(CACHE):
-        e = json.loads(line)
-        cache[e["scene"]] = e["result"]
-
-
-def run(text):
-    """The run's summary and the CPU seconds (user + system) of its process."""
-    if text in cache:
-        return cache[text]
-    path = "target/overnight_accuracy.toml"
-    open(path, "w").write(text)
-    before = os.times()
-    p = subprocess.run([BIN, "run", path, "--json"], capture_output=True, text=True, check=False)
-    after = os.times()
-    cpu = (after.children_user - before.children_user) + (after.children_system - before.children_system)
-    try:
-        o = json.loads(p.stdout)
-    except json.JSONDecodeError:
-        o = {"status": "error", "error": p.stderr.strip()}
-    result = {"summary": o, "cpu_s": cpu}
-    cache[text] = result
-    with open(CACHE, "a") as f:
-        f.write(json.dumps({"scene": text, "result": result}) + "\n")
-    return result
-
-
-def num(o, key):
-    v = o.get(key)
-    return v if isinstance(v, (int, float)) else float("nan")
+RUNS = Runs(BIN, CACHE, "target/overnight_accuracy.toml")
+run = lambda text: RUNS.run(text)
 
 
 rows = []

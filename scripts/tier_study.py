@@ -16,11 +16,11 @@ included).
 
 `--quick`: one wind speed (2 m/s), the λ/10 mesh only and a λ/20 reference: minutes, not hours.
 """
-import json
-import os
 import math
-import subprocess
+import os
 import sys
+
+from study_runs import Runs, num
 
 args = [a for a in sys.argv[1:] if not a.startswith("--")]
 BIN = args[0] if args else "target/release/aeolian"
@@ -49,34 +49,12 @@ def scene(length, pct, u, sagged, axial, per_wavelength, mode, f_st):
 
 
 # Every run's summary is kept by its scene text, so an interrupted study resumes where it stopped.
-CACHE = os.environ.get("TIER_STUDY_CACHE", "target/tier_study_cache.jsonl")
-cache = {}
-if os.path.exists(CACHE):
-    for line in open(CACHE):
-        e = json.loads(line)
-        cache[e["scene"]] = e["summary"]
+RUNS = Runs(BIN, os.environ.get("TIER_STUDY_CACHE", "target/tier_study_cache.jsonl"),
+            os.environ.get("TIER_STUDY_TOML", "target/tier_study.toml"))
 
 
 def run(text):
-    if text in cache:
-        return cache[text]
-    path = os.environ.get("TIER_STUDY_TOML", "target/tier_study.toml")
-    open(path, "w").write(text)
-    p = subprocess.run([BIN, "run", path, "--json"], capture_output=True, text=True, check=False)
-    try:
-        o = json.loads(p.stdout)
-    except json.JSONDecodeError:
-        o = {"status": "error", "error": p.stderr.strip()}
-    cache[text] = o
-    with open(CACHE, "a") as f:
-        f.write(json.dumps({"scene": text, "summary": o}) + "\n")
-    return o
-
-
-def num(o, key, scale=1.0):
-    """A figure of a summary, NaN where it is missing or null (a failed or diverged run)."""
-    v = o.get(key)
-    return scale * v if isinstance(v, (int, float)) else float("nan")
+    return RUNS.run(text)["summary"]
 
 
 def strouhal(u):

@@ -23,6 +23,27 @@ fn study(dir: &Path, name: &str, body: &str) -> std::path::PathBuf {
     write_sweep(dir, name, body)
 }
 
+/// A study of the light custom damper (one per end, 0.5–3.0 m) on the 100 m span, over `winds` (a
+/// TOML list), with the worst amplitude as the objective.
+fn light_body(name: &str, winds: &str) -> String {
+    format!(
+        "name = \"{name}\"\nobjective = \"max_amplitude\"\n[winds]\nspeed_mps = {winds}\n[[candidates]]\ntype = \"custom\"\n{LIGHT_DAMPER}position_m = {{ min = 0.5, max = 3.0 }}\n{SPAN_100}"
+    )
+}
+
+/// `place` into `dir/place` on [`light_body`].
+fn place_light(dir: &Path, name: &str, winds: &str) -> aeolian_sweep::PlaceReport {
+    let p = study(dir, name, &light_body(name, winds));
+    place(
+        &p,
+        &PlaceOptions {
+            out: Some(dir.join("place")),
+            jobs: Some(2),
+        },
+    )
+    .unwrap()
+}
+
 fn num(v: &serde_json::Value) -> f64 {
     v.as_f64().unwrap()
 }
@@ -91,18 +112,8 @@ fn the_energy_balance_optimum_is_the_quarter_wavelength_of_the_simple_form() {
 #[test]
 fn the_time_domain_optimum_beats_a_dense_grid_and_reruns_to_its_objective() {
     let dir = tempfile::tempdir().unwrap();
-    let body = format!(
-        "name = \"light\"\nobjective = \"max_amplitude\"\n[winds]\nspeed_mps = [2.0, 2.5]\n[[candidates]]\ntype = \"custom\"\n{LIGHT_DAMPER}position_m = {{ min = 0.5, max = 3.0 }}\n{SPAN_100}"
-    );
-    let p = study(dir.path(), "light", &body);
-    let r = place(
-        &p,
-        &PlaceOptions {
-            out: Some(dir.path().join("place")),
-            jobs: Some(2),
-        },
-    )
-    .unwrap();
+    let r = place_light(dir.path(), "light", "[2.0, 2.5]");
+    let body = light_body("light", "[2.0, 2.5]");
     let found = &r.candidates[0].found;
     assert_eq!(found.failed_at_optimum, 0);
 
@@ -242,18 +253,7 @@ fn the_time_domain_optimum_beats_a_dense_grid_and_reruns_to_its_objective() {
 fn the_winds_left_predicted_are_below_the_objective_when_run() {
     let dir = tempfile::tempdir().unwrap();
     let winds = "[1.0, 1.5, 2.0, 2.5, 3.0]";
-    let body = format!(
-        "name = \"cut\"\nobjective = \"max_amplitude\"\n[winds]\nspeed_mps = {winds}\n[[candidates]]\ntype = \"custom\"\n{LIGHT_DAMPER}position_m = {{ min = 0.5, max = 3.0 }}\n{SPAN_100}"
-    );
-    let p = study(dir.path(), "cut", &body);
-    let r = place(
-        &p,
-        &PlaceOptions {
-            out: Some(dir.path().join("place")),
-            jobs: Some(2),
-        },
-    )
-    .unwrap();
+    let r = place_light(dir.path(), "cut", winds);
     let found = &r.candidates[0].found;
     assert_eq!(found.failed_at_optimum, 0);
     assert!(found.winds_predicted > 0, "nothing predicted: {found:?}");
