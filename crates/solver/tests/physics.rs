@@ -4,7 +4,7 @@
 use aeolian_solver::kernel::chain::Chain;
 use aeolian_solver::kernel::loads::NoLoads;
 use aeolian_solver::kernel::loads::NoWind;
-use aeolian_solver::kernel::reference::ReferenceChain;
+use aeolian_solver::kernel::reference::{HandTuned, ReferenceChain};
 use aeolian_solver::kernel::{
     coef::{Coef, PowerSums},
     isa::Isa,
@@ -357,12 +357,21 @@ fn the_fma_instruction_sets_give_bit_identical_results_and_the_baseline_agrees()
     // AVX2 (with FMA) and AVX-512 run the fused step (explicit FMAs, Newton 1/√): bit for bit
     // the same histories, on the plane kernel, the 3-D kernel and the string tier. The baseline
     // without FMA runs the square-root-and-divide step: the same to round-off, not bit for bit.
-    for (span_extra, extra) in [
-        ("", ""),
-        ("", "[model]\naxial = \"quasi-static\"\n"),
-        ("gravity = true\n", ""),
+    // The plane kernel with each wind model (the force is computed inside its update): bit
+    // identity only, since there the wind's own multiply-adds are fused too and the baseline's
+    // round-off differences grow faster through the randomly started span.
+    let band = "power_curve = \"paper\"\n";
+    let literal = "power_curve = \"paper\"\nband_q = 0.0\n";
+    let wake = "model = \"wake-oscillator\"\n";
+    for (span_extra, wind_extra, extra, against_baseline) in [
+        ("", "", "", true),
+        ("", band, "", false),
+        ("", literal, "", false),
+        ("", wake, "", false),
+        ("", "", "[model]\naxial = \"quasi-static\"\n", true),
+        ("gravity = true\n", "", "", true),
     ] {
-        let text = format!("[span]\n{span_extra}length_m = 50.0\ntension_pct_rts = 18.0\n[mesh]\nelement_length_m = 0.5\n[time]\nduration_s = 2.0\n[wind]\nspeed_mps = 3.0\n[initial]\nkind = \"random\"\n{extra}");
+        let text = format!("[span]\n{span_extra}length_m = 50.0\ntension_pct_rts = 18.0\n[mesh]\nelement_length_m = 0.5\n[time]\nduration_s = 2.0\n[wind]\n{wind_extra}speed_mps = 3.0\n[initial]\nkind = \"random\"\n{extra}");
         let s = Scene::from_toml_str(&text, "isa.toml", &[]).unwrap_or_else(|e| panic!("{e}"));
         let run = |isa: Isa| {
             simulate_with(
@@ -376,7 +385,7 @@ fn the_fma_instruction_sets_give_bit_identical_results_and_the_baseline_agrees()
         let base = run(Isa::Baseline);
         assert_eq!(
             base.isa, "baseline-nofma",
-            "{:?} ({span_extra}{extra})",
+            "{:?} ({span_extra}{wind_extra}{extra})",
             base.error
         );
         let fused: Vec<_> = [Isa::Avx2, Isa::Avx512]
@@ -387,7 +396,7 @@ fn the_fma_instruction_sets_give_bit_identical_results_and_the_baseline_agrees()
         for r in &fused[1..] {
             assert_eq!(
                 r.histories[0].y_m, fused[0].histories[0].y_m,
-                "{} differs from {} ({extra})",
+                "{} differs from {} ({wind_extra}{extra})",
                 r.isa, fused[0].isa
             );
             assert_eq!(
@@ -399,7 +408,7 @@ fn the_fma_instruction_sets_give_bit_identical_results_and_the_baseline_agrees()
             .y_m
             .iter()
             .fold(0.0f64, |m, v| m.max(v.abs()));
-        for r in &fused {
+        for r in fused.iter().filter(|_| against_baseline) {
             let worst = r.histories[0]
                 .y_m
                 .iter()
@@ -410,7 +419,7 @@ fn the_fma_instruction_sets_give_bit_identical_results_and_the_baseline_agrees()
             // far above round-off (1e-16) and far below any modelling difference.
             assert!(
                 worst <= 1e-9 * scale,
-                "{} against baseline: {worst:e} of {scale:e} ({extra})",
+                "{} against baseline: {worst:e} of {scale:e} ({wind_extra}{extra})",
                 r.isa
             );
         }
@@ -449,6 +458,47 @@ fn fast_kernel_matches_the_plain_reference_step() {
         assert!((a - b).abs() <= 1e-9 * 0.05, "particle {i}: {a} vs {b}");
         assert!((ch.x[i] - r.particles[i].pos[0]).abs() < 1e-9);
     }
+}
+
+#[test]
+fn the_hand_tuned_loop_agrees_with_the_kernel_over_a_second_of_mode_81() {
+    // The benchmark's yardstick (one pass, two unchecked Newton iterations) against the kernel
+    // (two passes, checked iterations): the same step, so the same motion to round-off.
+    let s = scene("[mesh]\nelement_length_m = 1.0\n[time]\nduration_s = 1.0\nstep_s = 1e-4\n[initial]\nkind = \"mode\"\nmode = 81\namplitude_m = 1e-3\n");
+    let isa = Isa::detect();
+    let mut ch = initial_chain(&s);
+    let co = Coef::new(s.time.step_s, 0.5, ch.mass_kg);
+    let mut hand = HandTuned::new(&ch, &co);
+    let mut fw = vec![0.0; ch.elements() - 1];
+    let mut sums = PowerSums::default();
+    let steps = 10_000;
+    advance(
+        isa,
+        &mut ch,
+        &mut NoWind,
+        &mut NoLoads,
+        &mut fw,
+        &co,
+        0.0,
+        steps,
+        false,
+        &mut sums,
+    );
+    hand.advance(isa, 2, steps, usize::MAX);
+    let worst =
+        ch.y.iter()
+            .zip(&hand.y)
+            .chain(ch.x.iter().zip(&hand.x))
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0f64, f64::max);
+    let peak = ch.y.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    // (1 mm at the start; the standing wave's phase at 1 s leaves about 0.3 of it)
+    assert!(peak > 1e-4, "the mode is still there: {peak:e}");
+    assert!(
+        worst <= 1e-12,
+        "hand-tuned against kernel ({}): {worst:e} m",
+        isa.name()
+    );
 }
 
 /// A 30 m span forced at f_st by the lift term (C_L = 0.3) with an FR-3 1 m from each clamp;

@@ -5,9 +5,10 @@
 use aeolian_solver::kernel::chain::Chain;
 use aeolian_solver::kernel::chain3::{step3, Chain3};
 use aeolian_solver::kernel::coef::{Coef, PowerSums};
+use aeolian_solver::kernel::isa::Isa;
 use aeolian_solver::kernel::loads::NoWind;
 use aeolian_solver::kernel::relax::{relax, StaticLoad};
-use aeolian_solver::{simulate, Outcome, Scene, Status};
+use aeolian_solver::{simulate, simulate_with, Outcome, RunOptions, Scene, Status};
 use std::f64::consts::PI;
 
 const M: f64 = 1.688;
@@ -139,11 +140,10 @@ fn free_run(b: &mut Chain3, dt: f64, steps: usize) -> (Vec<f64>, Vec<f64>) {
     let ne = b.c.elements();
     let mid = ne / 2;
     let co = Coef::new(dt, 0.0, b.c.mass_kg);
-    let mut fw = vec![0.0; ne - 1];
     let mut sums = PowerSums::default();
     let (mut z, mut y) = (Vec::with_capacity(steps), Vec::with_capacity(steps));
     for _ in 0..steps {
-        step3::<NoWind, false>(b, &mut NoWind, &mut fw, &co, 0.0, &mut sums);
+        step3::<NoWind, false, false>(b, &mut NoWind, &co, 0.0, &mut sums);
         z.push(b.z[mid]);
         y.push(b.c.y[mid]);
     }
@@ -203,7 +203,14 @@ fn without_gravity_3d_chain_frequencies_equal_the_2d_ones() {
     for (mode, dx) in [(1usize, 5.0), (7, 2.0)] {
         let exact = chain_freq(mode, dx, 300.0, t);
         let text = format!("[span]\nlength_m = 300.0\ntension_pct_rts = 18.0\n[mesh]\nelement_length_m = {dx}\n[time]\nduration_s = {}\n[self_damping]\nlaw = \"none\"\n[initial]\nkind = \"mode\"\nmode = {mode}\namplitude_m = 1e-3\n", 25.0 / exact);
-        let two = simulate(&scene(&text));
+        // The 3-D step without static load is the 2-D step of the baseline instruction set
+        // operation for operation (the fused FMA step agrees with it to round-off, checked in
+        // tests/physics.rs, which can move the spectral peak's last bits).
+        let baseline = RunOptions {
+            isa: Some(Isa::Baseline),
+            ..Default::default()
+        };
+        let two = simulate_with(&scene(&text), baseline);
         let three = simulate(&scene(&format!("{text}\n")).clone_with_3d());
         let (f2, f3) = (two.frequency_hz.unwrap(), three.frequency_hz.unwrap());
         assert_eq!(f2, f3, "vertical mode {mode}: 2-D {f2} Hz, 3-D {f3} Hz");

@@ -13,9 +13,12 @@ pub struct Chain {
     /// Bar forces N·e, one per element (scratch of pass 1).
     pub fx: Vec<f64>,
     pub fy: Vec<f64>,
-    /// 1/l of every bar at the last step: the warm start of the fused kernel's Newton reciprocal
-    /// square root (`kernel/step.rs`). [`Chain::sync_lengths`] sets it exactly.
-    pub rinv: Vec<f64>,
+    /// 1/(√2·l) of every bar at the last step: the warm start of the fused kernel's Newton
+    /// reciprocal square root (`kernel/step.rs`; the √2 saves it a product a bar).
+    /// [`Chain::sync_lengths`] sets it exactly.
+    pub inv_sqrt2_l: Vec<f64>,
+    /// A measuring step's per-particle power terms (scratch of pass 2, summed in fixed lanes).
+    pub power: Vec<f64>,
     /// Rest length of every bar l0 (= Δx: the straight pretensioned span is the reference), m.
     pub l0_m: f64,
     /// Pretension T0, N.
@@ -45,7 +48,8 @@ impl Chain {
             y,
             fx: vec![0.0; elements],
             fy: vec![0.0; elements],
-            rinv: vec![1.0 / dx; elements],
+            power: vec![0.0; elements],
+            inv_sqrt2_l: vec![1.0 / (std::f64::consts::SQRT_2 * dx); elements],
             l0_m: dx,
             tension_n,
             k_n_per_m: ea_n / dx,
@@ -53,12 +57,12 @@ impl Chain {
         }
     }
 
-    /// Sets the fused kernel's warm start (1/l of every bar) exactly from the positions at step n:
-    /// call it after moving particles by more than a step's motion (a start shape).
+    /// Sets the fused kernel's warm start (1/(√2·l) of every bar) exactly from the positions at
+    /// step n: call it after moving particles by more than a step's motion (a start shape).
     pub fn sync_lengths(&mut self) {
         for j in 0..self.elements() {
             let (dx, dy) = (self.x[j + 1] - self.x[j], self.y[j + 1] - self.y[j]);
-            self.rinv[j] = 1.0 / (dx * dx + dy * dy).sqrt();
+            self.inv_sqrt2_l[j] = 1.0 / (2.0 * (dx * dx + dy * dy)).sqrt();
         }
     }
 

@@ -10,7 +10,7 @@
 
 use crate::kernel::chain::Chain;
 use crate::kernel::coef::{Coef, PowerSums};
-use crate::kernel::loads::WindForce;
+use crate::kernel::loads::{WindForce, WindStep};
 use crate::kernel::step::Stepped;
 
 /// The 3-D chain.
@@ -131,15 +131,15 @@ impl Chain3 {
     }
 }
 
-/// One time step of the 3-D chain (paper eq. 20 on x, y and z): bar forces (pass 1), the wind's
-/// vertical force from the vertical displacement history, the constant loads, and the update of
-/// every interior particle (pass 2). Point loads (dampers, the impulse) are added by the caller
-/// on `b.c`, as in 2-D. Nothing allocates.
+/// One time step of the 3-D chain (paper eq. 20 on x, y and z): bar forces (pass 1), then the
+/// update of every interior particle (pass 2) with the constant loads and the wind's vertical
+/// force from the vertical displacement history, computed there per particle (its multiply-adds
+/// fused where `FMA`). Point loads (dampers, the impulse) are added by the caller on `b.c`, as in
+/// 2-D. Nothing allocates.
 #[inline(always)]
-pub fn step3<W: WindForce, const MEASURE: bool>(
+pub fn step3<W: WindForce, const MEASURE: bool, const FMA: bool>(
     b: &mut Chain3,
     wind: &mut W,
-    fw: &mut [f64],
     co: &Coef,
     t_s: f64,
     sums: &mut PowerSums,
@@ -164,9 +164,7 @@ pub fn step3<W: WindForce, const MEASURE: bool>(
             fz[j] = s * dz;
         }
     }
-    if W::ACTIVE {
-        wind.forces(t_s, &b.c.y[1..ne], &b.c.yp[1..ne], &mut fw[..n]);
-    }
+    let mut ws = wind.begin(t_s, &b.c.y[1..ne], &b.c.yp[1..ne]);
     let (a, bb, c) = (co.a, co.b, co.c);
     let (ly, lz) = (b.load_y_n, b.load_z_n);
     let ch = &mut b.c;
@@ -174,14 +172,18 @@ pub fn step3<W: WindForce, const MEASURE: bool>(
     let (fzl, fzr) = (&b.fz[..n], &b.fz[1..ne]);
     let (x, y, z) = (&ch.x[1..ne], &ch.y[1..ne], &b.z[1..ne]);
     let (xp, yp, zp) = (&mut ch.xp[1..ne], &mut ch.yp[1..ne], &mut b.zp[1..ne]);
-    let fw = &fw[..n];
     let half_inv_dt = 0.5 / co.dt_s;
     let (mut pw, mut pd) = (0.0, 0.0);
     for i in 0..n {
         let fx = fxr[i] - fxl[i];
         let mut fy = (fyr[i] - fyl[i]) + ly;
+        let fw = if W::ACTIVE {
+            ws.at::<FMA>(i, y[i], yp[i])
+        } else {
+            0.0
+        };
         if W::ACTIVE {
-            fy += fw[i];
+            fy += fw;
         }
         let fz = (fzr[i] - fzl[i]) + lz;
         let xn = a * fx + bb * x[i] - c * xp[i];
@@ -192,7 +194,7 @@ pub fn step3<W: WindForce, const MEASURE: bool>(
             let vy = (yn - yp[i]) * half_inv_dt;
             let vz = (zn - zp[i]) * half_inv_dt;
             if W::ACTIVE {
-                pw += fw[i] * vy;
+                pw += fw * vy;
             }
             pd += vx * vx + vy * vy + vz * vz;
         }
@@ -200,6 +202,8 @@ pub fn step3<W: WindForce, const MEASURE: bool>(
         yp[i] = yn;
         zp[i] = zn;
     }
+    drop(ws);
+    wind.end();
     if MEASURE {
         sums.wind_w += pw;
         sums.self_damping_w += pd * co.mu_per_s * co.mass_kg;
@@ -220,7 +224,8 @@ impl Stepped for Chain3 {
         t_s: f64,
         sums: &mut PowerSums,
     ) {
-        step3::<W, MEASURE>(self, wind, fw, co, t_s, sums)
+        let _ = fw; // the wind force is computed per particle
+        step3::<W, MEASURE, FMA>(self, wind, co, t_s, sums)
     }
     #[inline(always)]
     fn plane(&mut self) -> &mut Chain {

@@ -47,3 +47,33 @@ pub struct PowerSums {
     /// Number of measuring steps summed.
     pub samples: u64,
 }
+
+/// Lanes of [`lane_sum`]: fixed, so the order of the additions (and so the result) is the same on
+/// every instruction set, while the sum vectorises.
+pub const LANES: usize = 8;
+
+/// Σ_i f(a_i, b_i) in [`LANES`] fixed lanes, added pairwise at the end: the same order (and so
+/// the same result) on every instruction set, and it vectorises.
+#[inline(always)]
+pub fn lane_sum(a: &[f64], b: &[f64], f: impl Fn(f64, f64) -> f64) -> f64 {
+    let n = a.len().min(b.len());
+    let (a, b) = (&a[..n], &b[..n]);
+    let mut acc = [0.0f64; LANES];
+    for (ca, cb) in a.chunks_exact(LANES).zip(b.chunks_exact(LANES)) {
+        for l in 0..LANES {
+            acc[l] += f(ca[l], cb[l]);
+        }
+    }
+    let tail = n - n % LANES;
+    for (l, (&x, &y)) in a[tail..].iter().zip(&b[tail..]).enumerate() {
+        acc[l] += f(x, y);
+    }
+    let mut w = LANES;
+    while w > 1 {
+        w /= 2;
+        for l in 0..w {
+            acc[l] += acc[l + w];
+        }
+    }
+    acc[0]
+}

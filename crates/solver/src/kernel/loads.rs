@@ -6,13 +6,43 @@ use crate::kernel::chain::Chain;
 use crate::kernel::coef::{Coef, PowerSums};
 
 /// A distributed wind load, lumped on the interior particles by tributary length.
+///
+/// The force is per particle ([`WindStep::at`]), so the plane kernel computes it inside its
+/// particle update: y and y_{n−1} are read once and the force is never stored. [`WindForce::forces`]
+/// gives the same forces as an array (the 3-D chain, the string tier, the wind-power drive).
 pub trait WindForce {
-    /// False for "no wind": the step then skips the wind pass entirely.
+    /// False for "no wind": the step then skips the wind entirely.
     const ACTIVE: bool;
+    /// One step's view of the model: its constants and per-particle state.
+    type Step<'s>: WindStep
+    where
+        Self: 's;
+    /// Starts the step at `t_s` on the interior particles' y at steps n (`y`) and n−1 (`yp`)
+    /// (what must see every particle before any force, such as a table look-up, happens here).
+    fn begin(&mut self, t_s: f64, y: &[f64], yp: &[f64]) -> Self::Step<'_>;
+    /// Ends the step (after every particle's [`WindStep::at`]).
+    fn end(&mut self) {}
     /// Writes the wind force on each interior particle at step n (N) into `out`, from the
-    /// transverse displacements at steps n (`y`) and n−1 (`yp`). Velocity terms use the lagged
-    /// velocity (d_n − d_{n−1})/Δt (docs/physics.md §2).
-    fn forces(&mut self, t_s: f64, y: &[f64], yp: &[f64], out: &mut [f64]);
+    /// transverse displacements at steps n (`y`) and n−1 (`yp`); no fused multiply-adds.
+    #[inline(always)]
+    fn forces(&mut self, t_s: f64, y: &[f64], yp: &[f64], out: &mut [f64]) {
+        let n = out.len();
+        let (y, yp) = (&y[..n], &yp[..n]);
+        let mut s = self.begin(t_s, y, yp);
+        for i in 0..n {
+            out[i] = s.at::<false>(i, y[i], yp[i]);
+        }
+        drop(s);
+        self.end();
+    }
+}
+
+/// The force of a [`WindForce`] on one particle within a step.
+pub trait WindStep {
+    /// The force on interior particle `i` (N) from its y at steps n and n−1; advances its state.
+    /// Velocity terms use the lagged velocity (d_n − d_{n−1})/Δt (docs/physics.md §2). `FMA`:
+    /// whether a·b + c may be one fused instruction (it is on every ISA that passes `true`).
+    fn at<const FMA: bool>(&mut self, i: usize, y: f64, yp: f64) -> f64;
 }
 
 /// No wind.
@@ -20,8 +50,31 @@ pub struct NoWind;
 
 impl WindForce for NoWind {
     const ACTIVE: bool = false;
+    type Step<'s> = NoWind;
+    #[inline(always)]
+    fn begin(&mut self, _t_s: f64, _y: &[f64], _yp: &[f64]) -> NoWind {
+        NoWind
+    }
     #[inline(always)]
     fn forces(&mut self, _t_s: f64, _y: &[f64], _yp: &[f64], _out: &mut [f64]) {}
+}
+
+impl WindStep for NoWind {
+    #[inline(always)]
+    fn at<const FMA: bool>(&mut self, _i: usize, _y: f64, _yp: f64) -> f64 {
+        0.0
+    }
+}
+
+/// `a·b + c`, one fused multiply-add where `FMA` (one rounding), else a product and a sum (two):
+/// the same bits on every instruction set that passes the same `FMA`.
+#[inline(always)]
+pub fn madd<const FMA: bool>(a: f64, b: f64, c: f64) -> f64 {
+    if FMA {
+        a.mul_add(b, c)
+    } else {
+        a * b + c
+    }
 }
 
 /// Loads applied after each bare step (`ch.y` holds the predicted d_{n+1}, `ch.yp` d_n).

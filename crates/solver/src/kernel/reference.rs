@@ -78,3 +78,138 @@ impl ReferenceChain {
         }
     }
 }
+
+/// The hand-tuned loop of issue 14's figures, the benchmark's yardstick for the fast kernel: the
+/// same step (bar law N = T0 + (EA/l0)(l − l0), eq. 20, 1/l by Newton iterations warm-started
+/// from the last step's, every a·b + c fused, the constants of `kernel::step::newton_forces`)
+/// written for speed as one pass over the particles that carries the left bar's force, with a
+/// fixed number of Newton iterations and no check of them.
+#[derive(Clone, Debug)]
+pub struct HandTuned {
+    pub x: Vec<f64>,
+    pub y: Vec<f64>,
+    pub xp: Vec<f64>,
+    pub yp: Vec<f64>,
+    /// 1/(√2·l) of every bar at the last step.
+    u: Vec<f64>,
+    /// A measuring step's |v|² of every particle (summed in fixed lanes, as the kernel's).
+    v2: Vec<f64>,
+    /// 2a·EA/l0 and √2·a·(T0 − EA): a·N/l = u·(k2·l²·u + t2).
+    k2: f64,
+    t2: f64,
+    b: f64,
+    c: f64,
+    half_inv_dt: f64,
+}
+
+impl HandTuned {
+    /// The chain's state and bar law with the step coefficients `co`.
+    pub fn new(ch: &crate::kernel::chain::Chain, co: &crate::kernel::coef::Coef) -> Self {
+        let k = ch.k_n_per_m;
+        HandTuned {
+            x: ch.x.clone(),
+            y: ch.y.clone(),
+            xp: ch.xp.clone(),
+            yp: ch.yp.clone(),
+            u: ch.inv_sqrt2_l.clone(),
+            v2: vec![0.0; ch.elements()],
+            k2: 2.0 * co.a * k,
+            t2: std::f64::consts::SQRT_2 * co.a * (ch.tension_n - k * ch.l0_m),
+            b: co.b,
+            c: co.c,
+            half_inv_dt: 0.5 / co.dt_s,
+        }
+    }
+
+    /// `steps` steps with `iterations` (1–3) Newton iterations a bar, every `every`-th step a
+    /// measuring one that sums |v|² as the kernel's does; returns that sum. Compiled for `isa`
+    /// (meant for the FMA sets: the baseline calls `mul_add` in software).
+    pub fn advance(&mut self, isa: Isa, iterations: usize, steps: usize, every: usize) -> f64 {
+        let h = self;
+        isa_dispatch_fma!(isa, hand_body [] (
+            h: &mut HandTuned, iterations: usize, steps: usize, every: usize
+        ) -> f64)
+    }
+}
+
+use crate::kernel::isa::Isa;
+
+#[inline(always)]
+fn hand_body<const FMA: bool>(
+    h: &mut HandTuned,
+    iterations: usize,
+    steps: usize,
+    every: usize,
+) -> f64 {
+    match iterations {
+        1 => hand_run::<1>(h, steps, every),
+        2 => hand_run::<2>(h, steps, every),
+        _ => hand_run::<3>(h, steps, every),
+    }
+}
+
+#[inline(always)]
+fn hand_run<const ITER: usize>(h: &mut HandTuned, steps: usize, every: usize) -> f64 {
+    let mut pd = 0.0;
+    for s in 1..=steps {
+        if s % every == 0 {
+            pd += hand_step::<ITER, true>(h);
+        } else {
+            hand_step::<ITER, false>(h);
+        }
+    }
+    pd
+}
+
+#[inline(always)]
+fn hand_step<const ITER: usize, const MEASURE: bool>(h: &mut HandTuned) -> f64 {
+    let ne = h.u.len();
+    let n = ne - 1;
+    let (k2, t2, b, c, hid) = (h.k2, h.t2, h.b, h.c, h.half_inv_dt);
+    let bar = |dx: f64, dy: f64, u: &mut f64| hand_bar::<ITER>(dx, dy, u, k2, t2);
+    let (mut lx, mut ly) = bar(h.x[1] - h.x[0], h.y[1] - h.y[0], &mut h.u[0]);
+    let (xa, xb, ya, yb) = (&h.x[1..ne], &h.x[2..=ne], &h.y[1..ne], &h.y[2..=ne]);
+    let (u, xp, yp) = (&mut h.u[1..ne], &mut h.xp[1..ne], &mut h.yp[1..ne]);
+    let (xb, ya, yb, u, xp, yp) = (
+        &xb[..n],
+        &ya[..n],
+        &yb[..n],
+        &mut u[..n],
+        &mut xp[..n],
+        &mut yp[..n],
+    );
+    let v2 = &mut h.v2[..n];
+    for i in 0..n {
+        let (rx, ry) = bar(xb[i] - xa[i], yb[i] - ya[i], &mut u[i]);
+        let xn = b.mul_add(xa[i], c.mul_add(-xp[i], rx - lx));
+        let yn = b.mul_add(ya[i], c.mul_add(-yp[i], ry - ly));
+        if MEASURE {
+            let (vx, vy) = ((xn - xp[i]) * hid, (yn - yp[i]) * hid);
+            v2[i] = vx * vx + vy * vy;
+        }
+        xp[i] = xn;
+        yp[i] = yn;
+        (lx, ly) = (rx, ry);
+    }
+    std::mem::swap(&mut h.x, &mut h.xp);
+    std::mem::swap(&mut h.y, &mut h.yp);
+    if MEASURE {
+        crate::kernel::coef::lane_sum(&h.v2[..n], &h.v2[..n], |v, _| v)
+    } else {
+        0.0
+    }
+}
+
+/// One bar of [`hand_step`]: a·N·e with `ITER` Newton iterations of u = 1/(√2·l).
+#[inline(always)]
+fn hand_bar<const ITER: usize>(dx: f64, dy: f64, u: &mut f64, k2: f64, t2: f64) -> (f64, f64) {
+    let l2 = dx.mul_add(dx, dy * dy);
+    let mut r = *u;
+    for _ in 0..ITER {
+        let e = (-l2 * r).mul_add(r, 0.5);
+        r = r.mul_add(e, r);
+    }
+    *u = r;
+    let s = r * (k2 * l2).mul_add(r, t2);
+    (s * dx, s * dy)
+}

@@ -160,7 +160,6 @@ pub fn relax(b: &mut Chain3, p: &StaticLoad) -> Result<Relaxed, String> {
         b.c.yp.copy_from_slice(&b.c.y);
         b.zp.copy_from_slice(&b.z);
         let mut sums = PowerSums::default();
-        let mut fw = vec![0.0; ne - 1];
         let check_every = 64u64;
         let mut k = 0u64;
         loop {
@@ -181,7 +180,7 @@ pub fn relax(b: &mut Chain3, p: &StaticLoad) -> Result<Relaxed, String> {
             }
             let n = check_every.min(p.max_steps - steps);
             for _ in 0..n {
-                step3::<NoWind, false>(b, &mut NoWind, &mut fw, &co, 0.0, &mut sums);
+                step3::<NoWind, false, false>(b, &mut NoWind, &co, 0.0, &mut sums);
             }
             steps += n;
             k += 1;

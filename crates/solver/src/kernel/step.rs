@@ -2,10 +2,10 @@
 //! and [`advance`], the inner loop of a run through the run-time instruction-set dispatch.
 
 use crate::kernel::chain::Chain;
-use crate::kernel::coef::{Coef, PowerSums};
+use crate::kernel::coef::{lane_sum, Coef, PowerSums};
 use crate::kernel::element::chain_forces;
 use crate::kernel::isa::Isa;
-use crate::kernel::loads::{PointLoads, WindForce};
+use crate::kernel::loads::{PointLoads, WindForce, WindStep};
 
 /// Explicit stability limit Δt_crit = Δx/√(EA/m) (docs/physics.md §2): the highest axial chain mode
 /// has ω = 2c_ax/Δx and the central difference needs ω·Δt ≤ 2.
@@ -13,14 +13,17 @@ pub fn stability_limit_s(element_length_m: f64, axial_wave_speed_mps: f64) -> f6
     element_length_m / axial_wave_speed_mps
 }
 
-/// One time step of the chain: bar forces (pass 1), wind forces, and the update of every interior
-/// particle (pass 2). Point loads (dampers, the impulse) are added afterwards by the caller as
-/// `a·P`, since the update is linear in the force. Nothing allocates.
+/// One time step of the chain: bar forces (pass 1), then the update of every interior particle
+/// with its wind force (pass 2, the force computed there per particle and never stored; `fw`
+/// holds a measuring step's wind power terms). Point
+/// loads (dampers, the impulse) are added afterwards by the caller as `a·P`, since the update is
+/// linear in the force. Nothing allocates.
 ///
 /// `FMA = false` is the square-root-and-divide step (the baseline without FMA). `FMA = true`
-/// (AVX2/AVX-512, where `mul_add` is one instruction) takes 1/l by [`NEWTON`] Newton iterations
-/// warm-started from the last step's 1/l (`ch.rinv`), which reach round-off, and fuses every
-/// a·b + c: no square root and no division in the loop.
+/// (AVX2/AVX-512, where `mul_add` is one instruction) takes 1/l by warm-started Newton
+/// iterations ([`newton_forces`]) and fuses every a·b + c: no square root and no division in the
+/// loop; its bar forces come out multiplied by a (eq. 20's coefficient of F), which the constants
+/// of the bar law absorb.
 #[inline(always)]
 pub fn step<W: WindForce, const MEASURE: bool, const FMA: bool>(
     ch: &mut Chain,
@@ -31,7 +34,7 @@ pub fn step<W: WindForce, const MEASURE: bool, const FMA: bool>(
     sums: &mut PowerSums,
 ) {
     if FMA {
-        fused_forces(ch);
+        newton_forces(ch, co);
     } else {
         chain_forces(
             &ch.x,
@@ -45,15 +48,28 @@ pub fn step<W: WindForce, const MEASURE: bool, const FMA: bool>(
     }
     let ne = ch.elements();
     let n = ne - 1;
-    if W::ACTIVE {
-        wind.forces(t_s, &ch.y[1..ne], &ch.yp[1..ne], &mut fw[..n]);
-    }
+    let mut ws = wind.begin(t_s, &ch.y[1..ne], &ch.yp[1..ne]);
     let (fxl, fxr, fyl, fyr) = (&ch.fx[..n], &ch.fx[1..ne], &ch.fy[..n], &ch.fy[1..ne]);
     let (x, y) = (&ch.x[1..ne], &ch.y[1..ne]);
     let (xp, yp) = (&mut ch.xp[1..ne], &mut ch.yp[1..ne]);
-    let (pw, pd) =
-        update::<MEASURE, FMA>(W::ACTIVE, [fxl, fxr, fyl, fyr, x, y, &fw[..n]], xp, yp, co);
+    let (pd_terms, pw_terms) = (&mut ch.power[..n], &mut fw[..n]);
+    update::<_, MEASURE, FMA>(
+        W::ACTIVE,
+        &mut ws,
+        [fxl, fxr, fyl, fyr, x, y],
+        [xp, yp],
+        [pd_terms, pw_terms],
+        co,
+    );
+    drop(ws);
+    wind.end();
     if MEASURE {
+        let pd = lane_sum(&ch.power[..n], &ch.power[..n], |v2, _| v2);
+        let pw = if W::ACTIVE {
+            lane_sum(&fw[..n], &fw[..n], |p, _| p)
+        } else {
+            0.0
+        };
         sums.wind_w += pw;
         sums.self_damping_w += pd * co.mu_per_s * co.mass_kg;
         sums.samples += 1;
@@ -62,113 +78,144 @@ pub fn step<W: WindForce, const MEASURE: bool, const FMA: bool>(
     std::mem::swap(&mut ch.y, &mut ch.yp);
 }
 
-/// Pass 1 of the fused step: N·e of every bar with 1/l by three warm-started Newton iterations
-/// r ← r + r(½ − ½l²r²), all a·b + c fused. The bar law is the one of `element::bar_force`,
-/// N = T0 + (EA/l0)(l − l0) with l = l²·r.
+/// Newton iterations of every bar's 1/l in a step: from a warm start within δ of 1/l one leaves
+/// 1.5δ², two ≈ 3.4δ⁴. The last iteration's residual e ≈ −δ of its input is checked for every
+/// bar: where the largest |e| exceeds [`NEWTON_TOL`] (a violent start), the pass is run again with
+/// one more iteration until it does not, so every step ends at round-off (1.5·NEWTON_TOL² ≈ 6e-18).
+/// The check is an exact maximum, so the choice is the same on every instruction set.
+pub const NEWTON: usize = 2;
+/// See [`NEWTON`].
+pub const NEWTON_TOL: f64 = 2e-9;
+/// Most extra passes of one iteration in a step (a NaN never passes the check).
+const NEWTON_EXTRA: usize = 8;
+
+/// Pass 1 of the fused step: a·N·e of every bar, with N = T0 + (EA/l0)(l − l0) (the law of
+/// `element::bar_force`) and 1/l by [`NEWTON`] warm-started Newton iterations, checked.
+///
+/// With u = 1/(√2 l) (`ch.inv_sqrt2_l`) and h = dx² + dy² = l²: u ← u + u(½ − h u²), and
+/// a·N/l = u·(2aEA/l0·h·u + √2·a·(T0 − EA)), two products and a fused multiply-add.
 #[inline(always)]
-fn fused_forces(ch: &mut Chain) {
+pub fn newton_forces(ch: &mut Chain, co: &Coef) {
     let n = ch.fx.len();
-    fused_bars(
-        [&ch.x[..n], &ch.x[1..n + 1], &ch.y[..n], &ch.y[1..n + 1]],
-        &mut ch.fx[..n],
-        &mut ch.fy[..n],
-        &mut ch.rinv[..n],
-        (ch.tension_n, ch.k_n_per_m, ch.l0_m),
+    let k = ch.k_n_per_m;
+    let law = (
+        2.0 * co.a * k,
+        std::f64::consts::SQRT_2 * co.a * (ch.tension_n - k * ch.l0_m),
     );
+    let xy = [&ch.x[..n], &ch.x[1..n + 1], &ch.y[..n], &ch.y[1..n + 1]];
+    let (fx, fy, u) = (&mut ch.fx[..n], &mut ch.fy[..n], &mut ch.inv_sqrt2_l[..n]);
+    let tol = NEWTON_TOL.to_bits();
+    if newton_bars::<NEWTON>(xy, fx, fy, u, law) > tol {
+        for _ in 0..NEWTON_EXTRA {
+            if newton_bars::<1>(xy, fx, fy, u, law) <= tol {
+                break;
+            }
+        }
+    }
 }
 
-/// Newton iterations of the fused step's 1/l: from a warm start within ε of 1/l they leave
-/// 1.5·ε² after one, ≈ 3.4·ε⁴ after two and ≈ 17·ε⁸ after three. A bar's length changes by far
-/// less than ε = 1e-3 of itself in a step (the violent random starts of the tests included), so
-/// three iterations reach round-off for every step.
-const NEWTON: usize = 3;
-
-/// The loop of [`fused_forces`] on slices, so the compiler knows they do not overlap.
+/// The loop of [`newton_forces`] on slices (so the compiler knows they do not overlap): returns
+/// the largest |e| of the last iteration as its bit pattern (an integer maximum, which
+/// vectorises and is exact).
 #[inline(always)]
-fn fused_bars(
+fn newton_bars<const ITER: usize>(
     [xa, xb, ya, yb]: [&[f64]; 4],
     fx: &mut [f64],
     fy: &mut [f64],
-    rinv: &mut [f64],
-    (t0, k, l0): (f64, f64, f64),
-) {
+    u: &mut [f64],
+    (k2, t2): (f64, f64),
+) -> u64 {
     let n = fx.len();
-    let (xa, xb, ya, yb, fy, rinv) = (
+    let (xa, xb, ya, yb, fy, u) = (
         &xa[..n],
         &xb[..n],
         &ya[..n],
         &yb[..n],
         &mut fy[..n],
-        &mut rinv[..n],
+        &mut u[..n],
     );
+    let mut worst = 0u64;
     for j in 0..n {
         let dx = xb[j] - xa[j];
         let dy = yb[j] - ya[j];
-        let h = 0.5 * dx.mul_add(dx, dy * dy);
-        let mut r = rinv[j];
-        for _ in 0..NEWTON {
-            let e = (-h * r).mul_add(r, 0.5);
+        let h = dx.mul_add(dx, dy * dy);
+        let mut r = u[j];
+        let mut e = 0.0;
+        for _ in 0..ITER {
+            e = (-h * r).mul_add(r, 0.5);
             r = r.mul_add(e, r);
         }
-        rinv[j] = r;
-        let l = (h + h) * r;
-        let s = k.mul_add(l - l0, t0) * r;
+        u[j] = r;
+        worst = worst.max(e.abs().to_bits());
+        let s = r * (k2 * h).mul_add(r, t2);
         fx[j] = s * dx;
         fy[j] = s * dy;
     }
+    worst
 }
 
-/// Pass 2 on slices (the left and right bar forces, x, y and the wind force of every interior
-/// particle; x_{n−1}, y_{n−1}, overwritten with step n+1): returns the wind and damping power
-/// sums of a measuring step.
+/// Pass 2 on slices (the left and right bar forces, x and y of every interior particle; x_{n−1},
+/// y_{n−1}, overwritten with step n+1), the wind force of each particle from `ws`; on a measuring
+/// step each particle's |v|² and wind power go into `pd`, `pw` (summed after in fixed lanes, so
+/// that the loop vectorises and the sums are the same on every instruction set). With `FMA` the
+/// bar forces are a·N·e.
 #[inline(always)]
-fn update<const MEASURE: bool, const FMA: bool>(
+fn update<S: WindStep, const MEASURE: bool, const FMA: bool>(
     wind: bool,
-    [fxl, fxr, fyl, fyr, x, y, fw]: [&[f64]; 7],
-    xp: &mut [f64],
-    yp: &mut [f64],
+    ws: &mut S,
+    [fxl, fxr, fyl, fyr, x, y]: [&[f64]; 6],
+    [xp, yp]: [&mut [f64]; 2],
+    [pd, pw]: [&mut [f64]; 2],
     co: &Coef,
-) -> (f64, f64) {
+) {
     let n = xp.len();
-    let (fxl, fxr, fyl, fyr, x, y, fw, yp) = (
+    let (fxl, fxr, fyl, fyr, x, y, yp, pd, pw) = (
         &fxl[..n],
         &fxr[..n],
         &fyl[..n],
         &fyr[..n],
         &x[..n],
         &y[..n],
-        &fw[..n],
         &mut yp[..n],
+        &mut pd[..n],
+        &mut pw[..n],
     );
     let (a, b, c) = (co.a, co.b, co.c);
     let half_inv_dt = 0.5 / co.dt_s;
-    let (mut pw, mut pd) = (0.0, 0.0);
     for i in 0..n {
         let fx = fxr[i] - fxl[i];
         let mut fy = fyr[i] - fyl[i];
-        if wind {
-            fy += fw[i];
-        }
+        let f = if wind {
+            ws.at::<FMA>(i, y[i], yp[i])
+        } else {
+            0.0
+        };
         let (xn, yn) = if FMA {
+            // fx, fy are a·F already: d_{n+1} = a·F − c·d_{n−1} + b·d_n.
+            if wind {
+                fy = a.mul_add(f, fy);
+            }
             (
-                a.mul_add(fx, b.mul_add(x[i], -c * xp[i])),
-                a.mul_add(fy, b.mul_add(y[i], -c * yp[i])),
+                b.mul_add(x[i], c.mul_add(-xp[i], fx)),
+                b.mul_add(y[i], c.mul_add(-yp[i], fy)),
             )
         } else {
+            if wind {
+                fy += f;
+            }
             (a * fx + b * x[i] - c * xp[i], a * fy + b * y[i] - c * yp[i])
         };
         if MEASURE {
             let vx = (xn - xp[i]) * half_inv_dt;
             let vy = (yn - yp[i]) * half_inv_dt;
             if wind {
-                pw += fw[i] * vy;
+                pw[i] = f * vy;
             }
-            pd += vx * vx + vy * vy;
+            pd[i] = vx * vx + vy * vy;
         }
         xp[i] = xn;
         yp[i] = yn;
     }
-    (pw, pd)
 }
 
 /// A chain the damped central difference advances: the plane [`Chain`] or the 3-D

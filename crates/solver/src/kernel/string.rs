@@ -15,13 +15,9 @@
 
 use crate::kernel::body::Body;
 use crate::kernel::chain::Chain;
-use crate::kernel::coef::{Coef, PowerSums};
-use crate::kernel::loads::WindForce;
+use crate::kernel::coef::{lane_sum, Coef, PowerSums};
+use crate::kernel::loads::{WindForce, WindStep};
 use crate::kernel::step::Stepped;
-
-/// Lanes of the stretch sum: fixed, so the order of the additions (and so the result) is the
-/// same on every instruction set, while the sum vectorises.
-const LANES: usize = 8;
 
 /// The string-tier body.
 #[derive(Clone, Debug)]
@@ -75,7 +71,7 @@ impl StringChain {
     }
 }
 
-/// Σ_j (√(Δx² + Δy_j²) − Δx) over the bars of `y`, in [`LANES`] fixed lanes, by the series
+/// Σ_j (√(Δx² + Δy_j²) − Δx) over the bars of `y`, in fixed lanes ([`lane_sum`]), by the series
 /// Δx (s²/2 − s⁴/8 + s⁶/16) in the slope s = Δy/Δx: its first neglected term, 5s⁸/128, is below
 /// 4e-10 of the sum for slopes up to 0.1 (aeolian slopes are below 0.01), and it needs no square
 /// root or division.
@@ -106,52 +102,33 @@ fn stretch_into(y: &[f64], dy: &mut [f64], dx: f64) -> f64 {
     lane_sum(dy, dy, |d, _| stretch_term(d, inv_dx2)) * dx
 }
 
-/// Σ_i f(a_i, b_i) in [`LANES`] fixed lanes, added pairwise at the end: the same order (and so
-/// the same result) on every instruction set, and it vectorises.
+/// Pass 2 on slices (the Δy of the bars left and right of every interior particle, its y), the
+/// wind force of each particle from `ws`: y_{n+1} over y_{n−1} (`yp`), and on a measuring step
+/// the central velocity into `v` and the wind force into `fw`.
 #[inline(always)]
-fn lane_sum(a: &[f64], b: &[f64], f: impl Fn(f64, f64) -> f64) -> f64 {
-    let n = a.len().min(b.len());
-    let (a, b) = (&a[..n], &b[..n]);
-    let mut acc = [0.0f64; LANES];
-    for (ca, cb) in a.chunks_exact(LANES).zip(b.chunks_exact(LANES)) {
-        for l in 0..LANES {
-            acc[l] += f(ca[l], cb[l]);
-        }
-    }
-    let tail = n - n % LANES;
-    for (l, (&x, &y)) in a[tail..].iter().zip(&b[tail..]).enumerate() {
-        acc[l] += f(x, y);
-    }
-    let mut w = LANES;
-    while w > 1 {
-        w /= 2;
-        for l in 0..w {
-            acc[l] += acc[l + w];
-        }
-    }
-    acc[0]
-}
-
-/// Pass 2 on slices (the Δy of the bars left and right of every interior particle, its y and
-/// wind force): y_{n+1} over y_{n−1} (`yp`), and on a measuring step the central velocity into `v`.
-#[inline(always)]
-fn update(
+#[allow(clippy::too_many_arguments)]
+fn update<S: WindStep, const FMA: bool>(
     g: f64,
-    [dl, dr, y, fw]: [&[f64]; 4],
+    [dl, dr, y]: [&[f64]; 3],
     yp: &mut [f64],
-    v: &mut [f64],
+    [v, fw]: [&mut [f64]; 2],
+    ws: &mut S,
     co: &Coef,
     wind: bool,
     measure: bool,
 ) {
     let n = yp.len();
-    let (dl, dr, y, fw, v) = (&dl[..n], &dr[..n], &y[..n], &fw[..n], &mut v[..n]);
+    let (dl, dr, y, fw, v) = (&dl[..n], &dr[..n], &y[..n], &mut fw[..n], &mut v[..n]);
     let (a, b, c) = (co.a, co.b, co.c);
     let half_inv_dt = 0.5 / co.dt_s;
     for i in 0..n {
         let mut f = g * (dr[i] - dl[i]);
         if wind {
-            f += fw[i];
+            let w = ws.at::<FMA>(i, y[i], yp[i]);
+            if measure {
+                fw[i] = w;
+            }
+            f += w;
         }
         let yn = a * f + b * y[i] - c * yp[i];
         if measure {
@@ -168,10 +145,10 @@ pub fn string_step_limit_s(element_length_m: f64, transverse_wave_speed_mps: f64
 }
 
 /// One step of the string tier: the bars' Δy and the tension from the stretch at step n (pass 1),
-/// the wind, then the update of every interior particle (pass 2). Point loads come after, from the
-/// caller.
+/// then the update of every interior particle with its wind force (pass 2; the wind's own
+/// multiply-adds fused where `FMA`). Point loads come after, from the caller.
 #[inline(always)]
-pub fn string_step<W: WindForce, const MEASURE: bool>(
+pub fn string_step<W: WindForce, const MEASURE: bool, const FMA: bool>(
     s: &mut StringChain,
     wind: &mut W,
     fw: &mut [f64],
@@ -185,22 +162,23 @@ pub fn string_step<W: WindForce, const MEASURE: bool>(
     // The bar scratch `fx` (unused by this tier) holds the bars' Δy.
     let tension = s.h0_n + s.k_span_n_per_m * stretch_into(&ch.y, &mut ch.fx, ch.l0_m);
     s.tension_n = tension;
-    if W::ACTIVE {
-        wind.forces(t_s, &ch.y[1..ne], &ch.yp[1..ne], &mut fw[..n]);
-    }
+    let mut ws = wind.begin(t_s, &ch.y[1..ne], &ch.yp[1..ne]);
     let g = tension / ch.l0_m;
     let (dl, dr) = (&ch.fx[..n], &ch.fx[1..ne]);
     // On a measuring step the central velocity of every particle goes into the bar scratch
     // `fy` (unused by this tier), and the power sums are lane sums over it.
-    update(
+    update::<_, FMA>(
         g,
-        [dl, dr, &ch.y[1..ne], &fw[..n]],
+        [dl, dr, &ch.y[1..ne]],
         &mut ch.yp[1..ne],
-        &mut ch.fy[..n],
+        [&mut ch.fy[..n], &mut fw[..n]],
+        &mut ws,
         co,
         W::ACTIVE,
         MEASURE,
     );
+    drop(ws);
+    wind.end();
     if MEASURE {
         let v = &ch.fy[..n];
         let pw = if W::ACTIVE {
@@ -226,8 +204,9 @@ impl Stepped for StringChain {
         t_s: f64,
         sums: &mut PowerSums,
     ) {
-        // No fused multiply-adds: the same arithmetic on every instruction set.
-        string_step::<W, MEASURE>(self, wind, fw, co, t_s, sums)
+        // The chain's own arithmetic is the same on every instruction set; the wind's
+        // multiply-adds are fused where `FMA`.
+        string_step::<W, MEASURE, FMA>(self, wind, fw, co, t_s, sums)
     }
     #[inline(always)]
     fn plane(&mut self) -> &mut Chain {

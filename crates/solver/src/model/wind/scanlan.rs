@@ -11,7 +11,7 @@
 use super::power_curve::PowerCurve;
 use super::y1_fit::Y1Table;
 use crate::check::{Check, SceneError};
-use crate::kernel::loads::WindForce;
+use crate::kernel::loads::{madd, WindForce, WindStep};
 use num_complex::Complex64 as Complex;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
@@ -301,16 +301,33 @@ impl ScanlanLiteral {
 
 impl WindForce for ScanlanLiteral {
     const ACTIVE: bool = true;
+    type Step<'s> = LiteralStep;
     #[inline(always)]
-    fn forces(&mut self, t_s: f64, y: &[f64], yp: &[f64], out: &mut [f64]) {
+    fn begin(&mut self, t_s: f64, _y: &[f64], _yp: &[f64]) -> LiteralStep {
         let k = self.k;
-        let lift = k.lift(t_s);
-        let n = out.len();
-        let (y, yp) = (&y[..n], &yp[..n]);
-        for i in 0..n {
-            let v = (y[i] - yp[i]) * k.inv_dt;
-            out[i] = k.c1 * (1.0 - k.eps_over_d2 * y[i] * y[i]) * v + k.c2 * y[i] + lift;
+        let c1 = k.c1 * k.inv_dt;
+        LiteralStep {
+            c1,
+            ce: c1 * k.eps_over_d2,
+            c2: k.c2,
+            lift: k.lift(t_s),
         }
+    }
+}
+
+/// One step of [`ScanlanLiteral`]: `F = (y − y_{n−1})·(C − Cε/D²·y²) + c2·y + lift`, C = c1/Δt.
+pub struct LiteralStep {
+    c1: f64,
+    ce: f64,
+    c2: f64,
+    lift: f64,
+}
+
+impl WindStep for LiteralStep {
+    #[inline(always)]
+    fn at<const FMA: bool>(&mut self, _i: usize, y: f64, yp: f64) -> f64 {
+        let g = madd::<FMA>(-(self.ce * y), y, self.c1);
+        madd::<FMA>(y - yp, g, madd::<FMA>(self.c2, y, self.lift))
     }
 }
 
@@ -331,9 +348,10 @@ pub struct ScanlanBand {
     b0: f64,
     a1: f64,
     a2: f64,
-    /// y_f at steps n−1 and n−2, and y at n−2, per interior particle.
-    yf1: Vec<f64>,
-    yf2: Vec<f64>,
+    /// z = y_f/b0 (the resonator's output over its gain, so its input needs no product) at steps
+    /// n−1 and n−2, and y at n−2, per interior particle.
+    z1: Vec<f64>,
+    z2: Vec<f64>,
     ym2: Vec<f64>,
 }
 
@@ -353,8 +371,8 @@ impl ScanlanBand {
             b0,
             a1,
             a2,
-            yf1: vec![0.0; y_init.len()],
-            yf2: vec![0.0; y_init.len()],
+            z1: vec![0.0; y_init.len()],
+            z2: vec![0.0; y_init.len()],
             ym2: y_init.to_vec(),
         }
     }
@@ -362,51 +380,59 @@ impl ScanlanBand {
 
 impl WindForce for ScanlanBand {
     const ACTIVE: bool = true;
+    type Step<'s> = BandStep<'s>;
     #[inline(always)]
-    fn forces(&mut self, t_s: f64, y: &[f64], yp: &[f64], out: &mut [f64]) {
+    fn begin(&mut self, t_s: f64, y: &[f64], _yp: &[f64]) -> BandStep<'_> {
         let k = self.k;
-        let (b0, a1, a2) = (self.b0, self.a1, self.a2);
-        let lift = k.lift(t_s);
-        let n = out.len();
-        let (y, yp) = (&y[..n], &yp[..n]);
-        band_loop(
-            (y, yp),
-            out,
-            (&mut self.yf1[..n], &mut self.yf2[..n], &mut self.ym2[..n]),
-            (b0, a1, a2),
-            &k,
-            lift,
-        );
-        std::mem::swap(&mut self.yf1, &mut self.yf2);
+        let n = y.len();
+        // F = c1 (1 − ε y_f²/D²) ẏ_f with y_f = b0·z and ẏ_f = b0 (z − z_{n−1})/Δt.
+        let cc = k.c1 * self.b0 * k.inv_dt;
+        BandStep {
+            na1: -self.a1,
+            na2: -self.a2,
+            cc,
+            ce: cc * k.eps_over_d2 * self.b0 * self.b0,
+            c2: k.c2,
+            lift: k.lift(t_s),
+            z1: &self.z1[..n],
+            z2: &mut self.z2[..n],
+            ym2: &mut self.ym2[..n],
+        }
+    }
+    #[inline(always)]
+    fn end(&mut self) {
+        // The newest z was written over the oldest.
+        std::mem::swap(&mut self.z1, &mut self.z2);
     }
 }
 
-/// The loop of [`ScanlanBand`] on slices, so the compiler knows they do not overlap and
-/// vectorises it.
-#[inline(always)]
-fn band_loop(
-    (y, yp): (&[f64], &[f64]),
-    out: &mut [f64],
-    (yf1, yf2, ym2): (&mut [f64], &mut [f64], &mut [f64]),
-    (b0, a1, a2): (f64, f64, f64),
-    k: &ScanlanCoef,
+/// One step of [`ScanlanBand`]: the resonator `z = (y − y_{n−2}) − a1 z_{n−1} − a2 z_{n−2}` and
+/// `F = (z − z_{n−1})·(C − Cε b0²/D²·z²) + c2·y + lift`, C = c1·b0/Δt (docs/physics.md §3.1).
+pub struct BandStep<'s> {
+    na1: f64,
+    na2: f64,
+    cc: f64,
+    ce: f64,
+    c2: f64,
     lift: f64,
-) {
-    let n = out.len();
-    let (y, yp, yf1, yf2, ym2) = (
-        &y[..n],
-        &yp[..n],
-        &mut yf1[..n],
-        &mut yf2[..n],
-        &mut ym2[..n],
-    );
-    for i in 0..n {
-        let yf = b0 * (y[i] - ym2[i]) - a1 * yf1[i] - a2 * yf2[i];
-        let vf = (yf - yf1[i]) * k.inv_dt;
-        out[i] = k.c1 * (1.0 - k.eps_over_d2 * yf * yf) * vf + k.c2 * y[i] + lift;
-        // The newest y_f over the oldest; the caller swaps the two arrays.
-        yf2[i] = yf;
-        ym2[i] = yp[i];
+    z1: &'s [f64],
+    z2: &'s mut [f64],
+    ym2: &'s mut [f64],
+}
+
+impl WindStep for BandStep<'_> {
+    #[inline(always)]
+    fn at<const FMA: bool>(&mut self, i: usize, y: f64, yp: f64) -> f64 {
+        let z1 = self.z1[i];
+        let z = madd::<FMA>(
+            self.na1,
+            z1,
+            madd::<FMA>(self.na2, self.z2[i], y - self.ym2[i]),
+        );
+        self.z2[i] = z;
+        self.ym2[i] = yp;
+        let g = madd::<FMA>(-(self.ce * z), z, self.cc);
+        madd::<FMA>(z - z1, g, madd::<FMA>(self.c2, y, self.lift))
     }
 }
 
@@ -424,16 +450,17 @@ pub struct ScanlanCurve {
     /// ω cos Ω / sin Ω and ω / sin Ω of the quadrature.
     vq_now: f64,
     vq_before: f64,
-    /// 1/D² and 1/(ω_st D)²: the envelope in diameters.
+    /// b0²/D² and b0²/(ω_st D)²: the envelope in diameters from z = y_f/b0.
     inv_d2: f64,
     inv_wd2: f64,
     table: Arc<Y1Table>,
-    /// Y1 of each particle, read from the table every `refresh_steps` steps.
-    y1: Vec<f64>,
+    /// c1·b0·Y1 of each particle, Y1 read from the table every `refresh_steps` steps.
+    gain: Vec<f64>,
     refresh_steps: u32,
     since_refresh: u32,
-    yf1: Vec<f64>,
-    yf2: Vec<f64>,
+    /// z = y_f/b0 at steps n−1 and n−2, y at n−2 (as [`ScanlanBand`]).
+    z1: Vec<f64>,
+    z2: Vec<f64>,
     ym2: Vec<f64>,
 }
 
@@ -466,20 +493,20 @@ impl ScanlanCurve {
             a2,
             vq_now: k.omega * w0.cos() / w0.sin(),
             vq_before: k.omega / w0.sin(),
-            inv_d2: 1.0 / (diameter_m * diameter_m),
-            inv_wd2: 1.0 / (k.omega * diameter_m).powi(2),
+            inv_d2: b0 * b0 / (diameter_m * diameter_m),
+            inv_wd2: b0 * b0 / (k.omega * diameter_m).powi(2),
             table: Y1Table::shared(
                 curve,
                 p.strouhal,
                 p.air_density_kg_m3,
                 p.turbulence_intensity,
             ),
-            y1: vec![0.0; y_init.len()],
+            gain: vec![0.0; y_init.len()],
             refresh_steps: ((2.0 * PI / (w0 * Y1_READS_PER_PERIOD)).floor() as u32).max(1),
             since_refresh: 0,
             k,
-            yf1: vec![0.0; y_init.len()],
-            yf2: vec![0.0; y_init.len()],
+            z1: vec![0.0; y_init.len()],
+            z2: vec![0.0; y_init.len()],
             ym2: y_init.to_vec(),
         }
     }
@@ -487,68 +514,79 @@ impl ScanlanCurve {
 
 impl WindForce for ScanlanCurve {
     const ACTIVE: bool = true;
+    type Step<'s> = CurveStep<'s>;
     #[inline(always)]
-    fn forces(&mut self, t_s: f64, y: &[f64], yp: &[f64], out: &mut [f64]) {
+    fn begin(&mut self, t_s: f64, y: &[f64], _yp: &[f64]) -> CurveStep<'_> {
         let k = self.k;
-        let (b0, a1, a2) = (self.b0, self.a1, self.a2);
-        let (vq_now, vq_before, inv_d2, inv_wd2) =
-            (self.vq_now, self.vq_before, self.inv_d2, self.inv_wd2);
-        let table = &*self.table;
-        let lift = k.lift(t_s);
-        let n = out.len();
-        let (y, yp) = (&y[..n], &yp[..n]);
-        let (yf1, yf2, ym2) = (&mut self.yf1[..n], &mut self.yf2[..n], &mut self.ym2[..n]);
-        let y1 = &mut self.y1[..n];
+        let (na1, na2) = (-self.a1, -self.a2);
+        let n = y.len();
+        let (z1, z2, ym2) = (&self.z1[..n], &mut self.z2[..n], &mut self.ym2[..n]);
+        let gain = &mut self.gain[..n];
         if self.since_refresh == 0 {
             // Two passes: the envelope² (vectorised), then the look-up (a gather where there is one).
+            let (vq_now, vq_before) = (self.vq_now, self.vq_before);
+            let (inv_d2, inv_wd2) = (self.inv_d2, self.inv_wd2);
             for i in 0..n {
-                let yf = b0 * (y[i] - ym2[i]) - a1 * yf1[i] - a2 * yf2[i];
-                let vf = vq_now * yf - vq_before * yf1[i];
-                y1[i] = yf * yf * inv_d2 + vf * vf * inv_wd2;
+                let z = na1 * z1[i] + (na2 * z2[i] + (y[i] - ym2[i]));
+                let vf = vq_now * z - vq_before * z1[i];
+                gain[i] = z * z * inv_d2 + vf * vf * inv_wd2;
             }
-            table.eval_a2_in_place(y1);
+            self.table.eval_a2_in_place(gain);
+            let c1b0 = k.c1 * self.b0;
+            for g in gain.iter_mut() {
+                *g *= c1b0;
+            }
         }
         self.since_refresh += 1;
         if self.since_refresh == self.refresh_steps {
             self.since_refresh = 0;
         }
-        curve_loop(
-            (y, yp, &*y1),
-            out,
-            (yf1, yf2, ym2),
-            (b0, a1, a2, vq_now, vq_before),
-            &k,
-            lift,
-        );
-        std::mem::swap(&mut self.yf1, &mut self.yf2);
+        CurveStep {
+            na1,
+            na2,
+            vq_now: self.vq_now,
+            vq_before: self.vq_before,
+            c2: k.c2,
+            lift: k.lift(t_s),
+            gain,
+            z1,
+            z2,
+            ym2,
+        }
+    }
+    #[inline(always)]
+    fn end(&mut self) {
+        std::mem::swap(&mut self.z1, &mut self.z2);
     }
 }
 
-/// The per-step loop of [`ScanlanCurve`] on slices (see [`band_loop`]).
-#[inline(always)]
-fn curve_loop(
-    (y, yp, y1): (&[f64], &[f64], &[f64]),
-    out: &mut [f64],
-    (yf1, yf2, ym2): (&mut [f64], &mut [f64], &mut [f64]),
-    (b0, a1, a2, vq_now, vq_before): (f64, f64, f64, f64, f64),
-    k: &ScanlanCoef,
+/// One step of [`ScanlanCurve`]: the resonator as [`BandStep`], the quadrature
+/// `ẏ_f/b0 = ω (z cos Ω − z_{n−1})/sin Ω` and `F = c1·b0·Y1·ẏ_f/b0 + c2·y + lift`.
+pub struct CurveStep<'s> {
+    na1: f64,
+    na2: f64,
+    vq_now: f64,
+    vq_before: f64,
+    c2: f64,
     lift: f64,
-) {
-    let n = out.len();
-    let (y, yp, y1, yf1, yf2, ym2) = (
-        &y[..n],
-        &yp[..n],
-        &y1[..n],
-        &mut yf1[..n],
-        &mut yf2[..n],
-        &mut ym2[..n],
-    );
-    for i in 0..n {
-        let yf = b0 * (y[i] - ym2[i]) - a1 * yf1[i] - a2 * yf2[i];
-        let vf = vq_now * yf - vq_before * yf1[i];
-        out[i] = k.c1 * y1[i] * vf + k.c2 * y[i] + lift;
-        // The newest y_f over the oldest; the caller swaps the two arrays.
-        yf2[i] = yf;
-        ym2[i] = yp[i];
+    gain: &'s [f64],
+    z1: &'s [f64],
+    z2: &'s mut [f64],
+    ym2: &'s mut [f64],
+}
+
+impl WindStep for CurveStep<'_> {
+    #[inline(always)]
+    fn at<const FMA: bool>(&mut self, i: usize, y: f64, yp: f64) -> f64 {
+        let z1 = self.z1[i];
+        let z = madd::<FMA>(
+            self.na1,
+            z1,
+            madd::<FMA>(self.na2, self.z2[i], y - self.ym2[i]),
+        );
+        self.z2[i] = z;
+        self.ym2[i] = yp;
+        let vf = madd::<FMA>(self.vq_now, z, -(self.vq_before * z1));
+        madd::<FMA>(self.gain[i], vf, madd::<FMA>(self.c2, y, self.lift))
     }
 }

@@ -4,7 +4,7 @@
 
 use super::power_curve::PowerCurve;
 use crate::check::{Check, SceneError};
-use crate::kernel::loads::WindForce;
+use crate::kernel::loads::{WindForce, WindStep};
 use crate::rng::splitmix64_unit;
 use serde::{Deserialize, Serialize};
 
@@ -314,20 +314,38 @@ impl WakeOscillator {
 
 impl WindForce for WakeOscillator {
     const ACTIVE: bool = true;
+    type Step<'s> = WakeStep<'s>;
     #[inline(always)]
-    fn forces(&mut self, _t_s: f64, y: &[f64], yp: &[f64], out: &mut [f64]) {
-        let k = self.k;
-        let n = out.len();
-        let (y, yp) = (&y[..n], &yp[..n]);
-        let (q1, q2, ym2) = (&mut self.q1[..n], &mut self.q2[..n], &mut self.ym2[..n]);
-        for i in 0..n {
-            let acc = (y[i] - 2.0 * yp[i] + ym2[i]) * k.inv_dt2;
-            let q = k.wake_step(q1[i], q2[i], acc);
-            let v = (y[i] - yp[i]) * k.inv_dt;
-            out[i] = k.lift_n * q - k.damp_n_s_per_m * v;
-            q2[i] = q1[i];
-            q1[i] = q;
-            ym2[i] = yp[i];
+    fn begin(&mut self, _t_s: f64, y: &[f64], _yp: &[f64]) -> WakeStep<'_> {
+        let n = y.len();
+        WakeStep {
+            k: self.k,
+            q1: &mut self.q1[..n],
+            q2: &mut self.q2[..n],
+            ym2: &mut self.ym2[..n],
         }
+    }
+}
+
+/// One step of [`WakeOscillator`] (its own arithmetic on every instruction set: no fused
+/// multiply-adds).
+pub struct WakeStep<'s> {
+    k: WakeCoef,
+    q1: &'s mut [f64],
+    q2: &'s mut [f64],
+    ym2: &'s mut [f64],
+}
+
+impl WindStep for WakeStep<'_> {
+    #[inline(always)]
+    fn at<const FMA: bool>(&mut self, i: usize, y: f64, yp: f64) -> f64 {
+        let k = &self.k;
+        let acc = (y - 2.0 * yp + self.ym2[i]) * k.inv_dt2;
+        let q = k.wake_step(self.q1[i], self.q2[i], acc);
+        let v = (y - yp) * k.inv_dt;
+        self.q2[i] = self.q1[i];
+        self.q1[i] = q;
+        self.ym2[i] = yp;
+        k.lift_n * q - k.damp_n_s_per_m * v
     }
 }
