@@ -8,7 +8,7 @@ use aeolian_solver::kernel::chain::Chain;
 use aeolian_solver::kernel::chain3::Chain3;
 use aeolian_solver::kernel::loads::WindForce;
 use aeolian_solver::kernel::loads::{NoLoads, NoWind};
-use aeolian_solver::kernel::reference::ReferenceChain;
+use aeolian_solver::kernel::reference::{HandTuned, ReferenceChain};
 use aeolian_solver::kernel::relax::{relax, StaticLoad};
 use aeolian_solver::kernel::{
     coef::{Coef, PowerSums},
@@ -171,42 +171,118 @@ fn main() {
             ))
         })
     };
+    // The hand-tuned single-pass loop (kernel/reference.rs) with `it` Newton iterations, bare,
+    // measuring every 9th step as the kernel does.
+    let hand = |isa: Isa, it: usize| {
+        let ch = initial_chain(&scene);
+        let mut h = HandTuned::new(&ch, &Coef::new(dt, mu, ch.mass_kg));
+        let t = Instant::now();
+        let pd = h.advance(isa, it, steps, 9);
+        let s = t.elapsed().as_secs_f64();
+        std::hint::black_box((&h.y, pd));
+        s
+    };
     println!(
-        "{:<22} {:>14} {:>10} {:>16} {:>10}",
-        "kernel", "with wind", "vs plain", "bare (no wind)", "wind cost"
+        "{:<28} {:>14} {:>10} {:>16} {:>10} {:>12}",
+        "kernel", "with wind", "vs plain", "bare (no wind)", "wind cost", "vs hand bare"
     );
     for isa in [Isa::Baseline, Isa::Avx2, Isa::Avx512] {
         if !isa.available() {
-            println!("{:<22} {:>14}", format!("kernel {}", isa.name()), "n/a");
+            println!("{:<28} {:>14}", format!("kernel {}", isa.name()), "n/a");
             continue;
         }
-        let (mut tw, mut tb, mut uw, mut ub) =
-            (f64::INFINITY, f64::INFINITY, f64::INFINITY, f64::INFINITY);
+        let fused = isa != Isa::Baseline;
+        let mut t = [f64::INFINITY; 6];
         for _ in 0..15 {
-            tw = tw.min(kernel(isa));
-            tb = tb.min(bare(isa));
-            if isa != Isa::Baseline {
-                uw = uw.min(wind_unfused(isa));
-                ub = ub.min(bare_unfused(isa));
+            t[0] = t[0].min(kernel(isa));
+            t[1] = t[1].min(bare(isa));
+            if fused {
+                t[2] = t[2].min(wind_unfused(isa));
+                t[3] = t[3].min(bare_unfused(isa));
+                t[4] = t[4].min(hand(isa, 2));
+                t[5] = t[5].min(hand(isa, 1));
             }
         }
-        if isa != Isa::Baseline {
+        let [tw, tb, uw, ub, h2, h1] = t;
+        if fused {
             println!(
-                "{:<22} {:>14.3e} {:>10.2} {:>16.3e} {:>9.1}%",
-                format!("{} sqrt/div (before)", isa.name()),
+                "{:<28} {:>14.3e} {:>10.2} {:>16.3e} {:>9.1}%",
+                format!("{} sqrt/div (old bare)", isa.name()),
                 work / uw,
                 t_plain / uw,
                 work / ub,
                 100.0 * (uw / ub - 1.0)
             );
+            for (name, th) in [("2 Newton", h2), ("1 Newton", h1)] {
+                println!(
+                    "{:<28} {:>14} {:>10} {:>16.3e}",
+                    format!("hand-tuned {}, {name}", isa.name()),
+                    "",
+                    "",
+                    work / th
+                );
+            }
         }
         println!(
-            "{:<22} {:>14.3e} {:>10.2} {:>16.3e} {:>9.1}%",
+            "{:<28} {:>14.3e} {:>10.2} {:>16.3e} {:>9.1}% {:>12}",
             format!("kernel {}", isa.name()),
             work / tw,
             t_plain / tw,
             work / tb,
-            100.0 * (tw / tb - 1.0)
+            100.0 * (tw / tb - 1.0),
+            if fused {
+                format!("{:.3} ({:.3})", h2 / tb, h1 / tb)
+            } else {
+                String::new()
+            }
+        );
+    }
+    // The hand-tuned loops against the kernel over 1 s of mode 81 at 1 mm (the check).
+    {
+        let isa = Isa::detect();
+        let ms = Scene::from_toml_str(
+            SCENE,
+            "examples/paper.toml",
+            &[
+                ("initial.kind".into(), "\"mode\"".into()),
+                ("initial.mode".into(), "81".into()),
+                ("initial.amplitude_m".into(), "1e-3".into()),
+            ],
+        )
+        .expect("mode scene");
+        let mut ch = initial_chain(&ms);
+        let co = Coef::new(dt, mu, ch.mass_kg);
+        let mut hands: Vec<HandTuned> = (0..2).map(|_| HandTuned::new(&ch, &co)).collect();
+        let n1s = (1.0 / dt).round() as usize;
+        let mut fw = vec![0.0; ch.elements() - 1];
+        let mut sums = PowerSums::default();
+        advance(
+            isa,
+            &mut ch,
+            &mut NoWind,
+            &mut NoLoads,
+            &mut fw,
+            &co,
+            0.0,
+            n1s,
+            false,
+            &mut sums,
+        );
+        for (h, it) in hands.iter_mut().zip([2, 1]) {
+            h.advance(isa, it, n1s, usize::MAX);
+        }
+        let dev = |h: &HandTuned| {
+            h.y.iter()
+                .zip(&ch.y)
+                .chain(h.x.iter().zip(&ch.x))
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0f64, f64::max)
+        };
+        println!(
+            "hand-tuned against the kernel ({}), 1 s of mode 81 at 1 mm: largest difference 2 Newton {:.1e} m, 1 Newton {:.1e} m",
+            isa.name(),
+            dev(&hands[0]),
+            dev(&hands[1])
         );
     }
     println!("(detected: {})", Isa::detect().name());
