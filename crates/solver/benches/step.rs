@@ -157,7 +157,8 @@ fn main() {
         1.0
     );
     // The bare step (no wind) and the step with the band-limited wind, per instruction set,
-    // interleaved, best of five each; the wind's extra cost is its share of the bare step's time.
+    // interleaved with the sqrt/div step and the hand-tuned loops, best of 21 each; the wind's
+    // extra cost is its share of the bare step's time.
     let bare = |isa: Isa| timed(isa, &mut |_: &Chain| stepper(NoWind));
     let bare_unfused = |isa: Isa| timed(isa, &mut |_: &Chain| unfused(NoWind));
     let wind_unfused = |isa: Isa| {
@@ -193,7 +194,7 @@ fn main() {
         }
         let fused = isa != Isa::Baseline;
         let mut t = [f64::INFINITY; 6];
-        for _ in 0..15 {
+        for _ in 0..21 {
             t[0] = t[0].min(kernel(isa));
             t[1] = t[1].min(bare(isa));
             if fused {

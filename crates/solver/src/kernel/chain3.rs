@@ -164,7 +164,7 @@ pub fn step3<W: WindForce, const MEASURE: bool, const FMA: bool>(
             fz[j] = s * dz;
         }
     }
-    let mut ws = wind.begin(t_s, &b.c.y[1..ne], &b.c.yp[1..ne]);
+    let mut ws = wind.begin(t_s, 1.0, &b.c.y[1..ne], &b.c.yp[1..ne]);
     let (a, bb, c) = (co.a, co.b, co.c);
     let (ly, lz) = (b.load_y_n, b.load_z_n);
     let ch = &mut b.c;

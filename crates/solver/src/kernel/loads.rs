@@ -17,9 +17,10 @@ pub trait WindForce {
     type Step<'s>: WindStep
     where
         Self: 's;
-    /// Starts the step at `t_s` on the interior particles' y at steps n (`y`) and n−1 (`yp`)
-    /// (what must see every particle before any force, such as a table look-up, happens here).
-    fn begin(&mut self, t_s: f64, y: &[f64], yp: &[f64]) -> Self::Step<'_>;
+    /// Starts the step at `t_s` on the interior particles' y at steps n (`y`) and n−1 (`yp`),
+    /// its forces multiplied by `scale` (what must see every particle before any force, such as
+    /// a table look-up, happens here).
+    fn begin(&mut self, t_s: f64, scale: f64, y: &[f64], yp: &[f64]) -> Self::Step<'_>;
     /// Ends the step (after every particle's [`WindStep::at`]).
     fn end(&mut self) {}
     /// Writes the wind force on each interior particle at step n (N) into `out`, from the
@@ -28,7 +29,7 @@ pub trait WindForce {
     fn forces(&mut self, t_s: f64, y: &[f64], yp: &[f64], out: &mut [f64]) {
         let n = out.len();
         let (y, yp) = (&y[..n], &yp[..n]);
-        let mut s = self.begin(t_s, y, yp);
+        let mut s = self.begin(t_s, 1.0, y, yp);
         for i in 0..n {
             out[i] = s.at::<false>(i, y[i], yp[i]);
         }
@@ -37,12 +38,30 @@ pub trait WindForce {
     }
 }
 
-/// The force of a [`WindForce`] on one particle within a step.
+/// The force of a [`WindForce`] on one particle within a step, times the step's scale.
 pub trait WindStep {
-    /// The force on interior particle `i` (N) from its y at steps n and n−1; advances its state.
-    /// Velocity terms use the lagged velocity (d_n − d_{n−1})/Δt (docs/physics.md §2). `FMA`:
-    /// whether a·b + c may be one fused instruction (it is on every ISA that passes `true`).
+    /// The scaled force on interior particle `i` from its y at steps n and n−1; advances its
+    /// state. Velocity terms use the lagged velocity (d_n − d_{n−1})/Δt (docs/physics.md §2).
+    /// `FMA`: whether a·b + c may be one fused instruction (it is on every ISA that passes `true`).
     fn at<const FMA: bool>(&mut self, i: usize, y: f64, yp: f64) -> f64;
+    /// Whether this step's terms that most scenes leave at zero (a displacement term, a forced
+    /// term) are zero: the caller then runs [`WindStep::add`] with `LEAN`, which may skip them.
+    #[inline(always)]
+    fn lean(&self) -> bool {
+        false
+    }
+    /// `acc` plus the scaled force of [`WindStep::at`] (a model may fold the sum into its last
+    /// multiply-add).
+    #[inline(always)]
+    fn add<const FMA: bool, const LEAN: bool>(
+        &mut self,
+        i: usize,
+        y: f64,
+        yp: f64,
+        acc: f64,
+    ) -> f64 {
+        acc + self.at::<FMA>(i, y, yp)
+    }
 }
 
 /// No wind.
@@ -52,7 +71,7 @@ impl WindForce for NoWind {
     const ACTIVE: bool = false;
     type Step<'s> = NoWind;
     #[inline(always)]
-    fn begin(&mut self, _t_s: f64, _y: &[f64], _yp: &[f64]) -> NoWind {
+    fn begin(&mut self, _t_s: f64, _scale: f64, _y: &[f64], _yp: &[f64]) -> NoWind {
         NoWind
     }
     #[inline(always)]

@@ -48,25 +48,25 @@ pub fn step<W: WindForce, const MEASURE: bool, const FMA: bool>(
     }
     let ne = ch.elements();
     let n = ne - 1;
-    let mut ws = wind.begin(t_s, &ch.y[1..ne], &ch.yp[1..ne]);
+    // With FMA the bar forces are a·N·e and the wind's are scaled alike.
+    let scale = if FMA { co.a } else { 1.0 };
+    let mut ws = wind.begin(t_s, scale, &ch.y[1..ne], &ch.yp[1..ne]);
     let (fxl, fxr, fyl, fyr) = (&ch.fx[..n], &ch.fx[1..ne], &ch.fy[..n], &ch.fy[1..ne]);
     let (x, y) = (&ch.x[1..ne], &ch.y[1..ne]);
     let (xp, yp) = (&mut ch.xp[1..ne], &mut ch.yp[1..ne]);
     let (pd_terms, pw_terms) = (&mut ch.power[..n], &mut fw[..n]);
-    update::<_, MEASURE, FMA>(
-        W::ACTIVE,
-        &mut ws,
-        [fxl, fxr, fyl, fyr, x, y],
-        [xp, yp],
-        [pd_terms, pw_terms],
-        co,
-    );
+    let args = ([fxl, fxr, fyl, fyr, x, y], [xp, yp], [pd_terms, pw_terms]);
+    if ws.lean() {
+        update::<_, MEASURE, FMA, true>(W::ACTIVE, &mut ws, args, co);
+    } else {
+        update::<_, MEASURE, FMA, false>(W::ACTIVE, &mut ws, args, co);
+    }
     drop(ws);
     wind.end();
     if MEASURE {
         let pd = lane_sum(&ch.power[..n], &ch.power[..n], |v2, _| v2);
         let pw = if W::ACTIVE {
-            lane_sum(&fw[..n], &fw[..n], |p, _| p)
+            lane_sum(&fw[..n], &fw[..n], |p, _| p) / scale
         } else {
             0.0
         };
@@ -158,14 +158,18 @@ fn newton_bars<const ITER: usize>(
 /// y_{n−1}, overwritten with step n+1), the wind force of each particle from `ws`; on a measuring
 /// step each particle's |v|² and wind power go into `pd`, `pw` (summed after in fixed lanes, so
 /// that the loop vectorises and the sums are the same on every instruction set). With `FMA` the
-/// bar forces are a·N·e.
+/// bar and wind forces are times a, the wind's added by [`WindStep::add`] (its power from the
+/// sum less the bar force); `LEAN` as [`WindStep::lean`] said for this step.
 #[inline(always)]
-fn update<S: WindStep, const MEASURE: bool, const FMA: bool>(
+#[allow(clippy::type_complexity)]
+fn update<S: WindStep, const MEASURE: bool, const FMA: bool, const LEAN: bool>(
     wind: bool,
     ws: &mut S,
-    [fxl, fxr, fyl, fyr, x, y]: [&[f64]; 6],
-    [xp, yp]: [&mut [f64]; 2],
-    [pd, pw]: [&mut [f64]; 2],
+    ([fxl, fxr, fyl, fyr, x, y], [xp, yp], [pd, pw]): (
+        [&[f64]; 6],
+        [&mut [f64]; 2],
+        [&mut [f64]; 2],
+    ),
     co: &Coef,
 ) {
     let n = xp.len();
@@ -184,32 +188,37 @@ fn update<S: WindStep, const MEASURE: bool, const FMA: bool>(
     let half_inv_dt = 0.5 / co.dt_s;
     for i in 0..n {
         let fx = fxr[i] - fxl[i];
-        let mut fy = fyr[i] - fyl[i];
-        let f = if wind {
-            ws.at::<FMA>(i, y[i], yp[i])
-        } else {
-            0.0
-        };
-        let (xn, yn) = if FMA {
-            // fx, fy are a·F already: d_{n+1} = a·F − c·d_{n−1} + b·d_n.
-            if wind {
-                fy = a.mul_add(f, fy);
-            }
+        let fb = fyr[i] - fyl[i];
+        let (xn, yn, fw) = if FMA {
+            // fx, fb are a·F already, and so is the wind's: d_{n+1} = a·F − c·d_{n−1} + b·d_n.
+            let fy = if wind {
+                ws.add::<FMA, LEAN>(i, y[i], yp[i], fb)
+            } else {
+                fb
+            };
             (
                 b.mul_add(x[i], c.mul_add(-xp[i], fx)),
                 b.mul_add(y[i], c.mul_add(-yp[i], fy)),
+                fy - fb,
             )
         } else {
-            if wind {
-                fy += f;
-            }
-            (a * fx + b * x[i] - c * xp[i], a * fy + b * y[i] - c * yp[i])
+            let f = if wind {
+                ws.at::<FMA>(i, y[i], yp[i])
+            } else {
+                0.0
+            };
+            let fy = fb + f;
+            (
+                a * fx + b * x[i] - c * xp[i],
+                a * fy + b * y[i] - c * yp[i],
+                f,
+            )
         };
         if MEASURE {
             let vx = (xn - xp[i]) * half_inv_dt;
             let vy = (yn - yp[i]) * half_inv_dt;
             if wind {
-                pw[i] = f * vy;
+                pw[i] = fw * vy;
             }
             pd[i] = vx * vx + vy * vy;
         }

@@ -162,7 +162,7 @@ pub fn string_step<W: WindForce, const MEASURE: bool, const FMA: bool>(
     // The bar scratch `fx` (unused by this tier) holds the bars' Δy.
     let tension = s.h0_n + s.k_span_n_per_m * stretch_into(&ch.y, &mut ch.fx, ch.l0_m);
     s.tension_n = tension;
-    let mut ws = wind.begin(t_s, &ch.y[1..ne], &ch.yp[1..ne]);
+    let mut ws = wind.begin(t_s, 1.0, &ch.y[1..ne], &ch.yp[1..ne]);
     let g = tension / ch.l0_m;
     let (dl, dr) = (&ch.fx[..n], &ch.fx[1..ne]);
     // On a measuring step the central velocity of every particle goes into the bar scratch

@@ -303,19 +303,20 @@ impl WindForce for ScanlanLiteral {
     const ACTIVE: bool = true;
     type Step<'s> = LiteralStep;
     #[inline(always)]
-    fn begin(&mut self, t_s: f64, _y: &[f64], _yp: &[f64]) -> LiteralStep {
+    fn begin(&mut self, t_s: f64, scale: f64, _y: &[f64], _yp: &[f64]) -> LiteralStep {
         let k = self.k;
-        let c1 = k.c1 * k.inv_dt;
+        let c1 = scale * k.c1 * k.inv_dt;
         LiteralStep {
             c1,
             ce: c1 * k.eps_over_d2,
-            c2: k.c2,
-            lift: k.lift(t_s),
+            c2: scale * k.c2,
+            lift: scale * k.lift(t_s),
         }
     }
 }
 
-/// One step of [`ScanlanLiteral`]: `F = (y − y_{n−1})·(C − Cε/D²·y²) + c2·y + lift`, C = c1/Δt.
+/// One step of [`ScanlanLiteral`]: `F = (y − y_{n−1})·(C − Cε/D²·y²) + c2·y + lift`, C = c1/Δt
+/// (all times the step's scale).
 pub struct LiteralStep {
     c1: f64,
     ce: f64,
@@ -328,6 +329,26 @@ impl WindStep for LiteralStep {
     fn at<const FMA: bool>(&mut self, _i: usize, y: f64, yp: f64) -> f64 {
         let g = madd::<FMA>(-(self.ce * y), y, self.c1);
         madd::<FMA>(y - yp, g, madd::<FMA>(self.c2, y, self.lift))
+    }
+    #[inline(always)]
+    fn lean(&self) -> bool {
+        self.c2 == 0.0 && self.lift == 0.0
+    }
+    #[inline(always)]
+    fn add<const FMA: bool, const LEAN: bool>(
+        &mut self,
+        _i: usize,
+        y: f64,
+        yp: f64,
+        acc: f64,
+    ) -> f64 {
+        let g = madd::<FMA>(-(self.ce * y), y, self.c1);
+        let rest = if LEAN {
+            acc
+        } else {
+            madd::<FMA>(self.c2, y, acc + self.lift)
+        };
+        madd::<FMA>(y - yp, g, rest)
     }
 }
 
@@ -382,18 +403,18 @@ impl WindForce for ScanlanBand {
     const ACTIVE: bool = true;
     type Step<'s> = BandStep<'s>;
     #[inline(always)]
-    fn begin(&mut self, t_s: f64, y: &[f64], _yp: &[f64]) -> BandStep<'_> {
+    fn begin(&mut self, t_s: f64, scale: f64, y: &[f64], _yp: &[f64]) -> BandStep<'_> {
         let k = self.k;
         let n = y.len();
         // F = c1 (1 − ε y_f²/D²) ẏ_f with y_f = b0·z and ẏ_f = b0 (z − z_{n−1})/Δt.
-        let cc = k.c1 * self.b0 * k.inv_dt;
+        let cc = scale * k.c1 * self.b0 * k.inv_dt;
         BandStep {
             na1: -self.a1,
             na2: -self.a2,
             cc,
             ce: cc * k.eps_over_d2 * self.b0 * self.b0,
-            c2: k.c2,
-            lift: k.lift(t_s),
+            c2: scale * k.c2,
+            lift: scale * k.lift(t_s),
             z1: &self.z1[..n],
             z2: &mut self.z2[..n],
             ym2: &mut self.ym2[..n],
@@ -407,7 +428,8 @@ impl WindForce for ScanlanBand {
 }
 
 /// One step of [`ScanlanBand`]: the resonator `z = (y − y_{n−2}) − a1 z_{n−1} − a2 z_{n−2}` and
-/// `F = (z − z_{n−1})·(C − Cε b0²/D²·z²) + c2·y + lift`, C = c1·b0/Δt (docs/physics.md §3.1).
+/// `F = (z − z_{n−1})·(C − Cε b0²/D²·z²) + c2·y + lift`, C = c1·b0/Δt (docs/physics.md §3.1), all
+/// times the step's scale.
 pub struct BandStep<'s> {
     na1: f64,
     na2: f64,
@@ -433,6 +455,34 @@ impl WindStep for BandStep<'_> {
         self.ym2[i] = yp;
         let g = madd::<FMA>(-(self.ce * z), z, self.cc);
         madd::<FMA>(z - z1, g, madd::<FMA>(self.c2, y, self.lift))
+    }
+    #[inline(always)]
+    fn lean(&self) -> bool {
+        self.c2 == 0.0 && self.lift == 0.0
+    }
+    #[inline(always)]
+    fn add<const FMA: bool, const LEAN: bool>(
+        &mut self,
+        i: usize,
+        y: f64,
+        yp: f64,
+        acc: f64,
+    ) -> f64 {
+        let z1 = self.z1[i];
+        let z = madd::<FMA>(
+            self.na1,
+            z1,
+            madd::<FMA>(self.na2, self.z2[i], y - self.ym2[i]),
+        );
+        self.z2[i] = z;
+        self.ym2[i] = yp;
+        let g = madd::<FMA>(-(self.ce * z), z, self.cc);
+        let rest = if LEAN {
+            acc
+        } else {
+            madd::<FMA>(self.c2, y, acc + self.lift)
+        };
+        madd::<FMA>(z - z1, g, rest)
     }
 }
 
@@ -516,7 +566,7 @@ impl WindForce for ScanlanCurve {
     const ACTIVE: bool = true;
     type Step<'s> = CurveStep<'s>;
     #[inline(always)]
-    fn begin(&mut self, t_s: f64, y: &[f64], _yp: &[f64]) -> CurveStep<'_> {
+    fn begin(&mut self, t_s: f64, scale: f64, y: &[f64], _yp: &[f64]) -> CurveStep<'_> {
         let k = self.k;
         let (na1, na2) = (-self.a1, -self.a2);
         let n = y.len();
@@ -544,10 +594,10 @@ impl WindForce for ScanlanCurve {
         CurveStep {
             na1,
             na2,
-            vq_now: self.vq_now,
-            vq_before: self.vq_before,
-            c2: k.c2,
-            lift: k.lift(t_s),
+            vq_now: scale * self.vq_now,
+            vq_before: scale * self.vq_before,
+            c2: scale * k.c2,
+            lift: scale * k.lift(t_s),
             gain,
             z1,
             z2,
@@ -561,7 +611,8 @@ impl WindForce for ScanlanCurve {
 }
 
 /// One step of [`ScanlanCurve`]: the resonator as [`BandStep`], the quadrature
-/// `ẏ_f/b0 = ω (z cos Ω − z_{n−1})/sin Ω` and `F = c1·b0·Y1·ẏ_f/b0 + c2·y + lift`.
+/// `ẏ_f/b0 = ω (z cos Ω − z_{n−1})/sin Ω` and `F = c1·b0·Y1·ẏ_f/b0 + c2·y + lift`, all times the
+/// step's scale (which the quadrature's constants carry).
 pub struct CurveStep<'s> {
     na1: f64,
     na2: f64,
@@ -588,5 +639,33 @@ impl WindStep for CurveStep<'_> {
         self.ym2[i] = yp;
         let vf = madd::<FMA>(self.vq_now, z, -(self.vq_before * z1));
         madd::<FMA>(self.gain[i], vf, madd::<FMA>(self.c2, y, self.lift))
+    }
+    #[inline(always)]
+    fn lean(&self) -> bool {
+        self.c2 == 0.0 && self.lift == 0.0
+    }
+    #[inline(always)]
+    fn add<const FMA: bool, const LEAN: bool>(
+        &mut self,
+        i: usize,
+        y: f64,
+        yp: f64,
+        acc: f64,
+    ) -> f64 {
+        let z1 = self.z1[i];
+        let z = madd::<FMA>(
+            self.na1,
+            z1,
+            madd::<FMA>(self.na2, self.z2[i], y - self.ym2[i]),
+        );
+        self.z2[i] = z;
+        self.ym2[i] = yp;
+        let vf = madd::<FMA>(self.vq_now, z, -(self.vq_before * z1));
+        let rest = if LEAN {
+            acc
+        } else {
+            madd::<FMA>(self.c2, y, acc + self.lift)
+        };
+        madd::<FMA>(self.gain[i], vf, rest)
     }
 }

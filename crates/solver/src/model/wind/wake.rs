@@ -316,10 +316,11 @@ impl WindForce for WakeOscillator {
     const ACTIVE: bool = true;
     type Step<'s> = WakeStep<'s>;
     #[inline(always)]
-    fn begin(&mut self, _t_s: f64, y: &[f64], _yp: &[f64]) -> WakeStep<'_> {
+    fn begin(&mut self, _t_s: f64, scale: f64, y: &[f64], _yp: &[f64]) -> WakeStep<'_> {
         let n = y.len();
         WakeStep {
             k: self.k,
+            scale,
             q1: &mut self.q1[..n],
             q2: &mut self.q2[..n],
             ym2: &mut self.ym2[..n],
@@ -331,6 +332,7 @@ impl WindForce for WakeOscillator {
 /// multiply-adds).
 pub struct WakeStep<'s> {
     k: WakeCoef,
+    scale: f64,
     q1: &'s mut [f64],
     q2: &'s mut [f64],
     ym2: &'s mut [f64],
@@ -346,6 +348,6 @@ impl WindStep for WakeStep<'_> {
         self.q2[i] = self.q1[i];
         self.q1[i] = q;
         self.ym2[i] = yp;
-        k.lift_n * q - k.damp_n_s_per_m * v
+        (k.lift_n * q - k.damp_n_s_per_m * v) * self.scale
     }
 }
