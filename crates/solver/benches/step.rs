@@ -1,5 +1,5 @@
 //! `make bench`: particle-steps per second of the time loop on the paper's case (300 elements of
-//! 1 m, Δt = 1e-4 s, band-limited Scanlan wind, the paper's damping; 30 000 steps, short so that
+//! 1 m, Δt = 1e-4 s, band-limited Scanlan wind, the paper's damping; 6 000 steps, short so that
 //! the best of many repetitions is one the shared machine did not interrupt), against a plain,
 //! straightforward implementation of the same step, measured in the same run. Best of several
 //! repetitions, since these machines are shared and noisy: quote the ratios.
@@ -33,7 +33,9 @@ fn main() {
         &[("initial.kind".into(), "\"random\"".into())],
     )
     .expect("paper scene");
-    let steps = 30_000usize;
+    // Short runs, many of them: on a shared machine the best of many short runs is one that ran
+    // uninterrupted.
+    let steps = 6_000usize;
     let dt = scene.time.step_s;
     let f_st = scene.strouhal_frequency_hz().unwrap();
     let mu = damping::mass_proportional_rate(
@@ -144,7 +146,7 @@ fn main() {
     };
 
     let work = (np * steps) as f64;
-    let t_plain = best_of(9, plain);
+    let t_plain = best_of(21, plain);
     println!("paper case: {} particles, {steps} steps, dt = {dt:e} s, band-limited scanlan wind, paper damping", np);
     println!(
         "{:<22} {:>14} {:>10}",
@@ -157,7 +159,7 @@ fn main() {
         1.0
     );
     // The bare step (no wind) and the step with the band-limited wind, per instruction set,
-    // interleaved with the sqrt/div step and the hand-tuned loops, best of 21 each; the wind's
+    // interleaved with the sqrt/div step and the hand-tuned loops, best of 41 each; the wind's
     // extra cost is its share of the bare step's time.
     let bare = |isa: Isa| timed(isa, &mut |_: &Chain| stepper(NoWind));
     let bare_unfused = |isa: Isa| timed(isa, &mut |_: &Chain| unfused(NoWind));
@@ -194,7 +196,7 @@ fn main() {
         }
         let fused = isa != Isa::Baseline;
         let mut t = [f64::INFINITY; 6];
-        for _ in 0..21 {
+        for _ in 0..41 {
             t[0] = t[0].min(kernel(isa));
             t[1] = t[1].min(bare(isa));
             if fused {
@@ -289,7 +291,7 @@ fn main() {
     println!("(detected: {})", Isa::detect().name());
 
     // The 3-D kernel on the same case, hanging at its sag (gravity, dynamic relaxation first)
-    // with the lateral drag on, against the 2-D kernel, interleaved and best of five each.
+    // with the lateral drag on, against the 2-D kernel, interleaved and best of 31 each.
     let mut sagged = Chain3::from_chain(initial_chain(&scene));
     let c = &scene.conductor;
     relax(
@@ -337,7 +339,7 @@ fn main() {
     };
     let isa = Isa::detect();
     let (mut t2, mut t3) = (f64::INFINITY, f64::INFINITY);
-    for _ in 0..15 {
+    for _ in 0..31 {
         t2 = t2.min(kernel(isa));
         t3 = t3.min(kernel3(isa));
     }
@@ -349,9 +351,9 @@ fn main() {
         t2 / t3
     );
     // The curve-following wind (docs/physics.md §3.4) against the band-limited constant-Y1 wind,
-    // interleaved, best of five each.
+    // interleaved, best of 31 each.
     let (mut tb, mut tc) = (f64::INFINITY, f64::INFINITY);
-    for _ in 0..15 {
+    for _ in 0..31 {
         tb = tb.min(timed(isa, &mut |ch: &Chain| band(ch)));
         tc = tc.min(timed(isa, &mut |ch: &Chain| curve(ch)));
     }

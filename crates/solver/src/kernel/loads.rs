@@ -7,9 +7,10 @@ use crate::kernel::coef::{Coef, PowerSums};
 
 /// A distributed wind load, lumped on the interior particles by tributary length.
 ///
-/// The force is per particle ([`WindStep::at`]), so the plane kernel computes it inside its
-/// particle update: y and y_{n−1} are read once and the force is never stored. [`WindForce::forces`]
-/// gives the same forces as an array (the 3-D chain, the string tier, the wind-power drive).
+/// The force is per particle ([`WindStep::at`], [`WindStep::add`]), so the kernels compute it
+/// inside their particle updates: y and y_{n−1} are read once and the force is never stored.
+/// [`WindForce::forces`] gives the forces as an array, without fused multiply-adds (the
+/// wind-power drive, tests).
 pub trait WindForce {
     /// False for "no wind": the step then skips the wind entirely.
     const ACTIVE: bool;

@@ -15,9 +15,8 @@ pub fn stability_limit_s(element_length_m: f64, axial_wave_speed_mps: f64) -> f6
 
 /// One time step of the chain: bar forces (pass 1), then the update of every interior particle
 /// with its wind force (pass 2, the force computed there per particle and never stored; `fw`
-/// holds a measuring step's wind power terms). Point
-/// loads (dampers, the impulse) are added afterwards by the caller as `a·P`, since the update is
-/// linear in the force. Nothing allocates.
+/// holds a measuring step's wind power terms). Point loads (dampers, the impulse) are added
+/// afterwards by the caller as `a·P`, since the update is linear in the force. Nothing allocates.
 ///
 /// `FMA = false` is the square-root-and-divide step (the baseline without FMA). `FMA = true`
 /// (AVX2/AVX-512, where `mul_add` is one instruction) takes 1/l by warm-started Newton
