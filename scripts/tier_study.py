@@ -12,6 +12,13 @@ default start) and runs until steady or
 vertical plane only, so the lateral drag is left out of every sagged run, the reference's
 included).
 
+Then the damped spans: the two tiers on plane spans of 200-400 m with an FR-3 or FR-4 at each
+end (two positions each) at 1.5, 3 and 5 m/s, each on its default mesh and step, the string tier
+against the particle chain.
+
+Every run is cached by its scene text (`target/tier_study_cache.jsonl`), so an interrupted study
+resumes where it stopped.
+
     python3 scripts/tier_study.py target/release/aeolian [--quick] [--duration S]
 
 `--quick`: one wind speed (2 m/s), the λ/10 mesh only and a λ/20 reference: minutes, not hours.
@@ -104,3 +111,52 @@ print("| span | L (m) | % RTS | `auto` |")
 print("|---|---|---|---|")
 for (kind, length, pct), within in auto.items():
     print(f"| {kind} | {length:.0f} | {pct:.0f} | {'quasi-static' if within else 'dynamic'} |")
+
+# Damped spans: the two tiers on the same plane scene with a surrogate damper at each end (the
+# paper's self-damping law and wind), each on its default mesh (λ/20) and step, the Strouhal start,
+# until steady or 100 s: the string tier's error against the particle chain, by amplitude.
+if QUICK:
+    sys.exit(0)
+DAMPED = """[conductor]
+preset = "LGJ-500/45-paper"
+[span]
+length_m = {L}
+tension_pct_rts = {p}
+[wind]
+model = "scanlan"
+speed_mps = {u}
+[self_damping]
+law = "paper"
+h_c = 1000.0
+[time]
+duration_s = 100.0
+stop_when_steady = true
+[initial]
+kind = "strouhal"
+[[dampers]]
+type = "{d}"
+position_m = {x}
+mirror = true
+[model]
+axial = "{ax}"
+"""
+damped = []
+for L, p in [(200.0, 25.0), (300.0, 20.0), (400.0, 15.0)]:
+    for u in [1.5, 3.0, 5.0]:
+        for d, x in [("FR-3", 0.5), ("FR-3", 2.0), ("FR-4", 1.0), ("FR-4", 3.0)]:
+            res = {ax: RUNS.run(DAMPED.format(L=L, p=p, u=u, d=d, x=x, ax=ax)) for ax in ["dynamic", "quasi-static"]}
+            o, s = res["dynamic"]["summary"], res["quasi-static"]["summary"]
+            ea = 100 * (num(s, "amplitude_m") / num(o, "amplitude_m") - 1)
+            ef = 100 * (num(s, "frequency_hz") / num(o, "frequency_hz") - 1)
+            damped.append((L, p, u, f"{d} at {x} m", num(o, "amplitude_m", 1e3), ea, ef, o.get("stop_reason"),
+                           s.get("stop_reason"), res["dynamic"]["cpu_s"], res["quasi-static"]["cpu_s"]))
+            print(damped[-1], file=sys.stderr, flush=True)
+print()
+print("| L (m) | % RTS | U (m/s) | damper | a_eq, particle chain (mm) | string tier vs chain | frequency vs chain | stop (chain, string) | CPU (s) (chain, string) |")
+print("|---|---|---|---|---|---|---|---|---|")
+for L, p, u, d, a, ea, ef, s1, s2, c1, c2 in damped:
+    print(f"| {L:.0f} | {p:.0f} | {u} | {d} | {a:.3f} | {ea:+.2f} % | {ef:+.3f} % | {s1}, {s2} | {c1:.1f}, {c2:.1f} |")
+within = [r for r in damped if abs(r[5]) <= 1.0 and abs(r[6]) <= 1.0]
+print()
+print(f"Within 1 % in amplitude and frequency: {len(within)} of {len(damped)}; CPU, all together: "
+      f"{sum(r[9] for r in damped):.0f} s (chain) against {sum(r[10] for r in damped):.0f} s (string).")
