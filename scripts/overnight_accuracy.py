@@ -22,7 +22,7 @@ ratios and the largest and mean errors per configuration.
 import os
 import sys
 
-from study_runs import Runs, num
+from study_runs import PAPER_SPAN, Runs, num
 
 BIN = sys.argv[1] if len(sys.argv) > 1 else "target/release/aeolian"
 CACHE = os.environ.get("OVERNIGHT_ACCURACY_CACHE", "target/overnight_accuracy_cache.jsonl")
@@ -38,19 +38,6 @@ SAMPLE = [
     (300.0, 20.0, 3.0, ("FR-3", 1.0)),
     (400.0, 15.0, 5.0, ("FR-4", 2.0)),
 ]
-
-BASE = """[conductor]
-preset = "LGJ-500/45-paper"
-[span]
-length_m = {length}
-tension_pct_rts = {pct}
-[wind]
-model = "scanlan"
-speed_mps = {u}
-[self_damping]
-law = "paper"
-h_c = 1000.0
-"""
 
 CONFIGS = {
     "baseline": (
@@ -77,7 +64,7 @@ run = lambda text: RUNS.run(text)
 
 rows = []
 for length, pct, u, damper in SAMPLE:
-    scene = BASE.format(length=length, pct=pct, u=u)
+    scene = PAPER_SPAN.format(length=length, pct=pct, u=u)
     if damper:
         scene += f'[[dampers]]\ntype = "{damper[0]}"\nposition_m = {damper[1]}\nmirror = true\n'
     out = {name: run(scene + extra) for name, extra in CONFIGS.items()}

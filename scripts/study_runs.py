@@ -38,3 +38,19 @@ def num(o, key, scale=1.0):
     """A figure of a summary, NaN where it is missing or null (a failed or diverged run)."""
     v = o.get(key)
     return scale * v if isinstance(v, (int, float)) else float("nan")
+
+
+# The paper's conductor, wind model and self-damping law on a plane span: the base of the overnight
+# sweep's scenes (examples/paper.toml without its mesh, time and start).
+PAPER_SPAN = """[conductor]
+preset = "LGJ-500/45-paper"
+[span]
+length_m = {length}
+tension_pct_rts = {pct}
+[wind]
+model = "scanlan"
+speed_mps = {u}
+[self_damping]
+law = "paper"
+h_c = 1000.0
+"""

@@ -27,7 +27,7 @@ import math
 import os
 import sys
 
-from study_runs import Runs, num
+from study_runs import PAPER_SPAN, Runs, num
 
 args = [a for a in sys.argv[1:] if not a.startswith("--")]
 BIN = args[0] if args else "target/release/aeolian"
@@ -117,18 +117,7 @@ for (kind, length, pct), within in auto.items():
 # until steady or 100 s: the string tier's error against the particle chain, by amplitude.
 if QUICK:
     sys.exit(0)
-DAMPED = """[conductor]
-preset = "LGJ-500/45-paper"
-[span]
-length_m = {L}
-tension_pct_rts = {p}
-[wind]
-model = "scanlan"
-speed_mps = {u}
-[self_damping]
-law = "paper"
-h_c = 1000.0
-[time]
+DAMPED = PAPER_SPAN + """[time]
 duration_s = 100.0
 stop_when_steady = true
 [initial]
@@ -144,7 +133,7 @@ damped = []
 for L, p in [(200.0, 25.0), (300.0, 20.0), (400.0, 15.0)]:
     for u in [1.5, 3.0, 5.0]:
         for d, x in [("FR-3", 0.5), ("FR-3", 2.0), ("FR-4", 1.0), ("FR-4", 3.0)]:
-            res = {ax: RUNS.run(DAMPED.format(L=L, p=p, u=u, d=d, x=x, ax=ax)) for ax in ["dynamic", "quasi-static"]}
+            res = {ax: RUNS.run(DAMPED.format(length=L, pct=p, u=u, d=d, x=x, ax=ax)) for ax in ["dynamic", "quasi-static"]}
             o, s = res["dynamic"]["summary"], res["quasi-static"]["summary"]
             ea = 100 * (num(s, "amplitude_m") / num(o, "amplitude_m") - 1)
             ef = 100 * (num(s, "frequency_hz") / num(o, "frequency_hz") - 1)

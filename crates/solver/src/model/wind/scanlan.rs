@@ -409,15 +409,17 @@ impl WindForce for ScanlanBand {
         // F = c1 (1 − ε y_f²/D²) ẏ_f with y_f = b0·z and ẏ_f = b0 (z − z_{n−1})/Δt.
         let cc = scale * k.c1 * self.b0 * k.inv_dt;
         BandStep {
-            na1: -self.a1,
-            na2: -self.a2,
+            res: Resonator {
+                na1: -self.a1,
+                na2: -self.a2,
+                z1: &self.z1[..n],
+                z2: &mut self.z2[..n],
+                ym2: &mut self.ym2[..n],
+            },
             cc,
             ce: cc * k.eps_over_d2 * self.b0 * self.b0,
             c2: scale * k.c2,
             lift: scale * k.lift(t_s),
-            z1: &self.z1[..n],
-            z2: &mut self.z2[..n],
-            ym2: &mut self.ym2[..n],
         }
     }
     #[inline(always)]
@@ -431,28 +433,54 @@ impl WindForce for ScanlanBand {
 /// `F = (z − z_{n−1})·(C − Cε b0²/D²·z²) + c2·y + lift`, C = c1·b0/Δt (docs/physics.md §3.1), all
 /// times the step's scale.
 pub struct BandStep<'s> {
-    na1: f64,
-    na2: f64,
+    res: Resonator<'s>,
     cc: f64,
     ce: f64,
     c2: f64,
     lift: f64,
+}
+
+/// The resonator of one step, `z = (y − y_{n−2}) − a1 z_{n−1} − a2 z_{n−2}` on z = y_f/b0, shared
+/// by [`BandStep`] and [`CurveStep`].
+struct Resonator<'s> {
+    na1: f64,
+    na2: f64,
     z1: &'s [f64],
     z2: &'s mut [f64],
     ym2: &'s mut [f64],
 }
 
-impl WindStep for BandStep<'_> {
+impl Resonator<'_> {
+    /// Advances particle `i`'s resonator on its y at steps n and n−1: returns (z_n, z_{n−1}).
     #[inline(always)]
-    fn at<const FMA: bool>(&mut self, i: usize, y: f64, yp: f64) -> f64 {
+    fn advance<const FMA: bool>(&mut self, i: usize, y: f64, yp: f64) -> (f64, f64) {
         let z1 = self.z1[i];
         let z = madd::<FMA>(
             self.na1,
             z1,
             madd::<FMA>(self.na2, self.z2[i], y - self.ym2[i]),
         );
+        // The newest z over the oldest; the caller swaps the two arrays.
         self.z2[i] = z;
         self.ym2[i] = yp;
+        (z, z1)
+    }
+}
+
+/// `acc` plus the displacement and forced terms c2·y + lift (`acc` alone when `LEAN`: both zero).
+#[inline(always)]
+fn rest<const FMA: bool, const LEAN: bool>(c2: f64, y: f64, lift: f64, acc: f64) -> f64 {
+    if LEAN {
+        acc
+    } else {
+        madd::<FMA>(c2, y, acc + lift)
+    }
+}
+
+impl WindStep for BandStep<'_> {
+    #[inline(always)]
+    fn at<const FMA: bool>(&mut self, i: usize, y: f64, yp: f64) -> f64 {
+        let (z, z1) = self.res.advance::<FMA>(i, y, yp);
         let g = madd::<FMA>(-(self.ce * z), z, self.cc);
         madd::<FMA>(z - z1, g, madd::<FMA>(self.c2, y, self.lift))
     }
@@ -468,21 +496,9 @@ impl WindStep for BandStep<'_> {
         yp: f64,
         acc: f64,
     ) -> f64 {
-        let z1 = self.z1[i];
-        let z = madd::<FMA>(
-            self.na1,
-            z1,
-            madd::<FMA>(self.na2, self.z2[i], y - self.ym2[i]),
-        );
-        self.z2[i] = z;
-        self.ym2[i] = yp;
+        let (z, z1) = self.res.advance::<FMA>(i, y, yp);
         let g = madd::<FMA>(-(self.ce * z), z, self.cc);
-        let rest = if LEAN {
-            acc
-        } else {
-            madd::<FMA>(self.c2, y, acc + self.lift)
-        };
-        madd::<FMA>(z - z1, g, rest)
+        madd::<FMA>(z - z1, g, rest::<FMA, LEAN>(self.c2, y, self.lift, acc))
     }
 }
 
@@ -592,16 +608,18 @@ impl WindForce for ScanlanCurve {
             self.since_refresh = 0;
         }
         CurveStep {
-            na1,
-            na2,
+            res: Resonator {
+                na1,
+                na2,
+                z1,
+                z2,
+                ym2,
+            },
             vq_now: scale * self.vq_now,
             vq_before: scale * self.vq_before,
             c2: scale * k.c2,
             lift: scale * k.lift(t_s),
             gain,
-            z1,
-            z2,
-            ym2,
         }
     }
     #[inline(always)]
@@ -614,29 +632,18 @@ impl WindForce for ScanlanCurve {
 /// `ẏ_f/b0 = ω (z cos Ω − z_{n−1})/sin Ω` and `F = c1·b0·Y1·ẏ_f/b0 + c2·y + lift`, all times the
 /// step's scale (which the quadrature's constants carry).
 pub struct CurveStep<'s> {
-    na1: f64,
-    na2: f64,
+    res: Resonator<'s>,
     vq_now: f64,
     vq_before: f64,
     c2: f64,
     lift: f64,
     gain: &'s [f64],
-    z1: &'s [f64],
-    z2: &'s mut [f64],
-    ym2: &'s mut [f64],
 }
 
 impl WindStep for CurveStep<'_> {
     #[inline(always)]
     fn at<const FMA: bool>(&mut self, i: usize, y: f64, yp: f64) -> f64 {
-        let z1 = self.z1[i];
-        let z = madd::<FMA>(
-            self.na1,
-            z1,
-            madd::<FMA>(self.na2, self.z2[i], y - self.ym2[i]),
-        );
-        self.z2[i] = z;
-        self.ym2[i] = yp;
+        let (z, z1) = self.res.advance::<FMA>(i, y, yp);
         let vf = madd::<FMA>(self.vq_now, z, -(self.vq_before * z1));
         madd::<FMA>(self.gain[i], vf, madd::<FMA>(self.c2, y, self.lift))
     }
@@ -652,20 +659,8 @@ impl WindStep for CurveStep<'_> {
         yp: f64,
         acc: f64,
     ) -> f64 {
-        let z1 = self.z1[i];
-        let z = madd::<FMA>(
-            self.na1,
-            z1,
-            madd::<FMA>(self.na2, self.z2[i], y - self.ym2[i]),
-        );
-        self.z2[i] = z;
-        self.ym2[i] = yp;
+        let (z, z1) = self.res.advance::<FMA>(i, y, yp);
         let vf = madd::<FMA>(self.vq_now, z, -(self.vq_before * z1));
-        let rest = if LEAN {
-            acc
-        } else {
-            madd::<FMA>(self.c2, y, acc + self.lift)
-        };
-        madd::<FMA>(self.gain[i], vf, rest)
+        madd::<FMA>(self.gain[i], vf, rest::<FMA, LEAN>(self.c2, y, self.lift, acc))
     }
 }
