@@ -661,6 +661,10 @@ impl WindStep for CurveStep<'_> {
     ) -> f64 {
         let (z, z1) = self.res.advance::<FMA>(i, y, yp);
         let vf = madd::<FMA>(self.vq_now, z, -(self.vq_before * z1));
-        madd::<FMA>(self.gain[i], vf, rest::<FMA, LEAN>(self.c2, y, self.lift, acc))
+        madd::<FMA>(
+            self.gain[i],
+            vf,
+            rest::<FMA, LEAN>(self.c2, y, self.lift, acc),
+        )
     }
 }
