@@ -274,13 +274,7 @@ fn main() {
         for (h, it) in hands.iter_mut().zip([2, 1]) {
             h.advance(isa, it, n1s, usize::MAX);
         }
-        let dev = |h: &HandTuned| {
-            h.y.iter()
-                .zip(&ch.y)
-                .chain(h.x.iter().zip(&ch.x))
-                .map(|(a, b)| (a - b).abs())
-                .fold(0.0f64, f64::max)
-        };
+        let dev = |h: &HandTuned| h.largest_difference_m(&ch);
         println!(
             "hand-tuned against the kernel ({}), 1 s of mode 81 at 1 mm: largest difference 2 Newton {:.1e} m, 1 Newton {:.1e} m",
             isa.name(),

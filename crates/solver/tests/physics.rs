@@ -485,12 +485,7 @@ fn the_hand_tuned_loop_agrees_with_the_kernel_over_a_second_of_mode_81() {
         &mut sums,
     );
     hand.advance(isa, 2, steps, usize::MAX);
-    let worst =
-        ch.y.iter()
-            .zip(&hand.y)
-            .chain(ch.x.iter().zip(&hand.x))
-            .map(|(a, b)| (a - b).abs())
-            .fold(0.0f64, f64::max);
+    let worst = hand.largest_difference_m(&ch);
     let peak = ch.y.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     // (1 mm at the start; the standing wave's phase at 1 s leaves about 0.3 of it)
     assert!(peak > 1e-4, "the mode is still there: {peak:e}");

@@ -121,6 +121,17 @@ impl HandTuned {
         }
     }
 
+    /// The largest difference of any particle's x or y from `ch`'s, m (the agreement the bench
+    /// prints and a test asserts).
+    pub fn largest_difference_m(&self, ch: &crate::kernel::chain::Chain) -> f64 {
+        self.y
+            .iter()
+            .zip(&ch.y)
+            .chain(self.x.iter().zip(&ch.x))
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0f64, f64::max)
+    }
+
     /// `steps` steps with `iterations` (1–3) Newton iterations a bar, every `every`-th step a
     /// measuring one that sums |v|² as the kernel's does; returns that sum. Compiled for `isa`
     /// (meant for the FMA sets: the baseline calls `mul_add` in software).
