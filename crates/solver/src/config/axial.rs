@@ -6,9 +6,9 @@
 //!
 //! The tier sets the step's stability limit and default: Δx/√(EA/m) and 0.8 of it for the dynamic
 //! tier; Δx/√(T/m) (the transverse wave) for the string tier, whose default step is the smallest
-//! of 0.8 of that limit and a 60th of the period at the frequency of interest and at the highest
-//! clamp-held frequency of any damper (the central difference's time-dispersion error
-//! (πfΔt)²/6 stays below 0.05 % there).
+//! of 0.8 of that limit, a [`STRING_STEPS_PER_PERIOD`]th of the period at the frequency of
+//! interest and a [`DAMPER_STEPS_PER_PERIOD`]th at the highest clamp-held frequency of any damper
+//! (docs/physics.md §2.5).
 
 use super::initial::Initial;
 use crate::check::{Check, SceneError};
@@ -135,9 +135,19 @@ pub struct TierStep {
     pub formula: &'static str,
 }
 
+/// Steps a period of f_ref in the string tier's default step: the central difference's own
+/// frequency error (πfΔt)²/6 is then 0.071 %, inside the 0.1 % the string tier must keep against
+/// the particle chain on the same mesh, and the observers' ≥ 24 samples a period fall on every
+/// second step (docs/physics.md §2.5).
+pub const STRING_STEPS_PER_PERIOD: f64 = 48.0;
+
+/// Steps a period of the dampers' highest clamp-held frequency in the string tier's default step
+/// (the damper's own time stepping and power books need it: docs/physics.md §2.5).
+pub const DAMPER_STEPS_PER_PERIOD: f64 = 60.0;
+
 /// The stability limit and default step of `axial` on elements of `dx` m; `damper_max_hz` is the
 /// highest clamp-held frequency of the scene's dampers, which the string tier's default step also
-/// resolves with 60 steps a period (the damper's own time stepping and power books need it).
+/// resolves ([`DAMPER_STEPS_PER_PERIOD`]).
 pub fn tier_step(
     axial: AxialModel,
     dx: f64,
@@ -161,8 +171,11 @@ pub fn tier_step(
             TierStep {
                 limit_s,
                 default_s: (0.8 * limit_s)
-                    .min(1.0 / (60.0 * f_ref_hz))
-                    .min(damper_max_hz.map_or(f64::INFINITY, |f| 1.0 / (60.0 * f))),
+                    .min(1.0 / (STRING_STEPS_PER_PERIOD * f_ref_hz))
+                    .min(
+                        damper_max_hz
+                            .map_or(f64::INFINITY, |f| 1.0 / (DAMPER_STEPS_PER_PERIOD * f)),
+                    ),
                 formula: "Δx/√(T/m) (string tier)",
             }
         }

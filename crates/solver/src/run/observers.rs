@@ -22,7 +22,7 @@ const FREQ_STATIONS: [f64; 7] = [0.0731, 0.1597, 0.2711, 0.3833, 0.5279, 0.6561,
 /// form). Every filter, window and ring is set from the envelope's own rate, 1/(stride·Δt).
 ///
 /// The dynamic tier samples ≥ 64 times a period, the ring every fourth sample. The string tier's
-/// default step is a 60th of a period, where that would be every step: it samples ≥ 24 times a
+/// default step is a 48th of a period, where that would be every step: it samples ≥ 24 times a
 /// period (every second step there), and never below 2(f_top + f_ref), f_top the highest frequency
 /// its mesh carries, so that the power sums cannot alias the mesh's highest modes to a mean; its
 /// ring keeps the chain's ~16 samples a period (docs/performance.md, "The string tier against the
@@ -62,8 +62,11 @@ impl Sampling {
                 // The top mode of the discrete string under the central difference.
                 let dx = l / scene.mesh.elements as f64;
                 let f_top = (c * dt / dx).min(1.0).asin() / (std::f64::consts::PI * dt);
-                let k = every(24.0 * f_ref_hz)
-                    .min(every(2.0 * (f_top + f_ref_hz)))
+                // A default step of exactly 48 a period must give every second step: the
+                // quotient is rounded up to the nearest integer within 1e-9 first.
+                let every_q = |rate_hz: f64| (1.0 / (rate_hz * dt) + 1e-9).floor() as u64;
+                let k = every_q(24.0 * f_ref_hz)
+                    .min(every_q(2.0 * (f_top + f_ref_hz)))
                     .max(1);
                 let samples_per_period = 1.0 / (k as f64 * dt * f_ref_hz);
                 (k, ((samples_per_period / 16.0).round() as u64).max(1))
