@@ -24,6 +24,9 @@ pub enum AxialModel {
     Dynamic,
     /// The string tier: transverse motion, quasi-static axial stretch.
     QuasiStatic,
+    /// The axial-grid tier: the string tier's transverse motion with the axial displacements on a
+    /// coarse grid (kernel/axial_grid.rs).
+    AxialGrid,
 }
 
 impl AxialModel {
@@ -32,6 +35,7 @@ impl AxialModel {
         match self {
             AxialModel::Dynamic => "dynamic",
             AxialModel::QuasiStatic => "quasi-static",
+            AxialModel::AxialGrid => "axial-grid",
         }
     }
 }
@@ -43,6 +47,7 @@ pub enum AxialRequest {
     Auto,
     Dynamic,
     QuasiStatic,
+    AxialGrid,
 }
 
 /// The resolved `[model]` table.
@@ -52,6 +57,10 @@ pub struct ModelSettings {
     pub axial_requested: AxialRequest,
     /// What runs.
     pub axial: AxialModel,
+    /// `model.axial_cells`: the axial-grid tier's cells M, where given (else its default,
+    /// [`default_axial_cells`]). Left out of the canonical JSON when not given.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub axial_cells: Option<usize>,
 }
 
 impl Default for ModelSettings {
@@ -59,6 +68,7 @@ impl Default for ModelSettings {
         ModelSettings {
             axial_requested: AxialRequest::Auto,
             axial: AxialModel::Dynamic,
+            axial_cells: None,
         }
     }
 }
@@ -76,6 +86,7 @@ impl ModelSettings {
 #[serde(deny_unknown_fields)]
 pub struct RawModel {
     axial: Option<String>,
+    axial_cells: Option<i64>,
 }
 
 /// What the `auto` choice and the refusals look at.
@@ -96,15 +107,23 @@ fn auto_choice(_kind: &SceneKind) -> AxialModel {
 }
 
 /// Resolves `model.axial`.
-pub fn resolve(ck: &Check, raw: RawModel, kind: &SceneKind) -> Result<ModelSettings, SceneError> {
+pub fn resolve(
+    ck: &Check,
+    raw: RawModel,
+    kind: &SceneKind,
+    elements: usize,
+) -> Result<ModelSettings, SceneError> {
     let requested = match raw.axial.as_deref().unwrap_or("auto") {
         "auto" => AxialRequest::Auto,
         "dynamic" => AxialRequest::Dynamic,
         "quasi-static" => AxialRequest::QuasiStatic,
+        "axial-grid" => AxialRequest::AxialGrid,
         other => {
             return Err(ck.err(
                 "model.axial",
-                format!("unknown value \"{other}\"; known: auto, dynamic, quasi-static"),
+                format!(
+                    "unknown value \"{other}\"; known: auto, dynamic, quasi-static, axial-grid"
+                ),
             ))
         }
     };
@@ -112,6 +131,34 @@ pub fn resolve(ck: &Check, raw: RawModel, kind: &SceneKind) -> Result<ModelSetti
         AxialRequest::Auto => auto_choice(kind),
         AxialRequest::Dynamic => AxialModel::Dynamic,
         AxialRequest::QuasiStatic => AxialModel::QuasiStatic,
+        AxialRequest::AxialGrid => AxialModel::AxialGrid,
+    };
+    if axial == AxialModel::AxialGrid && kind.three_d {
+        let field = if kind.gravity {
+            "span.gravity"
+        } else {
+            "span.dimensions"
+        };
+        return Err(ck.err(
+            "model.axial",
+            format!("\"axial-grid\" runs plane spans only (no gravity, no lateral motion): this scene sets `{field}`; use `model.axial = \"dynamic\"` or a plane span"),
+        ));
+    }
+    let axial_cells = match raw.axial_cells {
+        None => None,
+        Some(_) if axial != AxialModel::AxialGrid => {
+            return Err(ck.err(
+                "model.axial_cells",
+                "applies to `model.axial = \"axial-grid\"` only",
+            ))
+        }
+        Some(m) if m < 1 || m as u64 > elements as u64 => {
+            return Err(ck.err(
+                "model.axial_cells",
+                format!("{m} cells on {elements} elements: allowed 1 ≤ axial_cells ≤ {elements}"),
+            ))
+        }
+        Some(m) => Some(m as usize),
     };
     if axial == AxialModel::QuasiStatic && kind.three_d && kind.drag_coefficient > 0.0 {
         return Err(ck.err(
@@ -122,6 +169,7 @@ pub fn resolve(ck: &Check, raw: RawModel, kind: &SceneKind) -> Result<ModelSetti
     Ok(ModelSettings {
         axial_requested: requested,
         axial,
+        axial_cells,
     })
 }
 
@@ -166,5 +214,41 @@ pub fn tier_step(
                 formula: "Δx/√(T/m) (string tier)",
             }
         }
+        AxialModel::AxialGrid => {
+            // The transverse wave under H0 bounds the step as on the string tier (the axial grid
+            // is sub-stepped within its own limit). The default is the smallest of 0.6 of the
+            // limit (the cells' tensions T_J swing well above H0 where a mixture of modes beats:
+            // up to 1.4 H0 at aeolian amplitudes, and the local transverse wave with them), a 20th
+            // of the period at the frequency of interest and a 60th at the highest clamp-held
+            // damper frequency.
+            let c_t = (tension_n / cond.mass_kg_per_m).sqrt();
+            let limit_s = crate::kernel::string::string_step_limit_s(dx, c_t);
+            TierStep {
+                limit_s,
+                default_s: (AXIAL_GRID_STEP_FRACTION * limit_s)
+                    .min(1.0 / (20.0 * f_ref_hz))
+                    .min(damper_max_hz.map_or(f64::INFINITY, |f| 1.0 / (60.0 * f))),
+                formula: "Δx/√(T/m) (axial-grid tier)",
+            }
+        }
     }
+}
+
+/// The axial-grid tier's default step as a fraction of its stability limit under H0.
+pub const AXIAL_GRID_STEP_FRACTION: f64 = 0.6;
+
+/// Axial cells per axial wavelength c_ax/(2 f_ref) of the axial-grid tier's default grid.
+pub const AXIAL_CELLS_PER_WAVELENGTH: f64 = 20.0;
+/// The fewest cells of the default grid.
+pub const AXIAL_CELLS_MIN: usize = 8;
+
+/// The axial-grid tier's default cells on a span of `span_m` with axial wave speed `c_ax_mps`
+/// about `f_ref_hz`: [`AXIAL_CELLS_PER_WAVELENGTH`] per axial wavelength at 2·f_ref (where a
+/// mixture of modes about f_ref puts its stretch), at least [`AXIAL_CELLS_MIN`], at most one per
+/// element.
+pub fn default_axial_cells(span_m: f64, c_ax_mps: f64, f_ref_hz: f64, elements: usize) -> usize {
+    let wavelength = c_ax_mps / (2.0 * f_ref_hz);
+    ((AXIAL_CELLS_PER_WAVELENGTH * span_m / wavelength).ceil() as usize)
+        .max(AXIAL_CELLS_MIN)
+        .min(elements)
 }

@@ -239,6 +239,7 @@ fn resolve(raw: RawScene, file: &str) -> Result<Scene, SceneError> {
             wind: &wind,
             initial: &initial,
         },
+        mesh.elements,
     )?;
     let tier = axial::tier_step(
         model.axial,

@@ -15,3 +15,4 @@ pub mod reference;
 pub mod relax;
 pub mod step;
 pub mod string;
+pub mod axial_grid;

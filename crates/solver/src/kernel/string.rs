@@ -83,7 +83,7 @@ fn stretch(y: &[f64], dx: f64) -> f64 {
 
 /// One bar's term of [`stretch`] over Δx, from its Δy and 1/Δx².
 #[inline(always)]
-fn stretch_term(d: f64, inv_dx2: f64) -> f64 {
+pub(crate) fn stretch_term(d: f64, inv_dx2: f64) -> f64 {
     let s2 = d * d * inv_dx2;
     s2 * (0.5 - s2 * (0.125 - s2 * 0.0625))
 }
@@ -107,7 +107,7 @@ fn stretch_into(y: &[f64], dy: &mut [f64], dx: f64) -> f64 {
 /// the central velocity into `v` and the wind force into `fw`.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn update<S: WindStep, const FMA: bool>(
+pub(crate) fn update<S: WindStep, const FMA: bool>(
     g: f64,
     [dl, dr, y]: [&[f64]; 3],
     yp: &mut [f64],

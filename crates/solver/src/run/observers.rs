@@ -58,7 +58,7 @@ impl Sampling {
         let every = |rate_hz: f64| (1.0 / (rate_hz * dt)).floor() as u64;
         let (envelope_stride, freq_every) = match scene.model.axial {
             AxialModel::Dynamic => (every(64.0 * f_ref_hz).max(1), 4),
-            AxialModel::QuasiStatic => {
+            AxialModel::QuasiStatic | AxialModel::AxialGrid => {
                 // The top mode of the discrete string under the central difference.
                 let dx = l / scene.mesh.elements as f64;
                 let f_top = (c * dt / dx).min(1.0).asin() / (std::f64::consts::PI * dt);

@@ -22,6 +22,12 @@ pub fn start(scene: &Scene, opts: RunOptions) -> Outcome {
         let (body, trib) = crate::run::tier::string_body_on(scene, &plan);
         return with_body(scene, body, trib, StaticInfo::default(), opts, plan);
     }
+    // The axial-grid tier (`model.axial = "axial-grid"`, run/tier.rs): the string tier's
+    // transverse motion with the long axial waves on a coarse grid.
+    if scene.model.axial == crate::config::AxialModel::AxialGrid {
+        let (body, trib) = crate::run::tier::axial_grid_body_on(scene, &plan);
+        return with_body(scene, body, trib, StaticInfo::default(), opts, plan);
+    }
     if scene.three_d.is_none() {
         let chain = initial_chain_on(scene, &plan);
         let info = StaticInfo::default();

@@ -4,6 +4,7 @@
 //! has gravity (docs/physics.md §2.5).
 
 use crate::config::Scene;
+use crate::kernel::axial_grid::AxialGridChain;
 use crate::kernel::string::{irvine_lambda2, StringChain};
 use crate::run::start::initial_chain_on;
 use crate::run::start::StartPlan;
@@ -38,6 +39,42 @@ pub fn string_body_on(scene: &Scene, plan: &StartPlan) -> (StringChain, f64) {
     let trib = ch.l0_m;
     (
         StringChain::new(ch, effective_axial_stiffness_n(scene)),
+        trib,
+    )
+}
+
+/// The axial-grid tier's cells M for `scene`: `model.axial_cells`, else
+/// [`crate::config::axial::default_axial_cells`] about the scene's reference frequency.
+pub fn axial_cells(scene: &Scene) -> usize {
+    scene.model.axial_cells.unwrap_or_else(|| {
+        crate::config::axial::default_axial_cells(
+            scene.span.length_m,
+            scene.conductor.axial_wave_speed_mps(),
+            scene.reference_frequency_hz(),
+            scene.mesh.elements,
+        )
+    })
+}
+
+/// The axial-grid body (`model.axial = "axial-grid"`, kernel/axial_grid.rs) set on the scene's
+/// own start, and the tributary length of a particle, m.
+pub fn axial_grid_body(scene: &Scene) -> (AxialGridChain, f64) {
+    axial_grid_body_on(scene, &crate::run::start::plan(scene))
+}
+
+/// The axial-grid body set on `plan` (the string tier's start chain, the axial grid at rest),
+/// and the tributary length of a particle, m.
+pub fn axial_grid_body_on(scene: &Scene, plan: &StartPlan) -> (AxialGridChain, f64) {
+    let ch = initial_chain_on(scene, plan);
+    let trib = ch.l0_m;
+    (
+        AxialGridChain::new(
+            ch,
+            effective_axial_stiffness_n(scene),
+            axial_cells(scene),
+            scene.time.step_s,
+            scene.conductor.axial_wave_speed_mps(),
+        ),
         trib,
     )
 }
