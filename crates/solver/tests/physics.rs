@@ -355,7 +355,7 @@ fn wind_input_equals_self_damping_at_steady_state() {
 #[test]
 fn the_fma_instruction_sets_give_bit_identical_results_and_the_baseline_agrees() {
     // AVX2 (with FMA) and AVX-512 run the fused step (explicit FMAs, Newton 1/√): bit for bit
-    // the same histories, on the plane kernel, the 3-D kernel and the string tier. The baseline
+    // the same histories, on the plane kernel, the 3-D kernel, the string tier and the axial-grid tier. The baseline
     // without FMA runs the square-root-and-divide step: the same to round-off, not bit for bit.
     // The plane kernel with each wind model (the force is computed inside its update): bit
     // identity only, since there the wind's own multiply-adds are fused too and the baseline's
@@ -369,6 +369,7 @@ fn the_fma_instruction_sets_give_bit_identical_results_and_the_baseline_agrees()
         ("", literal, "", false),
         ("", wake, "", false),
         ("", "", "[model]\naxial = \"quasi-static\"\n", true),
+        ("", "", "[model]\naxial = \"axial-grid\"\n", true),
         ("gravity = true\n", "", "", true),
     ] {
         let text = format!("[span]\n{span_extra}length_m = 50.0\ntension_pct_rts = 18.0\n[mesh]\nelement_length_m = 0.5\n[time]\nduration_s = 2.0\n[wind]\n{wind_extra}speed_mps = 3.0\n[initial]\nkind = \"random\"\n{extra}");

@@ -1,6 +1,8 @@
 //! `[model]`: which axial model runs (docs/scenes.md, docs/physics.md §2.5). `model.axial` is
 //! `"dynamic"` (the particle chain with its bars, the reference), `"quasi-static"` (the string tier:
-//! transverse motion only, one Kirchhoff–Carrier tension per step, `kernel/string.rs`) or `"auto"`
+//! transverse motion only, one Kirchhoff–Carrier tension per step, `kernel/string.rs`),
+//! `"axial-grid"` (the string tier's transverse motion with the axial displacements on a coarse
+//! grid of `model.axial_cells` cells, `kernel/axial_grid.rs`, plane spans only) or `"auto"`
 //! (the default: the string tier where the speed-against-error map of docs/performance.md says it
 //! is within 1 % of the reference for that kind of scene, else the dynamic one).
 //!
@@ -216,11 +218,13 @@ pub fn tier_step(
         }
         AxialModel::AxialGrid => {
             // The transverse wave under H0 bounds the step as on the string tier (the axial grid
-            // is sub-stepped within its own limit). The default is the smallest of 0.6 of the
+            // is sub-stepped within its own limit). The default is the smallest of 0.45 of the
             // limit (the cells' tensions T_J swing well above H0 where a mixture of modes beats:
-            // up to 1.4 H0 at aeolian amplitudes, and the local transverse wave with them), a 20th
-            // of the period at the frequency of interest and a 60th at the highest clamp-held
-            // damper frequency.
+            // up to 1.4 H0 at aeolian amplitudes, and the local transverse wave with them; and
+            // the default grid's highest axial mode, 2c_ax/Δa with Δa = c_ax/(40 f_ref) ≈
+            // Δx·c_ax/(2c_t), then has ω·Δt ≈ 1.8 on the transverse step), a 20th of the period
+            // at the frequency of interest and a 60th at the highest clamp-held damper
+            // frequency.
             let c_t = (tension_n / cond.mass_kg_per_m).sqrt();
             let limit_s = crate::kernel::string::string_step_limit_s(dx, c_t);
             TierStep {
@@ -235,7 +239,7 @@ pub fn tier_step(
 }
 
 /// The axial-grid tier's default step as a fraction of its stability limit under H0.
-pub const AXIAL_GRID_STEP_FRACTION: f64 = 0.6;
+pub const AXIAL_GRID_STEP_FRACTION: f64 = 0.45;
 
 /// Axial cells per axial wavelength c_ax/(2 f_ref) of the axial-grid tier's default grid.
 pub const AXIAL_CELLS_PER_WAVELENGTH: f64 = 20.0;
@@ -243,12 +247,32 @@ pub const AXIAL_CELLS_PER_WAVELENGTH: f64 = 20.0;
 pub const AXIAL_CELLS_MIN: usize = 8;
 
 /// The axial-grid tier's default cells on a span of `span_m` with axial wave speed `c_ax_mps`
-/// about `f_ref_hz`: [`AXIAL_CELLS_PER_WAVELENGTH`] per axial wavelength at 2·f_ref (where a
-/// mixture of modes about f_ref puts its stretch), at least [`AXIAL_CELLS_MIN`], at most one per
-/// element.
-pub fn default_axial_cells(span_m: f64, c_ax_mps: f64, f_ref_hz: f64, elements: usize) -> usize {
+/// about `f_ref_hz`, on `elements` bars at the step `dt_s`: [`AXIAL_CELLS_PER_WAVELENGTH`] per
+/// axial wavelength at 2·f_ref (where a mixture of modes about f_ref puts its stretch), at least
+/// [`AXIAL_CELLS_MIN`]; at most one per element, and few enough that the transverse step resolves
+/// the grid's highest axial mode (Δa ≥ c_ax·Δt, [`axial_cells_limit`]).
+pub fn default_axial_cells(
+    span_m: f64,
+    c_ax_mps: f64,
+    f_ref_hz: f64,
+    elements: usize,
+    dt_s: f64,
+) -> usize {
     let wavelength = c_ax_mps / (2.0 * f_ref_hz);
     ((AXIAL_CELLS_PER_WAVELENGTH * span_m / wavelength).ceil() as usize)
         .max(AXIAL_CELLS_MIN)
-        .min(elements)
+        .min(axial_cells_limit(span_m, c_ax_mps, elements, dt_s))
+}
+
+/// The most axial cells the step `dt_s` allows on `elements` bars over `span_m`: the grid's
+/// highest axial mode, ω ≤ 2c_ax/Δa_min, must have ω·Δt ≤ 2 on the transverse step too (the
+/// transverse update samples the axial grid once a step; with finer cells the coupled motion
+/// goes unstable however the axial grid is sub-stepped). Δa_min is ⌊N/M⌋ bars.
+pub fn axial_cells_limit(span_m: f64, c_ax_mps: f64, elements: usize, dt_s: f64) -> usize {
+    let dx = span_m / elements as f64;
+    let mut m = elements;
+    while m > 1 && ((elements / m) as f64 * dx) < c_ax_mps * dt_s {
+        m -= 1;
+    }
+    m
 }

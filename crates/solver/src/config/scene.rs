@@ -267,6 +267,20 @@ fn resolve(raw: RawScene, file: &str) -> Result<Scene, SceneError> {
         }
     }
     sections::check_damper_steps(&ck, &dampers, time.step_s, f_ref)?;
+    if let Some(m) = model.axial_cells {
+        let most = axial::axial_cells_limit(
+            span.length_m,
+            cond.axial_wave_speed_mps(),
+            mesh.elements,
+            time.step_s,
+        );
+        if m > most {
+            return Err(ck.err(
+                "model.axial_cells",
+                format!("{m} cells are too fine for the step {:e} s (the grid's highest axial mode must be resolved by it, Δa ≥ c_ax·Δt): allowed 1 ≤ axial_cells ≤ {most}", time.step_s),
+            ));
+        }
+    }
     let output = sections::output(&ck, raw.output, &span, &time, three_d.is_some())?;
     Ok(Scene {
         conductor: cond,

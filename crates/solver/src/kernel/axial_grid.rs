@@ -9,11 +9,16 @@
 //! `e_J = (u_{J+1} − u_J + Σ_{i∈J} s_i)/Δa_J`,  `T_J = H0 + EA_eff·e_J`,
 //!
 //! the transverse force on particle i is `T_{J(i)}·Δy_i/Δx − T_{J(i−1)}·Δy_{i−1}/Δx`, and an
-//! interior axial node J (mass m·(Δa_{J−1} + Δa_J)/2) feels `T_J − T_{J−1}`. The axial grid is
-//! advanced by the same damped central difference in `sub_steps` (even) sub-steps per transverse
-//! step, centred on it: half of them before the tension of the step is taken, half after, all with
-//! the cell stretch sums of the step's y held (midpoint rule). With M = 1 there is no axial node
-//! and the tier is the string tier (one tension H0 + (EA_eff/L)(ℓ − L)).
+//! interior axial node J (mass m·(Δa_{J−1} + Δa_J)/2) feels `T_J − T_{J−1}`. Every transverse
+//! step of Δt advances the axial grid by the same damped central difference in `sub_steps`
+//! sub-steps (within half its own limit Δa/c_ax) with the cells' stretch sums of the step's y
+//! held; the transverse update then takes T_J from the mean of u over the levels those sub-steps
+//! took their forces at. That pairing is the one a discrete action gives (the coupling term
+//! Σ_J EA·Δu_J·S_J/Δa integrated over the step: held S for u, mean Δu for y), and it conserves the
+//! energy to O(Δt²); taking u at one instant instead drifts and goes unstable. The grid's highest
+//! axial mode 2c_ax/Δa must still be resolved by Δt (ω·Δt ≤ 2: `config::axial::axial_cells_limit`).
+//! With M = 1 there is no axial node and the tier is the string tier (one tension
+//! H0 + (EA_eff/L)(ℓ − L)).
 //!
 //! Nothing allocates in the step; every sum is in a fixed order (the stretch sums in the fixed
 //! lanes of [`lane_sum`]) and no multiply-add is fused in the chain's arithmetic, so the results
@@ -55,23 +60,17 @@ pub struct AxialGridChain {
     pub tension_n: Vec<f64>,
     /// EA_eff·e_J of every cell at the current sub-step (scratch of the sub-steps), N.
     pub force_n: Vec<f64>,
-    /// Axial sub-steps per transverse step (even, ≥ 2).
+    /// Axial sub-steps per transverse step (≥ 2).
     pub sub_steps: usize,
 }
 
 impl AxialGridChain {
     /// The tier on the stations of `c` (its y, yp are the start; the axial grid at rest, u = 0),
     /// static tension `c.tension_n`, axial stiffness `ea_eff_n`, `cells` axial cells (1 ≤ cells ≤
-    /// bars; cell J holds bars round(J·N/M)..round((J+1)·N/M)), and the sub-steps that keep the
-    /// axial grid within 0.5 of its own stability limit at the transverse step `dt_s` with axial
-    /// wave speed `c_ax_mps`.
-    pub fn new(
-        c: Chain,
-        ea_eff_n: f64,
-        cells: usize,
-        dt_s: f64,
-        c_ax_mps: f64,
-    ) -> AxialGridChain {
+    /// bars; cell J holds bars round(J·N/M)..round((J+1)·N/M)), and the sub-steps (at least 2)
+    /// that keep the axial grid within half its own stability limit at the transverse step
+    /// `dt_s` with axial wave speed `c_ax_mps`.
+    pub fn new(c: Chain, ea_eff_n: f64, cells: usize, dt_s: f64, c_ax_mps: f64) -> AxialGridChain {
         let ne = c.elements();
         let m = cells.clamp(1, ne);
         let bounds: Vec<usize> = (0..=m)
@@ -88,7 +87,7 @@ impl AxialGridChain {
         let shortest = len.iter().cloned().fold(f64::INFINITY, f64::min);
         // The grid's highest mode has ω ≤ 2c_ax/Δa_min; the central difference needs ω·Δt ≤ 2.
         let wanted = (dt_s / (0.5 * shortest / c_ax_mps)).ceil() as usize;
-        let sub_steps = (wanted.max(1).div_ceil(2) * 2).max(2);
+        let sub_steps = wanted.max(2);
         let mut s = AxialGridChain {
             h0_n: c.tension_n,
             ea_n: ea_eff_n,
@@ -115,7 +114,12 @@ impl AxialGridChain {
 
     /// Sets the cell stretch sums and tensions from the current y and u.
     pub fn sync_tension(&mut self) {
-        cell_sums(&self.c.y, &self.bounds, &mut self.cell_stretch_m, self.c.l0_m);
+        cell_sums(
+            &self.c.y,
+            &self.bounds,
+            &mut self.cell_stretch_m,
+            self.c.l0_m,
+        );
         for j in 0..self.cells() {
             self.tension_n[j] = self.h0_n + self.cell_force_n(j, &self.u);
         }
@@ -139,10 +143,9 @@ impl AxialGridChain {
     }
 
     /// Energy, J: the transverse kinetic energy (velocity (y_n − y_{n−1})/Δt), the axial nodes'
-    /// (velocity (u − u_prev)/Δt_a, both at t_n − Δt/2 between steps), and the potential
-    /// Σ_J Δa_J (H0 e_J + ½ EA_eff e_J²) with the axial grid at t_n − Δt/2 and the stretch the
-    /// mean of the two levels y_n and y_{n−1}. Conserved without wind and damping to the
-    /// scheme's O(Δt²).
+    /// (velocity (u − u_prev)/Δt_a), and the potential Σ_J Δa_J (H0 e_J + ½ EA_eff e_J²) with the
+    /// axial grid between its last two levels and the mean over the stretch of y_n and y_{n−1}.
+    /// Conserved without wind and damping to the scheme's O(Δt²). Allocates (not for the loop).
     pub fn energy_j(&self, dt_s: f64) -> f64 {
         let ne = self.c.elements();
         let mut e = 0.0;
@@ -155,7 +158,7 @@ impl AxialGridChain {
             let v = (self.u[j] - self.up[j]) / dta;
             e += 0.5 * v * v / self.inv_node_kg[j];
         }
-        // The axial grid one half sub-step earlier than `u`, the mean of its two levels.
+        // The axial grid between its last two levels.
         let um: Vec<f64> = self
             .u
             .iter()
@@ -181,7 +184,9 @@ fn cell_sums(y: &[f64], bounds: &[usize], sums: &mut [f64], dx: f64) {
     let inv_dx2 = 1.0 / (dx * dx);
     for (j, s) in sums.iter_mut().enumerate() {
         let (a, b) = (bounds[j], bounds[j + 1]);
-        *s = lane_sum(&y[a..b], &y[a + 1..b + 1], |p, q| stretch_term(q - p, inv_dx2)) * dx;
+        *s = lane_sum(&y[a..b], &y[a + 1..b + 1], |p, q| {
+            stretch_term(q - p, inv_dx2)
+        }) * dx;
     }
 }
 
@@ -214,7 +219,7 @@ fn axial_sub_steps(s: &mut AxialGridChain, (ab, b, c): (f64, f64, f64)) {
 }
 
 /// One step of the axial-grid tier: the bars' Δy and the cells' stretch sums at step n (pass 1);
-/// half the axial sub-steps, the cell tensions, the other half; every bar's T_{J(i)}·Δy_i/Δx;
+/// the step's axial sub-steps; the cell tensions from the mean u; every bar's T_{J(i)}·Δy_i/Δx;
 /// then the update of every interior particle with its wind force (the string tier's pass 2).
 /// Point loads come after, from the caller.
 #[inline(always)]
@@ -245,7 +250,11 @@ pub fn axial_grid_step<W: WindForce, const MEASURE: bool, const FMA: bool>(
     }
     let dta = co.dt_s / s.sub_steps as f64;
     let den = 2.0 + co.mu_per_s * dta;
-    let sub = (2.0 * dta * dta / den, 4.0 / den, (2.0 - co.mu_per_s * dta) / den);
+    let sub = (
+        2.0 * dta * dta / den,
+        4.0 / den,
+        (2.0 - co.mu_per_s * dta) / den,
+    );
     axial_sub_steps(s, sub);
     for j in 0..s.cells() {
         let t = s.h0_n + s.cell_force_n(j, &s.u_mean);

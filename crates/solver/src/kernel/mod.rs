@@ -5,6 +5,7 @@
 
 #[macro_use]
 pub mod isa;
+pub mod axial_grid;
 pub mod body;
 pub mod chain;
 pub mod chain3;
@@ -15,4 +16,3 @@ pub mod reference;
 pub mod relax;
 pub mod step;
 pub mod string;
-pub mod axial_grid;

@@ -135,7 +135,8 @@ pub struct Outcome {
     pub self_damping_mu_per_s: f64,
     /// Instruction set of the step.
     pub isa: &'static str,
-    /// The axial model that ran: `dynamic` or `quasi-static` (`model.axial`, the string tier).
+    /// The axial model that ran: `dynamic`, `quasi-static` (the string tier) or `axial-grid`
+    /// (`model.axial`).
     pub axial_model: &'static str,
     /// Inputs that rest on a stand-in or a guessed coefficient.
     pub stand_ins: Vec<String>,

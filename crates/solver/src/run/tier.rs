@@ -52,6 +52,7 @@ pub fn axial_cells(scene: &Scene) -> usize {
             scene.conductor.axial_wave_speed_mps(),
             scene.reference_frequency_hz(),
             scene.mesh.elements,
+            scene.time.step_s,
         )
     })
 }
