@@ -252,7 +252,8 @@ fn the_tier_is_named_configured_and_refused_where_it_does_not_apply() {
     .ceil()
     .max(8.0) as usize;
     assert_eq!(m, want);
-    let s = scene("[model]\naxial = \"axial-grid\"\naxial_cells = 5\n").unwrap();
+    let s = scene("[model]\naxial = \"axial-grid\"\naxial_cells = 5\n[wind]\nspeed_mps = 3.0\n")
+        .unwrap();
     assert_eq!(aeolian_solver::run::tier::axial_cells(&s), 5);
     let e = scene("[model]\naxial = \"axial-grid\"\naxial_cells = 0\n").unwrap_err();
     assert!(e.contains("model.axial_cells"), "{e}");

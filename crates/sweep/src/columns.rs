@@ -155,7 +155,7 @@ pub const COLUMNS: &[Column] = &[
     // What to read the figures with (a run shorter than one window, the start amplitude's floor).
     col("warnings", StrList(|r| Some(r.outcome()?.warnings.clone()))),
     col("amplitude_below_wind_data", Bool(|r| r.ok()?.amplitude_below_wind_data)),
-    // The axial model that ran ("dynamic" or "quasi-static", `model.axial`): the outcome's, else the scene's.
+    // The axial model that ran ("dynamic", "quasi-static" or "axial-grid", `model.axial`): the outcome's, else the scene's.
     col("axial_model", Str(|r| r.outcome().map(|o| o.axial_model.to_string()).or_else(|| Some(r.scene()?.model.axial.name().to_string())))),
     required("wall_s", F64(|r| Some(r.wall_s))),
 ];
