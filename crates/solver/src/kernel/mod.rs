@@ -5,6 +5,7 @@
 
 #[macro_use]
 pub mod isa;
+pub mod axial_grid;
 pub mod body;
 pub mod chain;
 pub mod chain3;
