@@ -4,6 +4,7 @@
 //! the string tier on one cell, a small free standing wave at the exact discrete string's
 //! frequency, and its configuration. Run in release mode.
 
+mod common;
 use aeolian_solver::kernel::axial_grid::AxialGridChain;
 use aeolian_solver::kernel::body::Body;
 use aeolian_solver::kernel::chain::Chain;
@@ -12,6 +13,7 @@ use aeolian_solver::kernel::isa::Isa;
 use aeolian_solver::kernel::loads::{NoLoads, NoWind};
 use aeolian_solver::kernel::string::StringChain;
 use aeolian_solver::{simulate, Scene, Status};
+use common::period_s;
 use std::f64::consts::PI;
 
 const M: f64 = 1.688;
@@ -57,26 +59,6 @@ fn free<B: Body>(b: &mut B, dt: f64, steps: usize, mut see: impl FnMut(&B)) {
         );
         see(b);
     }
-}
-
-/// Mean period of `y` from its upward zero crossings (linear interpolation between samples), s.
-fn period_s(y: &[f64], dt: f64) -> f64 {
-    let mut first = None;
-    let mut last = 0.0;
-    let mut count = 0usize;
-    for k in 1..y.len() {
-        if y[k - 1] < 0.0 && y[k] >= 0.0 {
-            let t = (k as f64 - 1.0 + y[k - 1] / (y[k - 1] - y[k])) * dt;
-            if first.is_none() {
-                first = Some(t);
-            } else {
-                count += 1;
-            }
-            last = t;
-        }
-    }
-    assert!(count >= 10, "only {count} periods");
-    (last - first.unwrap()) / count as f64
 }
 
 /// The 200 m span of the overnight sample at 25 % RTS on λ/20 at 40 Hz: its bars and the mode

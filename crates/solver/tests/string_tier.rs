@@ -3,6 +3,7 @@
 //! Kirchhoff–Carrier formula, its stability limit, and its steady wind amplitude against the
 //! dynamic tier (docs/validation.md). Run in release mode.
 
+mod common;
 use aeolian_solver::kernel::body::Body;
 use aeolian_solver::kernel::chain::Chain;
 use aeolian_solver::kernel::coef::{Coef, PowerSums};
@@ -13,6 +14,7 @@ use aeolian_solver::kernel::string::StringChain;
 use aeolian_solver::run::initial_chain;
 use aeolian_solver::run::tier::string_body;
 use aeolian_solver::{simulate, Scene, Status};
+use common::period_s;
 use std::f64::consts::PI;
 
 const M: f64 = 1.688;
@@ -24,26 +26,6 @@ fn scene(extra: &str) -> Scene {
         "[conductor]\npreset = \"LGJ-500/45-paper\"\n[span]\nlength_m = 100.0\ntension_pct_rts = 18.0\n[self_damping]\nlaw = \"none\"\n{extra}"
     );
     Scene::from_toml_str(&text, "test.toml", &[]).unwrap_or_else(|e| panic!("{e}"))
-}
-
-/// Mean period of `y` from its upward zero crossings (linear interpolation between samples), s.
-fn period_s(y: &[f64], dt: f64) -> f64 {
-    let mut first = None;
-    let mut last = 0.0;
-    let mut count = 0usize;
-    for k in 1..y.len() {
-        if y[k - 1] < 0.0 && y[k] >= 0.0 {
-            let t = (k as f64 - 1.0 + y[k - 1] / (y[k - 1] - y[k])) * dt;
-            if first.is_none() {
-                first = Some(t);
-            } else {
-                count += 1;
-            }
-            last = t;
-        }
-    }
-    assert!(count >= 10, "only {count} periods");
-    (last - first.unwrap()) / count as f64
 }
 
 /// Free, undamped motion of `body` for `duration_s` from its start: the period at particle

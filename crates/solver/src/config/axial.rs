@@ -244,7 +244,10 @@ pub fn tier_step(
                 limit_s,
                 default_s: (AXIAL_GRID_STEP_FRACTION * limit_s)
                     .min(1.0 / (20.0 * f_ref_hz))
-                    .min(damper_max_hz.map_or(f64::INFINITY, |f| 1.0 / (60.0 * f))),
+                    .min(
+                        damper_max_hz
+                            .map_or(f64::INFINITY, |f| 1.0 / (DAMPER_STEPS_PER_PERIOD * f)),
+                    ),
                 formula: "Δx/√(T/m) (axial-grid tier)",
             }
         }

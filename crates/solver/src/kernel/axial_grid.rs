@@ -30,7 +30,7 @@ use crate::kernel::chain::Chain;
 use crate::kernel::coef::{lane_sum, Coef, PowerSums};
 use crate::kernel::loads::WindForce;
 use crate::kernel::step::Stepped;
-use crate::kernel::string::{stretch_term, update};
+use crate::kernel::string::{measured_sums, stretch_term, update};
 
 /// The axial-grid body.
 #[derive(Clone, Debug)]
@@ -281,16 +281,7 @@ pub fn axial_grid_step<W: WindForce, const MEASURE: bool, const FMA: bool>(
     drop(ws);
     wind.end();
     if MEASURE {
-        let v = &ch.fy[..n];
-        let pw = if W::ACTIVE {
-            lane_sum(&fw[..n], v, |f, v| f * v)
-        } else {
-            0.0
-        };
-        let pd = lane_sum(v, v, |v, _| v * v);
-        sums.wind_w += pw;
-        sums.self_damping_w += pd * co.mu_per_s * co.mass_kg;
-        sums.samples += 1;
+        measured_sums(W::ACTIVE, &fw[..n], &ch.fy[..n], co, sums);
     }
     std::mem::swap(&mut ch.y, &mut ch.yp);
 }

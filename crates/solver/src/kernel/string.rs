@@ -180,18 +180,24 @@ pub fn string_step<W: WindForce, const MEASURE: bool, const FMA: bool>(
     drop(ws);
     wind.end();
     if MEASURE {
-        let v = &ch.fy[..n];
-        let pw = if W::ACTIVE {
-            lane_sum(&fw[..n], v, |f, v| f * v)
-        } else {
-            0.0
-        };
-        let pd = lane_sum(v, v, |v, _| v * v);
-        sums.wind_w += pw;
-        sums.self_damping_w += pd * co.mu_per_s * co.mass_kg;
-        sums.samples += 1;
+        measured_sums(W::ACTIVE, &fw[..n], &ch.fy[..n], co, sums);
     }
     std::mem::swap(&mut ch.y, &mut ch.yp);
+}
+
+/// A measuring step's power sums from every particle's wind force `fw` (if `wind`) and central
+/// velocity `v`, in fixed lanes: the string and axial-grid tiers' books.
+#[inline(always)]
+pub(crate) fn measured_sums(wind: bool, fw: &[f64], v: &[f64], co: &Coef, sums: &mut PowerSums) {
+    let pw = if wind {
+        lane_sum(fw, v, |f, v| f * v)
+    } else {
+        0.0
+    };
+    let pd = lane_sum(v, v, |v, _| v * v);
+    sums.wind_w += pw;
+    sums.self_damping_w += pd * co.mu_per_s * co.mass_kg;
+    sums.samples += 1;
 }
 
 impl Stepped for StringChain {
