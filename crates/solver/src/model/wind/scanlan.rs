@@ -352,6 +352,32 @@ impl WindStep for LiteralStep {
     }
 }
 
+/// Per-particle state of `len` zeros whose first entry starts a 64-byte cache line, so that a
+/// vector loop from particle 0 reads and writes it without splitting lines (docs/performance.md,
+/// the kernel).
+struct LineVec {
+    buf: Vec<f64>,
+    off: usize,
+    len: usize,
+}
+
+impl LineVec {
+    fn zeros(len: usize) -> Self {
+        let buf = vec![0.0; len + 7];
+        // An f64 allocation is 8-byte aligned: 0..=7 entries reach the next line.
+        let off = (64 - buf.as_ptr() as usize % 64) % 64 / 8;
+        LineVec { buf, off, len }
+    }
+    #[inline(always)]
+    fn get(&self) -> &[f64] {
+        &self.buf[self.off..self.off + self.len]
+    }
+    #[inline(always)]
+    fn get_mut(&mut self) -> &mut [f64] {
+        &mut self.buf[self.off..self.off + self.len]
+    }
+}
+
 /// (b0, a1, a2) of the resonator at Ω = ω_st·Δt with quality factor Q: the bilinear-transform
 /// band-pass with unit gain and zero phase exactly at ω_st (RBJ form), docs/physics.md §3.1.
 fn band_pass(omega_dt: f64, q: f64) -> (f64, f64, f64) {
@@ -369,15 +395,15 @@ pub struct ScanlanBand {
     b0: f64,
     a1: f64,
     a2: f64,
-    /// z = y_f/b0 (the resonator's output over its gain, so its input needs no product) at steps
-    /// n−1 and n−2, and y at n−2, per interior particle.
-    z1: Vec<f64>,
-    z2: Vec<f64>,
-    ym2: Vec<f64>,
+    /// The resonator's all-pole state p (docs/physics.md §3.1: z = y_f/b0 = p + p_{n−1}) at
+    /// steps n−1 and n−2, per interior particle.
+    p1: LineVec,
+    p2: LineVec,
 }
 
 impl ScanlanBand {
-    /// `y0` is the initial interior displacement (the filter starts at rest on it).
+    /// `y_init` is the initial interior displacement (one entry a particle; the filter starts at
+    /// rest, p = 0).
     pub fn new(
         p: &ScanlanParams,
         diameter_m: f64,
@@ -392,9 +418,8 @@ impl ScanlanBand {
             b0,
             a1,
             a2,
-            z1: vec![0.0; y_init.len()],
-            z2: vec![0.0; y_init.len()],
-            ym2: y_init.to_vec(),
+            p1: LineVec::zeros(y_init.len()),
+            p2: LineVec::zeros(y_init.len()),
         }
     }
 }
@@ -412,9 +437,8 @@ impl WindForce for ScanlanBand {
             res: Resonator {
                 na1: -self.a1,
                 na2: -self.a2,
-                z1: &self.z1[..n],
-                z2: &mut self.z2[..n],
-                ym2: &mut self.ym2[..n],
+                p1: &self.p1.get()[..n],
+                p2: &mut self.p2.get_mut()[..n],
             },
             cc,
             ce: cc * k.eps_over_d2 * self.b0 * self.b0,
@@ -424,14 +448,14 @@ impl WindForce for ScanlanBand {
     }
     #[inline(always)]
     fn end(&mut self) {
-        // The newest z was written over the oldest.
-        std::mem::swap(&mut self.z1, &mut self.z2);
+        // The newest p was written over the oldest.
+        std::mem::swap(&mut self.p1, &mut self.p2);
     }
 }
 
-/// One step of [`ScanlanBand`]: the resonator `z = (y − y_{n−2}) − a1 z_{n−1} − a2 z_{n−2}` and
-/// `F = (z − z_{n−1})·(C − Cε b0²/D²·z²) + c2·y + lift`, C = c1·b0/Δt (docs/physics.md §3.1), all
-/// times the step's scale.
+/// One step of [`ScanlanBand`]: the resonator ([`Resonator`]: z = p + p_{n−1}, so
+/// z − z_{n−1} = p − p_{n−2}) and `F = (z − z_{n−1})·(C − Cε b0²/D²·z²) + c2·y + lift`,
+/// C = c1·b0/Δt (docs/physics.md §3.1), all times the step's scale.
 pub struct BandStep<'s> {
     res: Resonator<'s>,
     cc: f64,
@@ -440,30 +464,27 @@ pub struct BandStep<'s> {
     lift: f64,
 }
 
-/// The resonator of one step, `z = (y − y_{n−2}) − a1 z_{n−1} − a2 z_{n−2}` on z = y_f/b0, shared
-/// by [`BandStep`] and [`CurveStep`].
+/// The resonator of one step, shared by [`BandStep`] and [`CurveStep`], in factored form
+/// (docs/physics.md §3.1): z = y_f/b0 = (1 + q⁻¹)·p with the all-pole part
+/// `p = (y − y_{n−1}) − a1 p_{n−1} − a2 p_{n−2}` driven by the step's own difference, so it keeps
+/// p at n−1 and n−2 and no past y.
 struct Resonator<'s> {
     na1: f64,
     na2: f64,
-    z1: &'s [f64],
-    z2: &'s mut [f64],
-    ym2: &'s mut [f64],
+    p1: &'s [f64],
+    p2: &'s mut [f64],
 }
 
 impl Resonator<'_> {
-    /// Advances particle `i`'s resonator on its y at steps n and n−1: returns (z_n, z_{n−1}).
+    /// Advances particle `i`'s resonator on its y at steps n and n−1: returns (p_n, p_{n−1},
+    /// p_{n−2}); z_n = p_n + p_{n−1}, z_{n−1} = p_{n−1} + p_{n−2}.
     #[inline(always)]
-    fn advance<const FMA: bool>(&mut self, i: usize, y: f64, yp: f64) -> (f64, f64) {
-        let z1 = self.z1[i];
-        let z = madd::<FMA>(
-            self.na1,
-            z1,
-            madd::<FMA>(self.na2, self.z2[i], y - self.ym2[i]),
-        );
-        // The newest z over the oldest; the caller swaps the two arrays.
-        self.z2[i] = z;
-        self.ym2[i] = yp;
-        (z, z1)
+    fn advance<const FMA: bool>(&mut self, i: usize, y: f64, yp: f64) -> (f64, f64, f64) {
+        let (p1, p2) = (self.p1[i], self.p2[i]);
+        let p = madd::<FMA>(self.na1, p1, madd::<FMA>(self.na2, p2, y - yp));
+        // The newest p over the oldest; the caller swaps the two arrays.
+        self.p2[i] = p;
+        (p, p1, p2)
     }
 }
 
@@ -480,9 +501,10 @@ fn rest<const FMA: bool, const LEAN: bool>(c2: f64, y: f64, lift: f64, acc: f64)
 impl WindStep for BandStep<'_> {
     #[inline(always)]
     fn at<const FMA: bool>(&mut self, i: usize, y: f64, yp: f64) -> f64 {
-        let (z, z1) = self.res.advance::<FMA>(i, y, yp);
+        let (p, p1, p2) = self.res.advance::<FMA>(i, y, yp);
+        let z = p + p1;
         let g = madd::<FMA>(-(self.ce * z), z, self.cc);
-        madd::<FMA>(z - z1, g, madd::<FMA>(self.c2, y, self.lift))
+        madd::<FMA>(p - p2, g, madd::<FMA>(self.c2, y, self.lift))
     }
     #[inline(always)]
     fn lean(&self) -> bool {
@@ -496,9 +518,10 @@ impl WindStep for BandStep<'_> {
         yp: f64,
         acc: f64,
     ) -> f64 {
-        let (z, z1) = self.res.advance::<FMA>(i, y, yp);
+        let (p, p1, p2) = self.res.advance::<FMA>(i, y, yp);
+        let z = p + p1;
         let g = madd::<FMA>(-(self.ce * z), z, self.cc);
-        madd::<FMA>(z - z1, g, rest::<FMA, LEAN>(self.c2, y, self.lift, acc))
+        madd::<FMA>(p - p2, g, rest::<FMA, LEAN>(self.c2, y, self.lift, acc))
     }
 }
 
@@ -513,21 +536,21 @@ pub struct ScanlanCurve {
     b0: f64,
     a1: f64,
     a2: f64,
-    /// ω cos Ω / sin Ω and ω / sin Ω of the quadrature.
+    /// ω cos Ω / sin Ω and ω / sin Ω of the quadrature, and their difference −ω tan(Ω/2).
     vq_now: f64,
     vq_before: f64,
+    vq_diff: f64,
     /// b0²/D² and b0²/(ω_st D)²: the envelope in diameters from z = y_f/b0.
     inv_d2: f64,
     inv_wd2: f64,
     table: Arc<Y1Table>,
     /// c1·b0·Y1 of each particle, Y1 read from the table every `refresh_steps` steps.
-    gain: Vec<f64>,
+    gain: LineVec,
     refresh_steps: u32,
     since_refresh: u32,
-    /// z = y_f/b0 at steps n−1 and n−2, y at n−2 (as [`ScanlanBand`]).
-    z1: Vec<f64>,
-    z2: Vec<f64>,
-    ym2: Vec<f64>,
+    /// The resonator's p at steps n−1 and n−2 (as [`ScanlanBand`]).
+    p1: LineVec,
+    p2: LineVec,
 }
 
 /// How often per period of f_st each particle's Y1 is read afresh from its envelope. For a tone
@@ -537,7 +560,8 @@ pub struct ScanlanCurve {
 pub const Y1_READS_PER_PERIOD: f64 = 16.0;
 
 impl ScanlanCurve {
-    /// `y_init` is the initial interior displacement (the filter starts at rest on it); the fit
+    /// `y_init` is the initial interior displacement (one entry a particle; the filter starts at
+    /// rest, p = 0); the fit
     /// for the scene's curve, St, ρ and I is shared between runs ([`Y1Table::shared`]).
     pub fn new(
         p: &ScanlanParams,
@@ -559,6 +583,7 @@ impl ScanlanCurve {
             a2,
             vq_now: k.omega * w0.cos() / w0.sin(),
             vq_before: k.omega / w0.sin(),
+            vq_diff: -k.omega * (0.5 * w0).tan(),
             inv_d2: b0 * b0 / (diameter_m * diameter_m),
             inv_wd2: b0 * b0 / (k.omega * diameter_m).powi(2),
             table: Y1Table::shared(
@@ -567,13 +592,12 @@ impl ScanlanCurve {
                 p.air_density_kg_m3,
                 p.turbulence_intensity,
             ),
-            gain: vec![0.0; y_init.len()],
+            gain: LineVec::zeros(y_init.len()),
             refresh_steps: ((2.0 * PI / (w0 * Y1_READS_PER_PERIOD)).floor() as u32).max(1),
             since_refresh: 0,
             k,
-            z1: vec![0.0; y_init.len()],
-            z2: vec![0.0; y_init.len()],
-            ym2: y_init.to_vec(),
+            p1: LineVec::zeros(y_init.len()),
+            p2: LineVec::zeros(y_init.len()),
         }
     }
 }
@@ -582,19 +606,22 @@ impl WindForce for ScanlanCurve {
     const ACTIVE: bool = true;
     type Step<'s> = CurveStep<'s>;
     #[inline(always)]
-    fn begin(&mut self, t_s: f64, scale: f64, y: &[f64], _yp: &[f64]) -> CurveStep<'_> {
+    fn begin(&mut self, t_s: f64, scale: f64, y: &[f64], yp: &[f64]) -> CurveStep<'_> {
         let k = self.k;
         let (na1, na2) = (-self.a1, -self.a2);
         let n = y.len();
-        let (z1, z2, ym2) = (&self.z1[..n], &mut self.z2[..n], &mut self.ym2[..n]);
-        let gain = &mut self.gain[..n];
+        let (p1, p2) = (&self.p1.get()[..n], &mut self.p2.get_mut()[..n]);
+        let gain = &mut self.gain.get_mut()[..n];
         if self.since_refresh == 0 {
-            // Two passes: the envelope² (vectorised), then the look-up (a gather where there is one).
-            let (vq_now, vq_before) = (self.vq_now, self.vq_before);
+            // Two passes: the envelope² (vectorised), then the look-up (a gather where there is
+            // one). This step's z and quadrature from the resonator's state, as the step makes them.
+            let (vq_now, vq_before, vq_diff) = (self.vq_now, self.vq_before, self.vq_diff);
             let (inv_d2, inv_wd2) = (self.inv_d2, self.inv_wd2);
+            let yp = &yp[..n];
             for i in 0..n {
-                let z = na1 * z1[i] + (na2 * z2[i] + (y[i] - ym2[i]));
-                let vf = vq_now * z - vq_before * z1[i];
+                let p = na1 * p1[i] + (na2 * p2[i] + (y[i] - yp[i]));
+                let z = p + p1[i];
+                let vf = vq_now * p + (vq_diff * p1[i] - vq_before * p2[i]);
                 gain[i] = z * z * inv_d2 + vf * vf * inv_wd2;
             }
             self.table.eval_a2_in_place(gain);
@@ -608,15 +635,10 @@ impl WindForce for ScanlanCurve {
             self.since_refresh = 0;
         }
         CurveStep {
-            res: Resonator {
-                na1,
-                na2,
-                z1,
-                z2,
-                ym2,
-            },
+            res: Resonator { na1, na2, p1, p2 },
             vq_now: scale * self.vq_now,
             vq_before: scale * self.vq_before,
+            vq_diff: scale * self.vq_diff,
             c2: scale * k.c2,
             lift: scale * k.lift(t_s),
             gain,
@@ -624,17 +646,19 @@ impl WindForce for ScanlanCurve {
     }
     #[inline(always)]
     fn end(&mut self) {
-        std::mem::swap(&mut self.z1, &mut self.z2);
+        std::mem::swap(&mut self.p1, &mut self.p2);
     }
 }
 
 /// One step of [`ScanlanCurve`]: the resonator as [`BandStep`], the quadrature
-/// `ẏ_f/b0 = ω (z cos Ω − z_{n−1})/sin Ω` and `F = c1·b0·Y1·ẏ_f/b0 + c2·y + lift`, all times the
-/// step's scale (which the quadrature's constants carry).
+/// `ẏ_f/b0 = ω (z cos Ω − z_{n−1})/sin Ω`, on p: `vq_now·p + (vq_now − vq_before)·p_{n−1} −
+/// vq_before·p_{n−2}`, and `F = c1·b0·Y1·ẏ_f/b0 + c2·y + lift`, all times the step's scale (which
+/// the quadrature's constants carry).
 pub struct CurveStep<'s> {
     res: Resonator<'s>,
     vq_now: f64,
     vq_before: f64,
+    vq_diff: f64,
     c2: f64,
     lift: f64,
     gain: &'s [f64],
@@ -643,8 +667,12 @@ pub struct CurveStep<'s> {
 impl WindStep for CurveStep<'_> {
     #[inline(always)]
     fn at<const FMA: bool>(&mut self, i: usize, y: f64, yp: f64) -> f64 {
-        let (z, z1) = self.res.advance::<FMA>(i, y, yp);
-        let vf = madd::<FMA>(self.vq_now, z, -(self.vq_before * z1));
+        let (p, p1, p2) = self.res.advance::<FMA>(i, y, yp);
+        let vf = madd::<FMA>(
+            self.vq_now,
+            p,
+            madd::<FMA>(self.vq_diff, p1, -(self.vq_before * p2)),
+        );
         madd::<FMA>(self.gain[i], vf, madd::<FMA>(self.c2, y, self.lift))
     }
     #[inline(always)]
@@ -659,8 +687,12 @@ impl WindStep for CurveStep<'_> {
         yp: f64,
         acc: f64,
     ) -> f64 {
-        let (z, z1) = self.res.advance::<FMA>(i, y, yp);
-        let vf = madd::<FMA>(self.vq_now, z, -(self.vq_before * z1));
+        let (p, p1, p2) = self.res.advance::<FMA>(i, y, yp);
+        let vf = madd::<FMA>(
+            self.vq_now,
+            p,
+            madd::<FMA>(self.vq_diff, p1, -(self.vq_before * p2)),
+        );
         madd::<FMA>(
             self.gain[i],
             vf,
