@@ -188,34 +188,29 @@ fn update<S: WindStep, const MEASURE: bool, const FMA: bool, const LEAN: bool>(
     for i in 0..n {
         let fx = fxr[i] - fxl[i];
         let fb = fyr[i] - fyl[i];
+        // Read once: the wind's state stores come between their uses, and the compiler cannot
+        // tell that those do not overlap the chain, so each use would be a load again.
+        let (xi, yi, xpi, ypi) = (x[i], y[i], xp[i], yp[i]);
         let (xn, yn, fw) = if FMA {
             // fx, fb are a·F already, and so is the wind's: d_{n+1} = a·F − c·d_{n−1} + b·d_n.
             let fy = if wind {
-                ws.add::<FMA, LEAN>(i, y[i], yp[i], fb)
+                ws.add::<FMA, LEAN>(i, yi, ypi, fb)
             } else {
                 fb
             };
             (
-                b.mul_add(x[i], c.mul_add(-xp[i], fx)),
-                b.mul_add(y[i], c.mul_add(-yp[i], fy)),
+                b.mul_add(xi, c.mul_add(-xpi, fx)),
+                b.mul_add(yi, c.mul_add(-ypi, fy)),
                 fy - fb,
             )
         } else {
-            let f = if wind {
-                ws.at::<FMA>(i, y[i], yp[i])
-            } else {
-                0.0
-            };
+            let f = if wind { ws.at::<FMA>(i, yi, ypi) } else { 0.0 };
             let fy = fb + f;
-            (
-                a * fx + b * x[i] - c * xp[i],
-                a * fy + b * y[i] - c * yp[i],
-                f,
-            )
+            (a * fx + b * xi - c * xpi, a * fy + b * yi - c * ypi, f)
         };
         if MEASURE {
-            let vx = (xn - xp[i]) * half_inv_dt;
-            let vy = (yn - yp[i]) * half_inv_dt;
+            let vx = (xn - xpi) * half_inv_dt;
+            let vy = (yn - ypi) * half_inv_dt;
             if wind {
                 pw[i] = fw * vy;
             }
