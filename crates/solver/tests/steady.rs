@@ -100,7 +100,11 @@ fn a_damped_free_vibration_stops_as_decayed_when_the_exponential_decay_crosses_t
 
 #[test]
 fn the_strouhal_start_is_steady_in_seconds_and_the_same_on_two_meshes() {
-    for u in [1.5, 2.5] {
+    // Not 2.5 m/s: there whether the 300 m span settles within 60 s turns on round-off (of
+    // eight runs with U changed by up to 3e-9, on 1 m and 0.5 m elements, one stayed unsteady,
+    // and so did one when only the wind's last bits changed). At 2.4 m/s all eight settle, on
+    // the build before the wind's factored resonator and on the build with it.
+    for u in [1.5, 2.4] {
         let mut amps = vec![];
         for dx in [1.0, 0.5] {
             let s = windy(
