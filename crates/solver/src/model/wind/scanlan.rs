@@ -536,8 +536,9 @@ pub struct ScanlanCurve {
     b0: f64,
     a1: f64,
     a2: f64,
-    /// ω / sin Ω of the quadrature ω (y_f cos Ω − y_f[n−1])/sin Ω, and ω (cos Ω − 1)/sin Ω =
-    /// −ω tan(Ω/2) (docs/physics.md §3.4).
+    /// ω cos Ω / sin Ω and ω / sin Ω of the quadrature ω (y_f cos Ω − y_f[n−1])/sin Ω, and
+    /// their difference ω (cos Ω − 1)/sin Ω = −ω tan(Ω/2) (docs/physics.md §3.4).
+    vq_now: f64,
     vq_before: f64,
     vq_diff: f64,
     /// b0²/D² and b0²/(ω_st D)²: the envelope in diameters from z = y_f/b0.
@@ -581,6 +582,7 @@ impl ScanlanCurve {
             b0,
             a1,
             a2,
+            vq_now: k.omega * w0.cos() / w0.sin(),
             vq_before: k.omega / w0.sin(),
             vq_diff: -k.omega * (0.5 * w0).tan(),
             inv_d2: b0 * b0 / (diameter_m * diameter_m),
@@ -614,13 +616,13 @@ impl WindForce for ScanlanCurve {
         if self.since_refresh == 0 {
             // Two passes: the envelope² (vectorised), then the look-up (a gather where there is
             // one). This step's z and quadrature from the resonator's state, as the step makes them.
-            let (vq_before, vq_diff) = (self.vq_before, self.vq_diff);
+            let (vq_now, vq_before, vq_diff) = (self.vq_now, self.vq_before, self.vq_diff);
             let (inv_d2, inv_wd2) = (self.inv_d2, self.inv_wd2);
             let yp = &yp[..n];
             for i in 0..n {
                 let p = na1 * p1[i] + (na2 * p2[i] + (y[i] - yp[i]));
                 let z = p + p1[i];
-                let vf = vq_before * (p - p2[i]) + vq_diff * z;
+                let vf = (vq_now * p - vq_before * p2[i]) + vq_diff * p1[i];
                 gain[i] = z * z * inv_d2 + vf * vf * inv_wd2;
             }
             self.table.eval_a2_in_place(gain);
@@ -635,6 +637,7 @@ impl WindForce for ScanlanCurve {
         }
         CurveStep {
             res: Resonator { na1, na2, p1, p2 },
+            vq_now: scale * self.vq_now,
             vq_before: scale * self.vq_before,
             vq_diff: scale * self.vq_diff,
             c2: scale * k.c2,
@@ -649,12 +652,14 @@ impl WindForce for ScanlanCurve {
 }
 
 /// One step of [`ScanlanCurve`]: the resonator as [`BandStep`], the quadrature
-/// `ẏ_f/b0 = ω (z cos Ω − z_{n−1})/sin Ω`, on p: `vq_before·(p − p_{n−2}) + vq_diff·z` with
-/// vq_before = ω/sin Ω and vq_diff = ω (cos Ω − 1)/sin Ω (so no two large products cancel), and
+/// `ẏ_f/b0 = ω (z cos Ω − z_{n−1})/sin Ω`, on p: `(vq_now·p − vq_before·p_{n−2}) +
+/// vq_diff·p_{n−1}` with vq_diff = vq_now − vq_before, in that order (the two large products
+/// first, so that the sum has one large rounding, as the form on z has), and
 /// `F = c1·b0·Y1·ẏ_f/b0 + c2·y + lift`, all times the step's scale (which the quadrature's
 /// constants carry).
 pub struct CurveStep<'s> {
     res: Resonator<'s>,
+    vq_now: f64,
     vq_before: f64,
     vq_diff: f64,
     c2: f64,
@@ -666,7 +671,11 @@ impl WindStep for CurveStep<'_> {
     #[inline(always)]
     fn at<const FMA: bool>(&mut self, i: usize, y: f64, yp: f64) -> f64 {
         let (p, p1, p2) = self.res.advance::<FMA>(i, y, yp);
-        let vf = madd::<FMA>(self.vq_before, p - p2, self.vq_diff * (p + p1));
+        let vf = madd::<FMA>(
+            self.vq_diff,
+            p1,
+            madd::<FMA>(self.vq_now, p, -(self.vq_before * p2)),
+        );
         madd::<FMA>(self.gain[i], vf, madd::<FMA>(self.c2, y, self.lift))
     }
     #[inline(always)]
@@ -682,7 +691,11 @@ impl WindStep for CurveStep<'_> {
         acc: f64,
     ) -> f64 {
         let (p, p1, p2) = self.res.advance::<FMA>(i, y, yp);
-        let vf = madd::<FMA>(self.vq_before, p - p2, self.vq_diff * (p + p1));
+        let vf = madd::<FMA>(
+            self.vq_diff,
+            p1,
+            madd::<FMA>(self.vq_now, p, -(self.vq_before * p2)),
+        );
         madd::<FMA>(
             self.gain[i],
             vf,
