@@ -536,17 +536,19 @@ pub struct ScanlanCurve {
     b0: f64,
     a1: f64,
     a2: f64,
-    /// ω cos Ω / sin Ω and ω / sin Ω of the quadrature ω (y_f cos Ω − y_f[n−1])/sin Ω, and
-    /// their difference ω (cos Ω − 1)/sin Ω = −ω tan(Ω/2) (docs/physics.md §3.4).
-    vq_now: f64,
+    /// ω / sin Ω, cos Ω and cos Ω − 1 = −2 sin²(Ω/2) of the quadrature
+    /// ω (y_f cos Ω − y_f[n−1])/sin Ω (docs/physics.md §3.4).
     vq_before: f64,
-    vq_diff: f64,
+    cos_w: f64,
+    cos_w_m1: f64,
     /// b0²/D² and b0²/(ω_st D)²: the envelope in diameters from z = y_f/b0.
     inv_d2: f64,
     inv_wd2: f64,
     table: Arc<Y1Table>,
-    /// c1·b0·Y1 of each particle, Y1 read from the table every `refresh_steps` steps.
+    /// c1·b0·Y1·ω/sin Ω of each particle times the step's scale, Y1 read from the table every
+    /// `refresh_steps` steps; `gain_scale` the scale·ω/sin Ω it holds.
     gain: LineVec,
+    gain_scale: f64,
     refresh_steps: u32,
     since_refresh: u32,
     /// The resonator's p at steps n−1 and n−2 (as [`ScanlanBand`]).
@@ -582,9 +584,9 @@ impl ScanlanCurve {
             b0,
             a1,
             a2,
-            vq_now: k.omega * w0.cos() / w0.sin(),
             vq_before: k.omega / w0.sin(),
-            vq_diff: -k.omega * (0.5 * w0).tan(),
+            cos_w: w0.cos(),
+            cos_w_m1: -2.0 * (0.5 * w0).sin().powi(2),
             inv_d2: b0 * b0 / (diameter_m * diameter_m),
             inv_wd2: b0 * b0 / (k.omega * diameter_m).powi(2),
             table: Y1Table::shared(
@@ -594,6 +596,7 @@ impl ScanlanCurve {
                 p.turbulence_intensity,
             ),
             gain: LineVec::zeros(y_init.len()),
+            gain_scale: 0.0,
             refresh_steps: ((2.0 * PI / (w0 * Y1_READS_PER_PERIOD)).floor() as u32).max(1),
             since_refresh: 0,
             k,
@@ -613,23 +616,35 @@ impl WindForce for ScanlanCurve {
         let n = y.len();
         let (p1, p2) = (&self.p1.get()[..n], &mut self.p2.get_mut()[..n]);
         let gain = &mut self.gain.get_mut()[..n];
+        // The quadrature's ω/sin Ω and the step's scale ride on the gain, so the step's
+        // quadrature is (p cos Ω − p_{n−2}) + (cos Ω − 1)·p_{n−1}: two multiply-adds.
+        let sv = scale * self.vq_before;
+        let (cw, cw1) = (self.cos_w, self.cos_w_m1);
         if self.since_refresh == 0 {
             // Two passes: the envelope² (vectorised), then the look-up (a gather where there is
             // one). This step's z and quadrature from the resonator's state, as the step makes them.
-            let (vq_now, vq_before, vq_diff) = (self.vq_now, self.vq_before, self.vq_diff);
+            let vq = self.vq_before;
             let (inv_d2, inv_wd2) = (self.inv_d2, self.inv_wd2);
             let yp = &yp[..n];
             for i in 0..n {
                 let p = na1 * p1[i] + (na2 * p2[i] + (y[i] - yp[i]));
                 let z = p + p1[i];
-                let vf = (vq_now * p - vq_before * p2[i]) + vq_diff * p1[i];
+                let vf = vq * ((cw * p - p2[i]) + cw1 * p1[i]);
                 gain[i] = z * z * inv_d2 + vf * vf * inv_wd2;
             }
             self.table.eval_a2_in_place(gain);
-            let c1b0 = k.c1 * self.b0;
+            let c = k.c1 * self.b0 * sv;
             for g in gain.iter_mut() {
-                *g *= c1b0;
+                *g *= c;
             }
+            self.gain_scale = sv;
+        } else if sv != self.gain_scale {
+            // The step's coefficients changed between look-ups (an amplitude-dependent damping).
+            let r = sv / self.gain_scale;
+            for g in gain.iter_mut() {
+                *g *= r;
+            }
+            self.gain_scale = sv;
         }
         self.since_refresh += 1;
         if self.since_refresh == self.refresh_steps {
@@ -637,9 +652,8 @@ impl WindForce for ScanlanCurve {
         }
         CurveStep {
             res: Resonator { na1, na2, p1, p2 },
-            vq_now: scale * self.vq_now,
-            vq_before: scale * self.vq_before,
-            vq_diff: scale * self.vq_diff,
+            cos_w: cw,
+            cos_w_m1: cw1,
             c2: scale * k.c2,
             lift: scale * k.lift(t_s),
             gain,
@@ -652,16 +666,14 @@ impl WindForce for ScanlanCurve {
 }
 
 /// One step of [`ScanlanCurve`]: the resonator as [`BandStep`], the quadrature
-/// `ẏ_f/b0 = ω (z cos Ω − z_{n−1})/sin Ω`, on p: `(vq_now·p − vq_before·p_{n−2}) +
-/// vq_diff·p_{n−1}` with vq_diff = vq_now − vq_before, in that order (the two large products
-/// first, so that the sum has one large rounding, as the form on z has), and
-/// `F = c1·b0·Y1·ẏ_f/b0 + c2·y + lift`, all times the step's scale (which the quadrature's
-/// constants carry).
+/// `ẏ_f/b0 = ω (z cos Ω − z_{n−1})/sin Ω`, on p: `ω/sin Ω·((p cos Ω − p_{n−2}) + (cos Ω − 1)·p_{n−1})`
+/// (the large terms first, in one multiply-add: one small rounding), and
+/// `F = c1·b0·Y1·ẏ_f/b0 + c2·y + lift`, all times the step's scale (the per-particle gain
+/// carries ω/sin Ω and the scale).
 pub struct CurveStep<'s> {
     res: Resonator<'s>,
-    vq_now: f64,
-    vq_before: f64,
-    vq_diff: f64,
+    cos_w: f64,
+    cos_w_m1: f64,
     c2: f64,
     lift: f64,
     gain: &'s [f64],
@@ -671,11 +683,7 @@ impl WindStep for CurveStep<'_> {
     #[inline(always)]
     fn at<const FMA: bool>(&mut self, i: usize, y: f64, yp: f64) -> f64 {
         let (p, p1, p2) = self.res.advance::<FMA>(i, y, yp);
-        let vf = madd::<FMA>(
-            self.vq_diff,
-            p1,
-            madd::<FMA>(self.vq_now, p, -(self.vq_before * p2)),
-        );
+        let vf = madd::<FMA>(self.cos_w_m1, p1, madd::<FMA>(self.cos_w, p, -p2));
         madd::<FMA>(self.gain[i], vf, madd::<FMA>(self.c2, y, self.lift))
     }
     #[inline(always)]
@@ -691,11 +699,7 @@ impl WindStep for CurveStep<'_> {
         acc: f64,
     ) -> f64 {
         let (p, p1, p2) = self.res.advance::<FMA>(i, y, yp);
-        let vf = madd::<FMA>(
-            self.vq_diff,
-            p1,
-            madd::<FMA>(self.vq_now, p, -(self.vq_before * p2)),
-        );
+        let vf = madd::<FMA>(self.cos_w_m1, p1, madd::<FMA>(self.cos_w, p, -p2));
         madd::<FMA>(
             self.gain[i],
             vf,
