@@ -666,8 +666,9 @@ impl WindForce for ScanlanCurve {
 }
 
 /// One step of [`ScanlanCurve`]: the resonator as [`BandStep`], the quadrature
-/// `ẏ_f/b0 = ω (z cos Ω − z_{n−1})/sin Ω`, on p: `ω/sin Ω·((p cos Ω − p_{n−2}) + (cos Ω − 1)·p_{n−1})`
-/// (the large terms first, in one multiply-add: one small rounding), and
+/// `ẏ_f/b0 = ω (z cos Ω − z_{n−1})/sin Ω`, on p:
+/// `ω/sin Ω·((p cos Ω − p_{n−2}) + (cos Ω − 1)·p_{n−1})` (the large terms first, in one
+/// multiply-add: one small rounding), and
 /// `F = c1·b0·Y1·ẏ_f/b0 + c2·y + lift`, all times the step's scale (the per-particle gain
 /// carries ω/sin Ω and the scale).
 pub struct CurveStep<'s> {
