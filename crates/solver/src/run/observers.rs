@@ -62,8 +62,8 @@ impl Sampling {
                 // The top mode of the discrete string under the central difference.
                 let dx = l / scene.mesh.elements as f64;
                 let f_top = (c * dt / dx).min(1.0).asin() / (std::f64::consts::PI * dt);
-                // A default step of exactly 48 a period must give every second step: the
-                // quotient is rounded up to the nearest integer within 1e-9 first.
+                // A default step of exactly 48 a period must give every second step: a quotient
+                // within 1e-9 below an integer (48/24 in floating point) counts as that integer.
                 let every_q = |rate_hz: f64| (1.0 / (rate_hz * dt) + 1e-9).floor() as u64;
                 let k = every_q(24.0 * f_ref_hz)
                     .min(every_q(2.0 * (f_top + f_ref_hz)))
