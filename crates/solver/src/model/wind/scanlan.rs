@@ -326,9 +326,9 @@ pub struct LiteralStep {
 
 impl WindStep for LiteralStep {
     #[inline(always)]
-    fn at<const FMA: bool>(&mut self, _i: usize, y: f64, yp: f64) -> f64 {
-        let g = madd::<FMA>(-(self.ce * y), y, self.c1);
-        madd::<FMA>(y - yp, g, madd::<FMA>(self.c2, y, self.lift))
+    fn at<const FMA: bool>(&mut self, i: usize, y: f64, yp: f64) -> f64 {
+        // The force alone is `add` onto nothing (0 + lift = lift).
+        self.add::<FMA, false>(i, y, yp, 0.0)
     }
     #[inline(always)]
     fn lean(&self) -> bool {
@@ -343,12 +343,7 @@ impl WindStep for LiteralStep {
         acc: f64,
     ) -> f64 {
         let g = madd::<FMA>(-(self.ce * y), y, self.c1);
-        let rest = if LEAN {
-            acc
-        } else {
-            madd::<FMA>(self.c2, y, acc + self.lift)
-        };
-        madd::<FMA>(y - yp, g, rest)
+        madd::<FMA>(y - yp, g, rest::<FMA, LEAN>(self.c2, y, self.lift, acc))
     }
 }
 
@@ -501,10 +496,8 @@ fn rest<const FMA: bool, const LEAN: bool>(c2: f64, y: f64, lift: f64, acc: f64)
 impl WindStep for BandStep<'_> {
     #[inline(always)]
     fn at<const FMA: bool>(&mut self, i: usize, y: f64, yp: f64) -> f64 {
-        let (p, p1, p2) = self.res.advance::<FMA>(i, y, yp);
-        let z = p + p1;
-        let g = madd::<FMA>(-(self.ce * z), z, self.cc);
-        madd::<FMA>(p - p2, g, madd::<FMA>(self.c2, y, self.lift))
+        // The force alone is `add` onto nothing (0 + lift = lift).
+        self.add::<FMA, false>(i, y, yp, 0.0)
     }
     #[inline(always)]
     fn lean(&self) -> bool {
@@ -683,9 +676,8 @@ pub struct CurveStep<'s> {
 impl WindStep for CurveStep<'_> {
     #[inline(always)]
     fn at<const FMA: bool>(&mut self, i: usize, y: f64, yp: f64) -> f64 {
-        let (p, p1, p2) = self.res.advance::<FMA>(i, y, yp);
-        let vf = madd::<FMA>(self.cos_w_m1, p1, madd::<FMA>(self.cos_w, p, -p2));
-        madd::<FMA>(self.gain[i], vf, madd::<FMA>(self.c2, y, self.lift))
+        // The force alone is `add` onto nothing (0 + lift = lift).
+        self.add::<FMA, false>(i, y, yp, 0.0)
     }
     #[inline(always)]
     fn lean(&self) -> bool {
