@@ -317,3 +317,26 @@ fn out_into_an_existing_directory() {
         r.stdout
     );
 }
+
+#[test]
+fn elements_per_wavelength_meshes_the_run_for_its_strouhal_frequency() {
+    // No [mesh]: Δx ≤ λ/n with λ = √(T/m)/f_st, f_st = St·U/D, rounded up to whole elements.
+    let t = tmp();
+    let text = "[span]\nlength_m = 100.0\ntension_n = 25000.0\n[time]\nduration_s = 0.01\n[wind]\nspeed_mps = 3.0\n";
+    let s = write_scene(t.path(), "no_mesh.toml", text);
+    let lambda = (25_000.0f64 / MASS_KG_PER_M).sqrt() / (0.2 * 3.0 / D_M);
+    for (sets, n) in [
+        (&[][..], 20.0),
+        (&["mesh.elements_per_wavelength=10"][..], 10.0),
+    ] {
+        let r = run(with_sets(&s, sets, &["--json".as_ref()]));
+        assert_eq!(r.code, 0, "stderr:\n{}", r.stderr);
+        let v = r.json();
+        let elements = (100.0 / (lambda / n)).ceil();
+        assert!(
+            close(f(&v, "element_length_m"), 100.0 / elements, 1e-12),
+            "λ/{n} = {} m: {v:#}",
+            lambda / n
+        );
+    }
+}

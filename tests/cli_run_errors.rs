@@ -610,3 +610,25 @@ fn runs_past_the_step_or_memory_budget_are_refused_with_the_figures_and_the_key_
         r.stderr
     );
 }
+
+#[test]
+fn elements_per_wavelength_is_refused_below_four_or_beside_an_element_length() {
+    assert_refused(
+        &example(),
+        &["mesh.elements_per_wavelength=10"],
+        "mesh.elements_per_wavelength",
+        &["not both"],
+    );
+    let dir = tmp();
+    let scene = write_scene(
+        dir.path(),
+        "no_mesh.toml",
+        "[span]\nlength_m = 100.0\ntension_pct_rts = 20.0\n[time]\nduration_s = 0.1\n[wind]\nspeed_mps = 3.0\n",
+    );
+    assert_refused(
+        &scene,
+        &["mesh.elements_per_wavelength=3.5"],
+        "mesh.elements_per_wavelength",
+        &["≥ 4"],
+    );
+}

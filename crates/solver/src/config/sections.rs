@@ -112,6 +112,7 @@ pub struct RawSpan {
 #[serde(deny_unknown_fields)]
 pub struct RawMesh {
     element_length_m: Option<f64>,
+    elements_per_wavelength: Option<f64>,
 }
 
 /// `[time]` as written.
@@ -342,7 +343,14 @@ pub fn three_d(
     })
 }
 
-/// Resolves `[mesh]`: by default Δx ≤ λ(f_ref)/20 (docs/physics.md §2), at least 4 elements.
+/// Default of `mesh.elements_per_wavelength`: Δx ≤ λ(f_ref)/20 (docs/physics.md §2).
+pub const ELEMENTS_PER_WAVELENGTH: f64 = 20.0;
+/// The fewest elements per wavelength `mesh.elements_per_wavelength` allows: below it the
+/// discrete string's dispersion, (kΔx)²/24, passes 6 % (docs/physics.md §2).
+pub const ELEMENTS_PER_WAVELENGTH_MIN: f64 = 4.0;
+
+/// Resolves `[mesh]`: Δx = `element_length_m` as given, else Δx ≤ λ(f_ref)/n with n =
+/// `elements_per_wavelength` (default 20; docs/physics.md §2), at least 4 elements.
 pub fn mesh(
     ck: &Check,
     raw: RawMesh,
@@ -353,9 +361,26 @@ pub fn mesh(
 ) -> Result<Mesh, SceneError> {
     let (length_m, tension_n) = (span.length_m, span.tension_n);
     let c = (tension_n / cond.mass_kg_per_m).sqrt();
+    let per_wavelength =
+        match raw.elements_per_wavelength {
+            Some(_) if raw.element_length_m.is_some() => {
+                return Err(ck.err(
+                    "mesh.elements_per_wavelength",
+                    "give `element_length_m` or `elements_per_wavelength`, not both",
+                ))
+            }
+            Some(n) if !(n.is_finite() && n >= ELEMENTS_PER_WAVELENGTH_MIN) => return Err(ck.err(
+                "mesh.elements_per_wavelength",
+                format!(
+                    "{n} is not allowed: elements_per_wavelength ≥ {ELEMENTS_PER_WAVELENGTH_MIN}"
+                ),
+            )),
+            Some(n) => n,
+            None => ELEMENTS_PER_WAVELENGTH,
+        };
     let dx_wanted = match raw.element_length_m {
         Some(v) => ck.positive("mesh.element_length_m", v)?,
-        None => c / f_ref / 20.0,
+        None => c / f_ref / per_wavelength,
     };
     let elements = if raw.element_length_m.is_some() {
         (length_m / dx_wanted).round() as usize
