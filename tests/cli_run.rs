@@ -340,3 +340,28 @@ fn elements_per_wavelength_meshes_the_run_for_its_strouhal_frequency() {
         );
     }
 }
+
+#[test]
+fn a_history_rate_above_a_default_step_rate_records_every_step() {
+    // The string tier's default step on this scene is ≈ 1/(48 f_st), far above 1/20000 Hz: the
+    // rate follows the step (with a given step the same rate is refused: cli_run_errors.rs).
+    let t = tmp();
+    let s = write_scene(t.path(), "small.toml", SMALL);
+    let out = t.path().join("out");
+    let r = run(with_sets(
+        &s,
+        &["model.axial=quasi-static", "output.history_rate_hz=20000"],
+        &["--json".as_ref(), "--out".as_ref(), out.as_os_str()],
+    ));
+    assert_eq!(r.code, 0, "stderr:\n{}", r.stderr);
+    let dt = f(&r.json(), "dt_s");
+    assert!(dt > 1.0 / 20000.0, "the tier's step is longer: {dt}");
+    let scene: Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("scene.json")).unwrap()).unwrap();
+    let rate = scene["output"]["history_rate_hz"].as_f64().unwrap();
+    assert!(
+        close(rate, 1.0 / dt, 1e-12),
+        "rate {rate} Hz, 1/Δt {}",
+        1.0 / dt
+    );
+}

@@ -281,7 +281,14 @@ fn resolve(raw: RawScene, file: &str) -> Result<Scene, SceneError> {
             ));
         }
     }
-    let output = sections::output(&ck, raw.output, &span, &time, three_d.is_some())?;
+    let output = sections::output(
+        &ck,
+        raw.output,
+        &span,
+        &time,
+        rt.step_s.is_some(),
+        three_d.is_some(),
+    )?;
     Ok(Scene {
         conductor: cond,
         span,

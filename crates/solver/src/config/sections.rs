@@ -361,23 +361,24 @@ pub fn mesh(
 ) -> Result<Mesh, SceneError> {
     let (length_m, tension_n) = (span.length_m, span.tension_n);
     let c = (tension_n / cond.mass_kg_per_m).sqrt();
-    let per_wavelength =
-        match raw.elements_per_wavelength {
-            Some(_) if raw.element_length_m.is_some() => {
-                return Err(ck.err(
-                    "mesh.elements_per_wavelength",
-                    "give `element_length_m` or `elements_per_wavelength`, not both",
-                ))
-            }
-            Some(n) if !(n.is_finite() && n >= ELEMENTS_PER_WAVELENGTH_MIN) => return Err(ck.err(
+    let per_wavelength = match raw.elements_per_wavelength {
+        Some(_) if raw.element_length_m.is_some() => {
+            return Err(ck.err(
+                "mesh.elements_per_wavelength",
+                "give `element_length_m` or `elements_per_wavelength`, not both",
+            ))
+        }
+        Some(n) if !(n.is_finite() && n >= ELEMENTS_PER_WAVELENGTH_MIN) => {
+            return Err(ck.err(
                 "mesh.elements_per_wavelength",
                 format!(
                     "{n} is not allowed: elements_per_wavelength ≥ {ELEMENTS_PER_WAVELENGTH_MIN}"
                 ),
-            )),
-            Some(n) => n,
-            None => ELEMENTS_PER_WAVELENGTH,
-        };
+            ))
+        }
+        Some(n) => n,
+        None => ELEMENTS_PER_WAVELENGTH,
+    };
     let dx_wanted = match raw.element_length_m {
         Some(v) => ck.positive("mesh.element_length_m", v)?,
         None => c / f_ref / per_wavelength,
@@ -510,11 +511,15 @@ pub const HISTORY_BUDGET_MB: f64 = 2000.0;
 
 /// Resolves `[output]`: probes on the span (default mid-span), the history rate, and the memory
 /// the histories need against `output.history_budget_mb` (`three_d`: a lateral history too).
+/// With the default step (`step_given` false) a rate above 1/Δt records every step: the step was
+/// not the user's choice (a cheaper tier or a coarser mesh may take longer steps than the rate
+/// was written for), so the rate follows it; with a given step such a rate is refused.
 pub fn output(
     ck: &Check,
     raw: RawOutput,
     span: &Span,
     time: &Time,
+    step_given: bool,
     three_d: bool,
 ) -> Result<Output, SceneError> {
     let (length_m, step_s, duration_s) = (span.length_m, time.step_s, time.duration_s);
@@ -528,7 +533,11 @@ pub fn output(
         }
     }
     let nyquist_rate = 1.0 / step_s;
-    let history_rate_hz = raw.history_rate_hz.unwrap_or(500.0f64.min(nyquist_rate));
+    let history_rate_hz = match raw.history_rate_hz {
+        Some(r) if !step_given && r.is_finite() && r > nyquist_rate => nyquist_rate,
+        Some(r) => r,
+        None => 500.0f64.min(nyquist_rate),
+    };
     if !(history_rate_hz.is_finite() && history_rate_hz > 0.0 && history_rate_hz <= nyquist_rate) {
         return Err(ck.err("output.history_rate_hz", format!("{history_rate_hz} Hz is not allowed: 0 < history_rate_hz ≤ 1/step_s = {nyquist_rate:.1}")));
     }
