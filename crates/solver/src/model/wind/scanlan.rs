@@ -552,7 +552,9 @@ pub struct ScanlanCurve {
 /// How often per period of f_st each particle's Y1 is read afresh from its envelope. For a tone
 /// at ω_st the envelope does not depend on the phase, so reading it 16 times a period follows
 /// every change of amplitude (seconds) while the table look-up, which does not vectorise, stays
-/// out of most steps (docs/physics.md §3.4).
+/// out of most steps (docs/physics.md §3.4). The steps between reads are the nearest whole number
+/// (at least 1): on a cheap tier's ≈ 29 steps a period that is every second step, 14.5 reads a
+/// period; a floor made it every step there, twice the look-ups for the same envelope.
 pub const Y1_READS_PER_PERIOD: f64 = 16.0;
 
 impl ScanlanCurve {
@@ -590,7 +592,7 @@ impl ScanlanCurve {
             ),
             gain: LineVec::zeros(y_init.len()),
             gain_scale: 0.0,
-            refresh_steps: ((2.0 * PI / (w0 * Y1_READS_PER_PERIOD)).floor() as u32).max(1),
+            refresh_steps: ((2.0 * PI / (w0 * Y1_READS_PER_PERIOD)).round() as u32).max(1),
             since_refresh: 0,
             k,
             p1: LineVec::zeros(y_init.len()),
