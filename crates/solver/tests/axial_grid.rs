@@ -1,5 +1,6 @@
 //! The axial-grid tier (`model.axial = "axial-grid"`, kernel/axial_grid.rs, docs/physics.md
-//! §2.6): its energy conservation without wind and damping, the coarse grid's axial mode
+//! §2.6): its energy conservation without wind and damping, its books against the energy's fall
+//! with damping, the coarse grid's axial mode
 //! frequencies against the exact discrete chain and the continuum c_ax·j/2L, its identity with
 //! the string tier on one cell, a small free standing wave at the exact discrete string's
 //! frequency, and its configuration. Run in release mode.
@@ -102,6 +103,57 @@ fn energy_is_conserved_without_wind_and_damping_to_second_order_in_the_step() {
         last = worst;
     }
     assert!(last < 1.5e-3, "{last:e}");
+}
+
+#[test]
+fn the_books_count_the_axial_nodes_dissipation() {
+    // Energy balance: with damping μ and nothing driving it, the energy the books say the
+    // self-damping took over 0.5 s must equal the fall of the tier's energy (energy_j, which the
+    // test above holds constant without damping). On a straight span ringing on its first axial
+    // mode (c_ax/2L ≈ 11 Hz) all of the motion is axial (y stays 0), so books that counted only
+    // the transverse velocities would say nothing was dissipated.
+    let (l, ne, _) = span_200();
+    let dt = 0.25 * l / ne as f64 / c_t();
+    let mut ch = Chain::new(l, ne, T25, EA, M);
+    ch.yp.copy_from_slice(&ch.y);
+    let cells = 36;
+    let mut b = AxialGridChain::new(ch, EA, cells, dt, c_ax());
+    for j in 0..=cells {
+        let u = 1.0e-3 * (PI * j as f64 / cells as f64).sin();
+        b.u[j] = u;
+        b.up[j] = u;
+    }
+    let mu = 1.0;
+    let co = Coef::new(dt, mu, b.chain().mass_kg);
+    let mut fw = vec![0.0; ne - 1];
+    let mut sums = PowerSums::default();
+    let e0 = b.energy_j(dt);
+    let steps = (0.5 / dt) as usize;
+    for k in 0..steps {
+        b.advance(
+            Isa::detect(),
+            &mut NoWind,
+            &mut NoLoads,
+            &mut fw,
+            &co,
+            k as f64 * dt,
+            1,
+            true,
+            &mut sums,
+        );
+    }
+    let lost = e0 - b.energy_j(dt);
+    let booked = sums.self_damping_w * dt;
+    // e^{−μt}: about 39 % of the energy goes in 0.5 s.
+    assert!(lost > 0.3 * e0, "lost {lost:e} of {e0:e} J");
+    assert!(
+        (booked / lost - 1.0).abs() < 1.0e-3,
+        "booked {booked:e} J against the energy's fall {lost:e} J"
+    );
+    assert!(
+        b.chain().y.iter().all(|&y| y == 0.0),
+        "the span stays straight"
+    );
 }
 
 #[test]

@@ -192,13 +192,21 @@ fn cell_sums(y: &[f64], bounds: &[usize], sums: &mut [f64], dx: f64) {
 
 /// The step's `sub_steps` central-difference sub-steps of the axial grid with the stored stretch
 /// sums held: u over `up` and swap; the mean of every node's u over the levels its forces were
-/// taken at goes into `u_mean`. `ab`: 2Δt_a²/(2 + μΔt_a), b, c the scheme's coefficients.
+/// taken at goes into `u_mean`. `ab`: 2Δt_a²/(2 + μΔt_a), b, c the scheme's coefficients. With
+/// `MEASURE`, returns the step's mean Σ_J m_J v_J² over the sub-steps (v_J the centred velocity
+/// (u^{k+1} − u^{k−1})/(2Δt_a), kg·m²/s²): the axial nodes' share of the self-damping μ·M|v|² that
+/// the particle chain's books count with each particle's axial velocity; else 0.
 #[inline(always)]
-fn axial_sub_steps(s: &mut AxialGridChain, (ab, b, c): (f64, f64, f64)) {
+fn axial_sub_steps<const MEASURE: bool>(
+    s: &mut AxialGridChain,
+    (ab, b, c): (f64, f64, f64),
+    dta_s: f64,
+) -> f64 {
     let m = s.cells();
     for v in s.u_mean.iter_mut() {
         *v = 0.0;
     }
+    let mut mv2 = 0.0;
     for _ in 0..s.sub_steps {
         // The cell forces EA_eff·e_J (the static part H0 cancels in T_J − T_{J−1}).
         for j in 0..m {
@@ -208,13 +216,23 @@ fn axial_sub_steps(s: &mut AxialGridChain, (ab, b, c): (f64, f64, f64)) {
         for j in 1..m {
             s.u_mean[j] += s.u[j];
             let f = s.force_n[j] - s.force_n[j - 1];
-            s.up[j] = ab * s.inv_node_kg[j] * f + b * s.u[j] - c * s.up[j];
+            let next = ab * s.inv_node_kg[j] * f + b * s.u[j] - c * s.up[j];
+            if MEASURE {
+                let du = next - s.up[j];
+                mv2 += du * du / s.inv_node_kg[j];
+            }
+            s.up[j] = next;
         }
         std::mem::swap(&mut s.u, &mut s.up);
     }
     let inv = 1.0 / s.sub_steps as f64;
     for v in s.u_mean.iter_mut() {
         *v *= inv;
+    }
+    if MEASURE {
+        mv2 * inv / (4.0 * dta_s * dta_s)
+    } else {
+        0.0
     }
 }
 
@@ -255,7 +273,7 @@ pub fn axial_grid_step<W: WindForce, const MEASURE: bool, const FMA: bool>(
         4.0 / den,
         (2.0 - co.mu_per_s * dta) / den,
     );
-    axial_sub_steps(s, sub);
+    let axial_mv2 = axial_sub_steps::<MEASURE>(s, sub, dta);
     for j in 0..s.cells() {
         let t = s.h0_n + s.cell_force_n(j, &s.u_mean);
         s.tension_n[j] = t;
@@ -282,6 +300,7 @@ pub fn axial_grid_step<W: WindForce, const MEASURE: bool, const FMA: bool>(
     wind.end();
     if MEASURE {
         measured_sums(W::ACTIVE, &fw[..n], &ch.fy[..n], co, sums);
+        sums.self_damping_w += co.mu_per_s * axial_mv2;
     }
     std::mem::swap(&mut ch.y, &mut ch.yp);
 }

@@ -87,8 +87,9 @@ impl DecayDetector {
     }
 }
 
-/// The steady test: the span-max band amplitude within 1 % over three consecutive windows and
-/// the wind input within 2 % of the dissipation over the last (docs/physics.md §2).
+/// The steady test: the window amplitude it is given (the time loop gives the energy-equivalent
+/// a_eq) within 1 % over three consecutive windows and the wind input within 2 % of the
+/// dissipation over the last (docs/physics.md §2).
 #[derive(Clone, Copy, Debug, Default)]
 pub struct SteadyDetector {
     /// The last three window amplitudes, newest last; `count` of them are filled.
