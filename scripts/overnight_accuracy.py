@@ -6,8 +6,11 @@ spans of 200-400 m at 15-25 % RTS, undamped and with a surrogate damper), each r
 
 - `baseline`: the sweep as first estimated (12.9 CPU-hours): the base scene's impulse start, the
   particle chain on 0.25 m elements at 5e-5 s, ended once steady or at 100 s;
-- `strouhal`: the shipped sweep file: the same mesh and step, started on the Strouhal mode at the
-  energy-balance amplitude (docs/physics.md §2.3);
+- `strouhal`: the particle chain as the sweep file ran it until it took the axial-grid tier: the
+  same mesh and step, started on the Strouhal mode at the energy-balance amplitude (docs/physics.md
+  §2.3);
+- `shipped`: the shipped sweep file: the axial-grid tier (`model.axial = "axial-grid"`,
+  docs/physics.md §2.6) on the same 0.25 m mesh at the tier's default step, the Strouhal start;
 - `string`: the Strouhal start on the string tier (`model.axial = "quasi-static"`, its default
   mesh λ/20 and default step, docs/physics.md §2.5);
 - `reference`: the particle chain on 0.125 m elements (λ/20 at the sample's highest f_st) at its
@@ -46,6 +49,10 @@ CONFIGS = {
     ),
     "strouhal": (
         "[mesh]\nelement_length_m = 0.25\n[time]\nduration_s = 100.0\nstep_s = 5.0e-5\n"
+        "stop_when_steady = true\n[initial]\nkind = \"strouhal\"\n"
+    ),
+    "shipped": (
+        "[model]\naxial = \"axial-grid\"\n[mesh]\nelement_length_m = 0.25\n[time]\nduration_s = 100.0\n"
         "stop_when_steady = true\n[initial]\nkind = \"strouhal\"\n"
     ),
     "string": (
