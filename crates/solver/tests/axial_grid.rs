@@ -41,9 +41,17 @@ fn mixture(l: f64, ne: usize, n: usize, amp: f64) -> Chain {
     ch
 }
 
-/// `steps` free, undamped steps of `b`, calling `see` after each.
-fn free<B: Body>(b: &mut B, dt: f64, steps: usize, mut see: impl FnMut(&B)) {
-    let co = Coef::new(dt, 0.0, b.chain().mass_kg);
+/// `steps` unforced steps of `b` with damping `mu_per_s`, each a measuring one if `measure`,
+/// calling `see` after each; returns the power sums.
+fn ring<B: Body>(
+    b: &mut B,
+    dt: f64,
+    mu_per_s: f64,
+    steps: usize,
+    measure: bool,
+    mut see: impl FnMut(&B),
+) -> PowerSums {
+    let co = Coef::new(dt, mu_per_s, b.chain().mass_kg);
     let mut fw = vec![0.0; b.chain().elements() - 1];
     let mut sums = PowerSums::default();
     for k in 0..steps {
@@ -55,11 +63,17 @@ fn free<B: Body>(b: &mut B, dt: f64, steps: usize, mut see: impl FnMut(&B)) {
             &co,
             k as f64 * dt,
             1,
-            false,
+            measure,
             &mut sums,
         );
         see(b);
     }
+    sums
+}
+
+/// `steps` free, undamped steps of `b`, calling `see` after each.
+fn free<B: Body>(b: &mut B, dt: f64, steps: usize, see: impl FnMut(&B)) {
+    ring(b, dt, 0.0, steps, false, see);
 }
 
 /// The 200 m span of the overnight sample at 25 % RTS on λ/20 at 40 Hz: its bars and the mode
@@ -123,25 +137,8 @@ fn the_books_count_the_axial_nodes_dissipation() {
         b.u[j] = u;
         b.up[j] = u;
     }
-    let mu = 1.0;
-    let co = Coef::new(dt, mu, b.chain().mass_kg);
-    let mut fw = vec![0.0; ne - 1];
-    let mut sums = PowerSums::default();
     let e0 = b.energy_j(dt);
-    let steps = (0.5 / dt) as usize;
-    for k in 0..steps {
-        b.advance(
-            Isa::detect(),
-            &mut NoWind,
-            &mut NoLoads,
-            &mut fw,
-            &co,
-            k as f64 * dt,
-            1,
-            true,
-            &mut sums,
-        );
-    }
+    let sums = ring(&mut b, dt, 1.0, (0.5 / dt) as usize, true, |_| {});
     let lost = e0 - b.energy_j(dt);
     let booked = sums.self_damping_w * dt;
     // e^{−μt}: about 39 % of the energy goes in 0.5 s.
