@@ -589,3 +589,61 @@ fn clamp_strain_from_the_shape_matches_the_antinode_formula() {
         Some(f.bending_strain_pp <= 150e-6)
     );
 }
+
+#[test]
+fn a_violent_start_is_iterated_to_round_off_and_stays_bit_identical() {
+    // A random start of 30 cm on 1 m bars with the straight chain's 1/l as the Newton warm
+    // start: the first steps' two iterations leave residuals far above the fused step's
+    // tolerance, so its fix-up runs. AVX2 (two passes) and AVX-512 (one pass) must agree bit for bit, sums
+    // included, and both with the square-root-and-divide step to round-off.
+    let run = |isa: Isa| {
+        let mut ch = random_chain(100, 0.3, 7);
+        let dt = 1e-4;
+        let co = Coef::new(dt, 0.7, ch.mass_kg);
+        let mut fw = vec![0.0; ch.elements() - 1];
+        let mut sums = PowerSums::default();
+        for k in 0..20 {
+            advance(
+                isa,
+                &mut ch,
+                &mut NoWind,
+                &mut NoLoads,
+                &mut fw,
+                &co,
+                k as f64 * 3.0 * dt,
+                3,
+                true,
+                &mut sums,
+            );
+        }
+        (ch, sums)
+    };
+    let (base, base_sums) = run(Isa::Baseline);
+    let fused: Vec<_> = [Isa::Avx2, Isa::Avx512]
+        .into_iter()
+        .filter(|i| i.available())
+        .map(run)
+        .collect();
+    for (ch, sums) in &fused[1..] {
+        assert_eq!(ch.y, fused[0].0.y);
+        assert_eq!(ch.x, fused[0].0.x);
+        assert_eq!(ch.inv_sqrt2_l, fused[0].0.inv_sqrt2_l);
+        assert_eq!(
+            sums.self_damping_w.to_bits(),
+            fused[0].1.self_damping_w.to_bits()
+        );
+    }
+    for (ch, sums) in &fused {
+        let dev = |a: &[f64], b: &[f64]| {
+            a.iter()
+                .zip(b)
+                .map(|(p, q)| (p - q).abs())
+                .fold(0.0f64, f64::max)
+        };
+        let (dx, dy) = (dev(&ch.x, &base.x), dev(&ch.y, &base.y));
+        // About 1e-12 m here (x ≈ 100 m); two iterations without the fix-up leave 8e-7 m.
+        assert!(dx <= 1e-11 && dy <= 1e-11, "x {dx:e}, y {dy:e}");
+        let rel = (sums.self_damping_w - base_sums.self_damping_w).abs() / base_sums.self_damping_w;
+        assert!(rel <= 1e-10, "{rel:e}");
+    }
+}

@@ -17,8 +17,11 @@ pub struct Chain {
     /// reciprocal square root (`kernel/step.rs`; the √2 saves it a product a bar).
     /// [`Chain::sync_lengths`] sets it exactly.
     pub inv_sqrt2_l: Vec<f64>,
-    /// A measuring step's per-particle power terms (scratch of pass 2, summed in fixed lanes).
+    /// A measuring step's per-particle power terms (scratch of the update, summed in fixed
+    /// lanes; the fused step's x velocities).
     pub power: Vec<f64>,
+    /// A measuring step's y velocity of every interior particle (scratch of the fused step).
+    pub vy: Vec<f64>,
     /// Rest length of every bar l0 (= Δx: the straight pretensioned span is the reference), m.
     pub l0_m: f64,
     /// Pretension T0, N.
@@ -49,6 +52,7 @@ impl Chain {
             fx: vec![0.0; elements],
             fy: vec![0.0; elements],
             power: vec![0.0; elements],
+            vy: vec![0.0; elements],
             inv_sqrt2_l: vec![1.0 / (std::f64::consts::SQRT_2 * dx); elements],
             l0_m: dx,
             tension_n,

@@ -17,6 +17,9 @@ pub struct Coef {
     pub mu_per_s: f64,
     /// Particle mass M, kg.
     pub mass_kg: f64,
+    /// Whether the fused 2-D step runs as one pass (set by `kernel::step::advance` for
+    /// AVX-512, where it is faster; both forms give the same bits).
+    pub one_pass: bool,
 }
 
 impl Coef {
@@ -30,6 +33,7 @@ impl Coef {
             dt_s,
             mu_per_s,
             mass_kg,
+            one_pass: false,
         }
     }
 }

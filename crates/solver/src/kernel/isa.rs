@@ -61,6 +61,34 @@ macro_rules! isa_dispatch_fma {
     }};
 }
 
+/// As [`isa_dispatch_fma!`] for a body whose last two generic parameters are
+/// `const FMA: bool, const WIDE: bool`: `WIDE` is true on AVX-512 only (the 2-D step's one-pass
+/// form, `kernel/step.rs`, which gives the same bits as the two-pass form).
+macro_rules! isa_dispatch_fma_wide {
+    ($isa:expr, $body:ident [$($g:ident : $b:path),*] ($($a:ident : $t:ty),*) -> $r:ty) => {{
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx512f,avx512dq,avx2,avx,fma")]
+        #[allow(clippy::too_many_arguments)]
+        unsafe fn avx512<$($g: $b),*>($($a: $t),*) -> $r {
+            $body::<$($g,)* true, true>($($a),*)
+        }
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx2,avx,fma")]
+        #[allow(clippy::too_many_arguments)]
+        unsafe fn avx2<$($g: $b),*>($($a: $t),*) -> $r {
+            $body::<$($g,)* true, false>($($a),*)
+        }
+        match $isa {
+            // SAFETY: as in `isa_dispatch_fma!`.
+            #[cfg(target_arch = "x86_64")]
+            $crate::kernel::isa::Isa::Avx512 => unsafe { avx512($($a),*) },
+            #[cfg(target_arch = "x86_64")]
+            $crate::kernel::isa::Isa::Avx2 => unsafe { avx2($($a),*) },
+            _ => $body::<$($g,)* false, false>($($a),*),
+        }
+    }};
+}
+
 /// The instruction set of the kernels, chosen at run time (sweeps run on nodes that may
 /// differ from the build machine).
 ///

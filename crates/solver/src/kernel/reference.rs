@@ -81,7 +81,7 @@ impl ReferenceChain {
 
 /// The hand-tuned loop of issue 14's figures, the benchmark's yardstick for the fast kernel: the
 /// same step (bar law N = T0 + (EA/l0)(l − l0), eq. 20, 1/l by Newton iterations warm-started
-/// from the last step's, every a·b + c fused, the constants of `kernel::step::newton_forces`)
+/// from the last step's, every a·b + c fused, the constants of the fused step in `kernel/step.rs`)
 /// written for speed as one pass over the particles that carries the left bar's force, with a
 /// fixed number of Newton iterations and no check of them.
 #[derive(Clone, Debug)]

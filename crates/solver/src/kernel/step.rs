@@ -13,16 +13,14 @@ pub fn stability_limit_s(element_length_m: f64, axial_wave_speed_mps: f64) -> f6
     element_length_m / axial_wave_speed_mps
 }
 
-/// One time step of the chain: bar forces (pass 1), then the update of every interior particle
-/// with its wind force (pass 2, the force computed there per particle and never stored; `fw`
-/// holds a measuring step's wind power terms). Point loads (dampers, the impulse) are added
-/// afterwards by the caller as `a·P`, since the update is linear in the force. Nothing allocates.
+/// One time step of the chain. Point loads (dampers, the impulse) are added afterwards by the
+/// caller as `a·P`, since the update is linear in the force. Nothing allocates.
 ///
-/// `FMA = false` is the square-root-and-divide step (the baseline without FMA). `FMA = true`
-/// (AVX2/AVX-512, where `mul_add` is one instruction) takes 1/l by warm-started Newton
-/// iterations ([`newton_forces`]) and fuses every a·b + c: no square root and no division in the
-/// loop; its bar forces come out multiplied by a (eq. 20's coefficient of F), which the constants
-/// of the bar law absorb.
+/// `FMA = false` is the square-root-and-divide step (the baseline without FMA) in two passes: bar
+/// forces, then the update of every interior particle with its wind force (computed there per
+/// particle and never stored; `fw` holds a measuring step's wind power terms). `FMA = true`
+/// (AVX2/AVX-512, where `mul_add` is one instruction) is [`fused_step`]: one pass, 1/l by
+/// warm-started Newton iterations, every a·b + c fused, no square root and no division.
 #[inline(always)]
 pub fn step<W: WindForce, const MEASURE: bool, const FMA: bool>(
     ch: &mut Chain,
@@ -33,39 +31,141 @@ pub fn step<W: WindForce, const MEASURE: bool, const FMA: bool>(
     sums: &mut PowerSums,
 ) {
     if FMA {
-        newton_forces(ch, co);
-    } else {
-        chain_forces(
-            &ch.x,
-            &ch.y,
-            &mut ch.fx,
-            &mut ch.fy,
-            ch.tension_n,
-            ch.k_n_per_m,
-            ch.l0_m,
-        );
+        fused_step::<W, MEASURE>(ch, wind, fw, co, t_s, sums);
+        return;
     }
+    chain_forces(
+        &ch.x,
+        &ch.y,
+        &mut ch.fx,
+        &mut ch.fy,
+        ch.tension_n,
+        ch.k_n_per_m,
+        ch.l0_m,
+    );
     let ne = ch.elements();
     let n = ne - 1;
-    // With FMA the bar forces are a·N·e and the wind's are scaled alike.
-    let scale = if FMA { co.a } else { 1.0 };
-    let mut ws = wind.begin(t_s, scale, &ch.y[1..ne], &ch.yp[1..ne]);
+    let mut ws = wind.begin(t_s, 1.0, &ch.y[1..ne], &ch.yp[1..ne]);
     let (fxl, fxr, fyl, fyr) = (&ch.fx[..n], &ch.fx[1..ne], &ch.fy[..n], &ch.fy[1..ne]);
     let (x, y) = (&ch.x[1..ne], &ch.y[1..ne]);
     let (xp, yp) = (&mut ch.xp[1..ne], &mut ch.yp[1..ne]);
     let (pd_terms, pw_terms) = (&mut ch.power[..n], &mut fw[..n]);
     let args = ([fxl, fxr, fyl, fyr, x, y], [xp, yp], [pd_terms, pw_terms]);
     if ws.lean() {
-        update::<_, MEASURE, FMA, true>(W::ACTIVE, &mut ws, args, co);
+        update::<_, MEASURE, true>(W::ACTIVE, &mut ws, args, co);
     } else {
-        update::<_, MEASURE, FMA, false>(W::ACTIVE, &mut ws, args, co);
+        update::<_, MEASURE, false>(W::ACTIVE, &mut ws, args, co);
     }
     drop(ws);
     wind.end();
     if MEASURE {
-        let pd = lane_sum(&ch.power[..n], &ch.power[..n], |v2, _| v2);
+        add_sums(W::ACTIVE, &ch.power[..n], &fw[..n], 1.0, co, sums);
+    }
+    std::mem::swap(&mut ch.x, &mut ch.xp);
+    std::mem::swap(&mut ch.y, &mut ch.yp);
+}
+
+/// A measuring step's power sums from its per-particle |v|² (`pd`) and wind power terms (`pw`,
+/// times `scale`), summed in fixed lanes.
+#[inline(always)]
+fn add_sums(wind: bool, pd: &[f64], pw: &[f64], scale: f64, co: &Coef, sums: &mut PowerSums) {
+    let pd = lane_sum(pd, pd, |v2, _| v2);
+    let pw = if wind {
+        lane_sum(pw, pw, |p, _| p) / scale
+    } else {
+        0.0
+    };
+    sums.wind_w += pw;
+    sums.self_damping_w += pd * co.mu_per_s * co.mass_kg;
+    sums.samples += 1;
+}
+
+/// Newton iterations of every bar's 1/l in a step: from a warm start within δ of 1/l one leaves
+/// 1.5δ², two ≈ 3.4δ⁴. The last iteration's residual e ≈ −δ of its input is checked for every
+/// bar: where |e| exceeds [`NEWTON_TOL`] (a violent start), that bar is iterated on until it does
+/// not, so every bar ends at round-off (1.5·NEWTON_TOL² ≈ 6e-18). The check is exact (an integer
+/// maximum of |e|'s bit pattern, then each bar's own |e|), so the choice is the same on every
+/// instruction set.
+pub const NEWTON: usize = 2;
+/// See [`NEWTON`].
+pub const NEWTON_TOL: f64 = 2e-9;
+/// Most extra iterations of one bar in a step (a NaN never passes the check).
+const NEWTON_EXTRA: usize = 8;
+
+/// The fused step (AVX2/AVX-512): one pass over the particles ([`fused_pass`]) that takes each
+/// particle's right bar by [`NEWTON`] warm-started Newton iterations, carries it as the next
+/// particle's left bar and adds the wind force, so no bar force is stored. Step n+1 is written
+/// over n−1 and the buffers swapped, as in the baseline step. The pass keeps the largest Newton
+/// residual; where it exceeds [`NEWTON_TOL`], the rare [`newton_fix_up`] iterates the bars on to
+/// round-off and corrects the particles.
+///
+/// The bar law N = T0 + (EA/l0)(l − l0) (that of `element::bar_force`) is folded: with
+/// u = 1/(√2 l) (`Chain::inv_sqrt2_l`) and h = dx² + dy² = l², u ← u + u(½ − h u²), and
+/// a·N/l = u·(2aEA/l0·h·u + √2·a·(T0 − EA)), two products and a fused multiply-add; the bar and
+/// wind forces come out times a (eq. 20's coefficient of F), so the update is
+/// d_{n+1} = b·d_n + (a·F − c·d_{n−1}).
+#[inline(always)]
+fn fused_step<W: WindForce, const MEASURE: bool>(
+    ch: &mut Chain,
+    wind: &mut W,
+    fw: &mut [f64],
+    co: &Coef,
+    t_s: f64,
+    sums: &mut PowerSums,
+) {
+    let ne = ch.elements();
+    let n = ne - 1;
+    let k = ch.k_n_per_m;
+    let law = (
+        2.0 * co.a * k,
+        std::f64::consts::SQRT_2 * co.a * (ch.tension_n - k * ch.l0_m),
+    );
+    let worst = if co.one_pass {
+        let mut ws = wind.begin(t_s, co.a, &ch.y[1..ne], &ch.yp[1..ne]);
+        let chain = (
+            [&ch.x[..], &ch.y[..]],
+            [&mut ch.xp[..], &mut ch.yp[..], &mut ch.inv_sqrt2_l[..]],
+        );
+        // A measuring step's velocities and wind forces, for the sums after (and a fix-up).
+        let terms = [&mut ch.power[..n], &mut ch.vy[..n], &mut fw[..n]];
+        if ws.lean() {
+            fused_pass::<_, MEASURE, true>(W::ACTIVE, &mut ws, chain, terms, co, law)
+        } else {
+            fused_pass::<_, MEASURE, false>(W::ACTIVE, &mut ws, chain, terms, co, law)
+        }
+    } else {
+        // Two passes: every bar's a·N·e into `fx`, `fy`, then the update (as fast as the one
+        // pass on AVX2, whose lane shuffles for the carried bar cost more there).
+        let xy = [&ch.x[..ne], &ch.x[1..ne + 1], &ch.y[..ne], &ch.y[1..ne + 1]];
+        let (fx, fy, u) = (
+            &mut ch.fx[..ne],
+            &mut ch.fy[..ne],
+            &mut ch.inv_sqrt2_l[..ne],
+        );
+        let worst = newton_bars(xy, fx, fy, u, law);
+        let mut ws = wind.begin(t_s, co.a, &ch.y[1..ne], &ch.yp[1..ne]);
+        let (fxl, fxr, fyl, fyr) = (&ch.fx[..n], &ch.fx[1..ne], &ch.fy[..n], &ch.fy[1..ne]);
+        let (x, y) = (&ch.x[1..ne], &ch.y[1..ne]);
+        let (xp, yp) = (&mut ch.xp[1..ne], &mut ch.yp[1..ne]);
+        let terms = [&mut ch.power[..n], &mut ch.vy[..n], &mut fw[..n]];
+        let args = ([fxl, fxr, fyl, fyr, x, y], [xp, yp], terms);
+        if ws.lean() {
+            fused_update::<_, MEASURE, true>(W::ACTIVE, &mut ws, args, co);
+        } else {
+            fused_update::<_, MEASURE, false>(W::ACTIVE, &mut ws, args, co);
+        }
+        worst
+    };
+    wind.end();
+    if worst > NEWTON_TOL.to_bits() {
+        newton_fix_up::<MEASURE>(ch, co, law);
+    }
+    if MEASURE {
+        // The sums of |v|² and of the wind's power, in fixed lanes, from the velocities.
+        let (vx, vy) = (&ch.power[..n], &ch.vy[..n]);
+        let pd = lane_sum(vx, vy, |vx, vy| vx * vx + vy * vy);
         let pw = if W::ACTIVE {
-            lane_sum(&fw[..n], &fw[..n], |p, _| p) / scale
+            lane_sum(&fw[..n], vy, |f, vy| f * vy) / co.a
         } else {
             0.0
         };
@@ -77,52 +177,101 @@ pub fn step<W: WindForce, const MEASURE: bool, const FMA: bool>(
     std::mem::swap(&mut ch.y, &mut ch.yp);
 }
 
-/// Newton iterations of every bar's 1/l in a step: from a warm start within δ of 1/l one leaves
-/// 1.5δ², two ≈ 3.4δ⁴. The last iteration's residual e ≈ −δ of its input is checked for every
-/// bar: where the largest |e| exceeds [`NEWTON_TOL`] (a violent start), the pass is run again with
-/// one more iteration until it does not, so every step ends at round-off (1.5·NEWTON_TOL² ≈ 6e-18).
-/// The check is an exact maximum, so the choice is the same on every instruction set.
-pub const NEWTON: usize = 2;
-/// See [`NEWTON`].
-pub const NEWTON_TOL: f64 = 2e-9;
-/// Most extra passes of one iteration in a step (a NaN never passes the check).
-const NEWTON_EXTRA: usize = 8;
-
-/// Pass 1 of the fused step: a·N·e of every bar, with N = T0 + (EA/l0)(l − l0) (the law of
-/// `element::bar_force`) and 1/l by [`NEWTON`] warm-started Newton iterations, checked.
-///
-/// With u = 1/(√2 l) (`ch.inv_sqrt2_l`) and h = dx² + dy² = l²: u ← u + u(½ − h u²), and
-/// a·N/l = u·(2aEA/l0·h·u + √2·a·(T0 − EA)), two products and a fused multiply-add.
+/// One bar of the fused step: `ITER` Newton iterations of u = 1/(√2 l) from `u`, the last
+/// iteration's residual, and a·N·e.
 #[inline(always)]
-pub fn newton_forces(ch: &mut Chain, co: &Coef) {
-    let n = ch.fx.len();
-    let k = ch.k_n_per_m;
-    let law = (
-        2.0 * co.a * k,
-        std::f64::consts::SQRT_2 * co.a * (ch.tension_n - k * ch.l0_m),
-    );
-    let xy = [&ch.x[..n], &ch.x[1..n + 1], &ch.y[..n], &ch.y[1..n + 1]];
-    let (fx, fy, u) = (&mut ch.fx[..n], &mut ch.fy[..n], &mut ch.inv_sqrt2_l[..n]);
-    let tol = NEWTON_TOL.to_bits();
-    if newton_bars::<NEWTON>(xy, fx, fy, u, law) > tol {
-        for _ in 0..NEWTON_EXTRA {
-            if newton_bars::<1>(xy, fx, fy, u, law) <= tol {
-                break;
-            }
-        }
+fn newton_bar<const ITER: usize>(
+    dx: f64,
+    dy: f64,
+    u: f64,
+    (k2, t2): (f64, f64),
+) -> (f64, f64, f64, f64) {
+    let h = dx.mul_add(dx, dy * dy);
+    let mut r = u;
+    let mut e = 0.0;
+    for _ in 0..ITER {
+        e = (-h * r).mul_add(r, 0.5);
+        r = r.mul_add(e, r);
     }
+    let s = r * (k2 * h).mul_add(r, t2);
+    (s * dx, s * dy, r, e)
 }
 
-/// The loop of [`newton_forces`] on slices (so the compiler knows they do not overlap): returns
-/// the largest |e| of the last iteration as its bit pattern (an integer maximum, which
-/// vectorises and is exact).
+/// The one pass of [`fused_step`] on slices: `chain` x, y at step n (all particles), then x, y
+/// at step n−1 (interior particles overwritten with step n+1) and every bar's u (overwritten
+/// with the new); `terms` a measuring step's x and y velocities and wind force a particle.
+/// Returns the largest |e| of the last Newton iteration as its bit pattern (an integer maximum,
+/// which vectorises and is exact). `LEAN` as [`WindStep::lean`] said for this step.
 #[inline(always)]
-fn newton_bars<const ITER: usize>(
+#[allow(clippy::type_complexity)]
+fn fused_pass<S: WindStep, const MEASURE: bool, const LEAN: bool>(
+    wind: bool,
+    ws: &mut S,
+    ([x, y], [xp, yp, u]): ([&[f64]; 2], [&mut [f64]; 3]),
+    [vxs, vys, fws]: [&mut [f64]; 3],
+    co: &Coef,
+    law: (f64, f64),
+) -> u64 {
+    let ne = u.len();
+    let n = ne - 1;
+    let (b, c) = (co.b, co.c);
+    let half_inv_dt = 0.5 / co.dt_s;
+    let (mut lx, mut ly, r0, e0) = newton_bar::<NEWTON>(x[1] - x[0], y[1] - y[0], u[0], law);
+    u[0] = r0;
+    // A signed maximum: |e|'s bits are never negative, and AVX2 has no unsigned 64-bit one.
+    let mut worst = e0.abs().to_bits() as i64;
+    let (xa, xb, ya, yb) = (&x[1..ne], &x[2..=ne], &y[1..ne], &y[2..=ne]);
+    let (xp, yp, u) = (&mut xp[1..ne], &mut yp[1..ne], &mut u[1..ne]);
+    let (xa, xb, ya, yb) = (&xa[..n], &xb[..n], &ya[..n], &yb[..n]);
+    let (xp, yp, u, vxs, vys, fws) = (
+        &mut xp[..n],
+        &mut yp[..n],
+        &mut u[..n],
+        &mut vxs[..n],
+        &mut vys[..n],
+        &mut fws[..n],
+    );
+    for i in 0..n {
+        // Read once: the wind's state stores come between their uses, and the compiler cannot
+        // tell that those do not overlap the chain, so each use would be a load again.
+        let (xi, yi, xpi, ypi) = (xa[i], ya[i], xp[i], yp[i]);
+        let (rx, ry, r, e) = newton_bar::<NEWTON>(xb[i] - xi, yb[i] - yi, u[i], law);
+        u[i] = r;
+        worst = worst.max(e.abs().to_bits() as i64);
+        let fx = rx - lx;
+        let fb = ry - ly;
+        // fx, fb are a·F already, and so is the wind's: d_{n+1} = a·F − c·d_{n−1} + b·d_n.
+        let fy = if wind {
+            ws.add::<true, LEAN>(i, yi, ypi, fb)
+        } else {
+            fb
+        };
+        let xn = b.mul_add(xi, c.mul_add(-xpi, fx));
+        let yn = b.mul_add(yi, c.mul_add(-ypi, fy));
+        if MEASURE {
+            vxs[i] = (xn - xpi) * half_inv_dt;
+            vys[i] = (yn - ypi) * half_inv_dt;
+            if wind {
+                fws[i] = fy - fb;
+            }
+        }
+        xp[i] = xn;
+        yp[i] = yn;
+        (lx, ly) = (rx, ry);
+    }
+    worst as u64
+}
+
+/// Pass 1 of the two-pass form of [`fused_step`] on slices (so the compiler knows they do not
+/// overlap): every bar's a·N·e into `fx`, `fy` and its new u, as [`fused_pass`] makes them;
+/// returns the largest |e| of the last Newton iteration as [`fused_pass`] does.
+#[inline(always)]
+fn newton_bars(
     [xa, xb, ya, yb]: [&[f64]; 4],
     fx: &mut [f64],
     fy: &mut [f64],
     u: &mut [f64],
-    (k2, t2): (f64, f64),
+    law: (f64, f64),
 ) -> u64 {
     let n = fx.len();
     let (xa, xb, ya, yb, fy, u) = (
@@ -133,35 +282,115 @@ fn newton_bars<const ITER: usize>(
         &mut fy[..n],
         &mut u[..n],
     );
-    let mut worst = 0u64;
+    let mut worst = 0i64;
     for j in 0..n {
-        let dx = xb[j] - xa[j];
-        let dy = yb[j] - ya[j];
-        let h = dx.mul_add(dx, dy * dy);
-        let mut r = u[j];
-        let mut e = 0.0;
-        for _ in 0..ITER {
-            e = (-h * r).mul_add(r, 0.5);
-            r = r.mul_add(e, r);
-        }
+        let (gx, gy, r, e) = newton_bar::<NEWTON>(xb[j] - xa[j], yb[j] - ya[j], u[j], law);
         u[j] = r;
-        worst = worst.max(e.abs().to_bits());
-        let s = r * (k2 * h).mul_add(r, t2);
-        fx[j] = s * dx;
-        fy[j] = s * dy;
+        worst = worst.max(e.abs().to_bits() as i64);
+        fx[j] = gx;
+        fy[j] = gy;
     }
-    worst
+    worst as u64
 }
 
-/// Pass 2 on slices (the left and right bar forces, x and y of every interior particle; x_{n−1},
-/// y_{n−1}, overwritten with step n+1), the wind force of each particle from `ws`; on a measuring
-/// step each particle's |v|² and wind power go into `pd`, `pw` (summed after in fixed lanes, so
-/// that the loop vectorises and the sums are the same on every instruction set). With `FMA` the
-/// bar and wind forces are times a, the wind's added by [`WindStep::add`] (its power from the
-/// sum less the bar force); `LEAN` as [`WindStep::lean`] said for this step.
+/// Pass 2 of the two-pass form of [`fused_step`] on slices: the update of [`fused_pass`] from
+/// the stored bar forces, operation for operation (so the two forms give the same bits).
 #[inline(always)]
 #[allow(clippy::type_complexity)]
-fn update<S: WindStep, const MEASURE: bool, const FMA: bool, const LEAN: bool>(
+fn fused_update<S: WindStep, const MEASURE: bool, const LEAN: bool>(
+    wind: bool,
+    ws: &mut S,
+    ([fxl, fxr, fyl, fyr, x, y], [xp, yp], [vxs, vys, fws]): (
+        [&[f64]; 6],
+        [&mut [f64]; 2],
+        [&mut [f64]; 3],
+    ),
+    co: &Coef,
+) {
+    let n = xp.len();
+    let (fxl, fxr, fyl, fyr, x, y, yp) = (
+        &fxl[..n],
+        &fxr[..n],
+        &fyl[..n],
+        &fyr[..n],
+        &x[..n],
+        &y[..n],
+        &mut yp[..n],
+    );
+    let (vxs, vys, fws) = (&mut vxs[..n], &mut vys[..n], &mut fws[..n]);
+    let (b, c) = (co.b, co.c);
+    let half_inv_dt = 0.5 / co.dt_s;
+    for i in 0..n {
+        let fx = fxr[i] - fxl[i];
+        let fb = fyr[i] - fyl[i];
+        let (xi, yi, xpi, ypi) = (x[i], y[i], xp[i], yp[i]);
+        let fy = if wind {
+            ws.add::<true, LEAN>(i, yi, ypi, fb)
+        } else {
+            fb
+        };
+        let xn = b.mul_add(xi, c.mul_add(-xpi, fx));
+        let yn = b.mul_add(yi, c.mul_add(-ypi, fy));
+        if MEASURE {
+            vxs[i] = (xn - xpi) * half_inv_dt;
+            vys[i] = (yn - ypi) * half_inv_dt;
+            if wind {
+                fws[i] = fy - fb;
+            }
+        }
+        xp[i] = xn;
+        yp[i] = yn;
+    }
+}
+
+/// The rare second half of [`fused_step`], when some bar's last Newton residual exceeded
+/// [`NEWTON_TOL`] (a violent start): every bar is iterated on from the pass's u (step n's
+/// positions are intact) until its own residual passes, at least once, as the pass with one more
+/// iteration would; the change of each bar's force moves its two particles' step n+1 (the update
+/// is linear in the force, which is times a already) and a measuring step's velocities.
+#[cold]
+#[inline(always)]
+fn newton_fix_up<const MEASURE: bool>(ch: &mut Chain, co: &Coef, law: (f64, f64)) {
+    let ne = ch.elements();
+    let tol = NEWTON_TOL.to_bits();
+    let half_inv_dt = 0.5 / co.dt_s;
+    for j in 0..ne {
+        let (dx, dy) = (ch.x[j + 1] - ch.x[j], ch.y[j + 1] - ch.y[j]);
+        let mut r = ch.inv_sqrt2_l[j];
+        let (gx, gy, _, _) = newton_bar::<0>(dx, dy, r, law);
+        for _ in 0..NEWTON_EXTRA {
+            let (_, _, r1, e1) = newton_bar::<1>(dx, dy, r, law);
+            r = r1;
+            if e1.abs().to_bits() <= tol {
+                break;
+            }
+        }
+        ch.inv_sqrt2_l[j] = r;
+        let (hx, hy, _, _) = newton_bar::<0>(dx, dy, r, law);
+        let (ddx, ddy) = (hx - gx, hy - gy);
+        // Bar j pulls particle j by +F and particle j + 1 by −F; the ends are pinned. Step n+1
+        // is in xp, yp now.
+        for (p, sign) in [(j, 1.0), (j + 1, -1.0)] {
+            if p >= 1 && p < ne {
+                ch.xp[p] += sign * ddx;
+                ch.yp[p] += sign * ddy;
+                if MEASURE {
+                    ch.power[p - 1] += sign * ddx * half_inv_dt;
+                    ch.vy[p - 1] += sign * ddy * half_inv_dt;
+                }
+            }
+        }
+    }
+}
+
+/// Pass 2 of the baseline step on slices (the left and right bar forces, x and y of every
+/// interior particle; x_{n−1}, y_{n−1}, overwritten with step n+1), the wind force of each
+/// particle from `ws`; on a measuring step each particle's |v|² and wind power go into `pd`, `pw`
+/// (summed after in fixed lanes, so that the loop vectorises); `LEAN` as [`WindStep::lean`] said
+/// for this step (unused: the baseline's force is [`WindStep::at`]).
+#[inline(always)]
+#[allow(clippy::type_complexity)]
+fn update<S: WindStep, const MEASURE: bool, const LEAN: bool>(
     wind: bool,
     ws: &mut S,
     ([fxl, fxr, fyl, fyr, x, y], [xp, yp], [pd, pw]): (
@@ -191,23 +420,13 @@ fn update<S: WindStep, const MEASURE: bool, const FMA: bool, const LEAN: bool>(
         // Read once: the wind's state stores come between their uses, and the compiler cannot
         // tell that those do not overlap the chain, so each use would be a load again.
         let (xi, yi, xpi, ypi) = (x[i], y[i], xp[i], yp[i]);
-        let (xn, yn, fw) = if FMA {
-            // fx, fb are a·F already, and so is the wind's: d_{n+1} = a·F − c·d_{n−1} + b·d_n.
-            let fy = if wind {
-                ws.add::<FMA, LEAN>(i, yi, ypi, fb)
-            } else {
-                fb
-            };
-            (
-                b.mul_add(xi, c.mul_add(-xpi, fx)),
-                b.mul_add(yi, c.mul_add(-ypi, fy)),
-                fy - fb,
-            )
+        let f = if wind {
+            ws.at::<false>(i, yi, ypi)
         } else {
-            let f = if wind { ws.at::<FMA>(i, yi, ypi) } else { 0.0 };
-            let fy = fb + f;
-            (a * fx + b * xi - c * xpi, a * fy + b * yi - c * ypi, f)
+            0.0
         };
+        let fy = fb + f;
+        let (xn, yn, fw) = (a * fx + b * xi - c * xpi, a * fy + b * yi - c * ypi, f);
         if MEASURE {
             let vx = (xn - xpi) * half_inv_dt;
             let vy = (yn - ypi) * half_inv_dt;
@@ -260,7 +479,7 @@ impl Stepped for Chain {
 /// loads are applied after every step.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn advance_body<S: Stepped, W: WindForce, P: PointLoads, const FMA: bool>(
+fn advance_body<S: Stepped, W: WindForce, P: PointLoads, const FMA: bool, const WIDE: bool>(
     ch: &mut S,
     wind: &mut W,
     loads: &mut P,
@@ -271,6 +490,11 @@ fn advance_body<S: Stepped, W: WindForce, P: PointLoads, const FMA: bool>(
     measure: bool,
     sums: &mut PowerSums,
 ) {
+    // AVX-512 runs the fused 2-D step as one pass (a constant here, so the branch folds away).
+    let co = &Coef {
+        one_pass: WIDE,
+        ..*co
+    };
     let plain = if measure { steps - 1 } else { steps };
     for k in 0..plain {
         ch.step::<W, false, FMA>(wind, fw, co, t0_s + k as f64 * co.dt_s, sums);
@@ -300,7 +524,7 @@ pub fn advance<S: Stepped, W: WindForce, P: PointLoads>(
     if steps == 0 {
         return;
     }
-    isa_dispatch_fma!(isa, advance_body [S: Stepped, W: WindForce, P: PointLoads] (
+    isa_dispatch_fma_wide!(isa, advance_body [S: Stepped, W: WindForce, P: PointLoads] (
         ch: &mut S, wind: &mut W, loads: &mut P, fw: &mut [f64], co: &Coef, t0_s: f64,
         steps: usize, measure: bool, sums: &mut PowerSums
     ) -> ())
@@ -319,7 +543,7 @@ fn advance_body_unfused<S: Stepped, W: WindForce, P: PointLoads>(
     measure: bool,
     sums: &mut PowerSums,
 ) {
-    advance_body::<S, W, P, false>(ch, wind, loads, fw, co, t0_s, steps, measure, sums)
+    advance_body::<S, W, P, false, false>(ch, wind, loads, fw, co, t0_s, steps, measure, sums)
 }
 
 /// As [`advance`] with the square-root-and-divide step on every instruction set (the kernel
