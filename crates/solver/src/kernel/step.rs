@@ -238,23 +238,15 @@ fn fused_pass<S: WindStep, const MEASURE: bool, const LEAN: bool>(
         let (rx, ry, r, e) = newton_bar::<NEWTON>(xb[i] - xi, yb[i] - yi, u[i], law);
         u[i] = r;
         worst = worst.max(e.abs().to_bits() as i64);
-        let fx = rx - lx;
-        let fb = ry - ly;
-        // fx, fb are a·F already, and so is the wind's: d_{n+1} = a·F − c·d_{n−1} + b·d_n.
-        let fy = if wind {
-            ws.add::<true, LEAN>(i, yi, ypi, fb)
-        } else {
-            fb
-        };
-        let xn = b.mul_add(xi, c.mul_add(-xpi, fx));
-        let yn = b.mul_add(yi, c.mul_add(-ypi, fy));
-        if MEASURE {
-            vxs[i] = (xn - xpi) * half_inv_dt;
-            vys[i] = (yn - ypi) * half_inv_dt;
-            if wind {
-                fws[i] = fy - fb;
-            }
-        }
+        let (xn, yn) = particle_update::<S, MEASURE, LEAN>(
+            wind,
+            ws,
+            i,
+            (rx - lx, ry - ly),
+            (xi, yi, xpi, ypi),
+            (b, c, half_inv_dt),
+            (&mut *vxs, &mut *vys, &mut *fws),
+        );
         xp[i] = xn;
         yp[i] = yn;
         (lx, ly) = (rx, ry);
@@ -321,26 +313,50 @@ fn fused_update<S: WindStep, const MEASURE: bool, const LEAN: bool>(
     let (b, c) = (co.b, co.c);
     let half_inv_dt = 0.5 / co.dt_s;
     for i in 0..n {
-        let fx = fxr[i] - fxl[i];
-        let fb = fyr[i] - fyl[i];
         let (xi, yi, xpi, ypi) = (x[i], y[i], xp[i], yp[i]);
-        let fy = if wind {
-            ws.add::<true, LEAN>(i, yi, ypi, fb)
-        } else {
-            fb
-        };
-        let xn = b.mul_add(xi, c.mul_add(-xpi, fx));
-        let yn = b.mul_add(yi, c.mul_add(-ypi, fy));
-        if MEASURE {
-            vxs[i] = (xn - xpi) * half_inv_dt;
-            vys[i] = (yn - ypi) * half_inv_dt;
-            if wind {
-                fws[i] = fy - fb;
-            }
-        }
+        let (xn, yn) = particle_update::<S, MEASURE, LEAN>(
+            wind,
+            ws,
+            i,
+            (fxr[i] - fxl[i], fyr[i] - fyl[i]),
+            (xi, yi, xpi, ypi),
+            (b, c, half_inv_dt),
+            (&mut *vxs, &mut *vys, &mut *fws),
+        );
         xp[i] = xn;
         yp[i] = yn;
     }
+}
+
+/// The update of particle `i` in both forms of [`fused_step`]: its bar force (a·F, x and y),
+/// the wind's added to y, eq. 20 as d_{n+1} = b·d_n + (a·F − c·d_{n−1}) (the wind's force is
+/// times a too); a measuring step's velocities and wind force into `terms`. Returns step n+1.
+#[inline(always)]
+#[allow(clippy::type_complexity)]
+fn particle_update<S: WindStep, const MEASURE: bool, const LEAN: bool>(
+    wind: bool,
+    ws: &mut S,
+    i: usize,
+    (fx, fb): (f64, f64),
+    (xi, yi, xpi, ypi): (f64, f64, f64, f64),
+    (b, c, half_inv_dt): (f64, f64, f64),
+    (vxs, vys, fws): (&mut [f64], &mut [f64], &mut [f64]),
+) -> (f64, f64) {
+    let fy = if wind {
+        ws.add::<true, LEAN>(i, yi, ypi, fb)
+    } else {
+        fb
+    };
+    let xn = b.mul_add(xi, c.mul_add(-xpi, fx));
+    let yn = b.mul_add(yi, c.mul_add(-ypi, fy));
+    if MEASURE {
+        vxs[i] = (xn - xpi) * half_inv_dt;
+        vys[i] = (yn - ypi) * half_inv_dt;
+        if wind {
+            fws[i] = fy - fb;
+        }
+    }
+    (xn, yn)
 }
 
 /// The rare second half of [`fused_step`], when some bar's last Newton residual exceeded
