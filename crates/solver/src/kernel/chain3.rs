@@ -205,9 +205,7 @@ pub fn step3<W: WindForce, const MEASURE: bool, const FMA: bool>(
     drop(ws);
     wind.end();
     if MEASURE {
-        sums.wind_w += pw;
-        sums.self_damping_w += pd * co.mu_per_s * co.mass_kg;
-        sums.samples += 1;
+        sums.book(pw, pd, co);
     }
     std::mem::swap(&mut ch.x, &mut ch.xp);
     std::mem::swap(&mut ch.y, &mut ch.yp);

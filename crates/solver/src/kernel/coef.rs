@@ -52,6 +52,17 @@ pub struct PowerSums {
     pub samples: u64,
 }
 
+impl PowerSums {
+    /// Books one measuring step: the wind's power `wind_w` (W) and Σ|v|² of the particles
+    /// `v2_sum` (m²/s²), whose self-damping is μ·M·Σ|v|².
+    #[inline(always)]
+    pub fn book(&mut self, wind_w: f64, v2_sum: f64, co: &Coef) {
+        self.wind_w += wind_w;
+        self.self_damping_w += v2_sum * co.mu_per_s * co.mass_kg;
+        self.samples += 1;
+    }
+}
+
 /// Lanes of [`lane_sum`]: fixed, so the order of the additions (and so the result) is the same on
 /// every instruction set, while the sum vectorises.
 pub const LANES: usize = 8;

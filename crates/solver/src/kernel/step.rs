@@ -51,33 +51,20 @@ pub fn step<W: WindForce, const MEASURE: bool, const FMA: bool>(
     let (xp, yp) = (&mut ch.xp[1..ne], &mut ch.yp[1..ne]);
     let (pd_terms, pw_terms) = (&mut ch.power[..n], &mut fw[..n]);
     let args = ([fxl, fxr, fyl, fyr, x, y], [xp, yp], [pd_terms, pw_terms]);
-    if ws.lean() {
-        update::<_, MEASURE, true>(W::ACTIVE, &mut ws, args, co);
-    } else {
-        update::<_, MEASURE, false>(W::ACTIVE, &mut ws, args, co);
-    }
+    update::<_, MEASURE>(W::ACTIVE, &mut ws, args, co);
     drop(ws);
     wind.end();
     if MEASURE {
-        add_sums(W::ACTIVE, &ch.power[..n], &fw[..n], 1.0, co, sums);
+        let pd = lane_sum(&ch.power[..n], &ch.power[..n], |v2, _| v2);
+        let pw = if W::ACTIVE {
+            lane_sum(&fw[..n], &fw[..n], |p, _| p)
+        } else {
+            0.0
+        };
+        sums.book(pw, pd, co);
     }
     std::mem::swap(&mut ch.x, &mut ch.xp);
     std::mem::swap(&mut ch.y, &mut ch.yp);
-}
-
-/// A measuring step's power sums from its per-particle |v|² (`pd`) and wind power terms (`pw`,
-/// times `scale`), summed in fixed lanes.
-#[inline(always)]
-fn add_sums(wind: bool, pd: &[f64], pw: &[f64], scale: f64, co: &Coef, sums: &mut PowerSums) {
-    let pd = lane_sum(pd, pd, |v2, _| v2);
-    let pw = if wind {
-        lane_sum(pw, pw, |p, _| p) / scale
-    } else {
-        0.0
-    };
-    sums.wind_w += pw;
-    sums.self_damping_w += pd * co.mu_per_s * co.mass_kg;
-    sums.samples += 1;
 }
 
 /// Newton iterations of every bar's 1/l in a step: from a warm start within δ of 1/l one leaves
@@ -169,9 +156,7 @@ fn fused_step<W: WindForce, const MEASURE: bool>(
         } else {
             0.0
         };
-        sums.wind_w += pw;
-        sums.self_damping_w += pd * co.mu_per_s * co.mass_kg;
-        sums.samples += 1;
+        sums.book(pw, pd, co);
     }
     std::mem::swap(&mut ch.x, &mut ch.xp);
     std::mem::swap(&mut ch.y, &mut ch.yp);
@@ -402,11 +387,11 @@ fn newton_fix_up<const MEASURE: bool>(ch: &mut Chain, co: &Coef, law: (f64, f64)
 /// Pass 2 of the baseline step on slices (the left and right bar forces, x and y of every
 /// interior particle; x_{n−1}, y_{n−1}, overwritten with step n+1), the wind force of each
 /// particle from `ws`; on a measuring step each particle's |v|² and wind power go into `pd`, `pw`
-/// (summed after in fixed lanes, so that the loop vectorises); `LEAN` as [`WindStep::lean`] said
-/// for this step (unused: the baseline's force is [`WindStep::at`]).
+/// (summed after in fixed lanes, so that the loop vectorises). The baseline's force is
+/// [`WindStep::at`], which needs no lean form.
 #[inline(always)]
 #[allow(clippy::type_complexity)]
-fn update<S: WindStep, const MEASURE: bool, const LEAN: bool>(
+fn update<S: WindStep, const MEASURE: bool>(
     wind: bool,
     ws: &mut S,
     ([fxl, fxr, fyl, fyr, x, y], [xp, yp], [pd, pw]): (

@@ -195,9 +195,7 @@ pub(crate) fn measured_sums(wind: bool, fw: &[f64], v: &[f64], co: &Coef, sums: 
         0.0
     };
     let pd = lane_sum(v, v, |v, _| v * v);
-    sums.wind_w += pw;
-    sums.self_damping_w += pd * co.mu_per_s * co.mass_kg;
-    sums.samples += 1;
+    sums.book(pw, pd, co);
 }
 
 impl Stepped for StringChain {
