@@ -310,3 +310,24 @@ fn the_tier_is_named_configured_and_refused_where_it_does_not_apply() {
         "{e}"
     );
 }
+
+#[test]
+fn the_cells_are_of_one_length_and_cover_the_span() {
+    use aeolian_solver::kernel::axial_grid::cell_bounds;
+    for (ne, want) in [(1600, 144), (100, 11), (100, 8), (100, 40), (7, 3), (10, 1), (10, 10)] {
+        let (m, b) = cell_bounds(ne, want);
+        let q = ne / want;
+        assert_eq!(b.len(), m + 1);
+        assert_eq!((b[0], b[m]), (0, ne), "{ne} bars, {want} cells");
+        assert!(m >= want, "{m} cells for {want} wanted");
+        // Interior cells q bars; the ends share the remainder, each less than q more.
+        for j in 1..m.saturating_sub(1) {
+            assert_eq!(b[j + 1] - b[j], q, "cell {j} of {ne} bars, {want} cells");
+        }
+        let (first, last) = (b[1] - b[0], b[m] - b[m - 1]);
+        if m > 1 {
+            assert!(first >= q && last >= q && first + last - 2 * q < q, "{first} {last} {q}");
+            assert!(last - first <= 1, "the remainder split evenly: {first}, {last}");
+        }
+    }
+}

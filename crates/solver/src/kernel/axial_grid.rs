@@ -20,14 +20,14 @@
 //! With M = 1 there is no axial node and the tier is the string tier (one tension
 //! H0 + (EA_eff/L)(ℓ − L)).
 //!
-//! Nothing allocates in the step; every sum is in a fixed order (the stretch sums in the fixed
-//! lanes of [`lane_sum`]) and no multiply-add is fused in the chain's arithmetic, so the results
+//! Nothing allocates in the step; every sum is in a fixed order (each cell's stretch sum in bar
+//! order, [`stretch_sums`]) and no multiply-add is fused in the chain's arithmetic, so the results
 //! are the same bits on every instruction set (the wind's own multiply-adds are fused where
 //! `FMA`, as on the string tier).
 
 use crate::kernel::body::Body;
 use crate::kernel::chain::Chain;
-use crate::kernel::coef::{lane_sum, Coef, PowerSums};
+use crate::kernel::coef::{Coef, PowerSums};
 use crate::kernel::loads::WindForce;
 use crate::kernel::step::Stepped;
 use crate::kernel::string::{measured_sums, stretch_term, update};
@@ -53,6 +53,8 @@ pub struct AxialGridChain {
     pub up: Vec<f64>,
     /// Σ_{i∈J} s_i of every cell at the last step, m (scratch).
     pub cell_stretch_m: Vec<f64>,
+    /// Every bar's s_i/Δx at the last step (scratch of the cell sums).
+    pub bar_stretch: Vec<f64>,
     /// Every node's u averaged over the last step's sub-step levels, m (the transverse update's
     /// tension reads it).
     pub u_mean: Vec<f64>,
@@ -66,16 +68,13 @@ pub struct AxialGridChain {
 
 impl AxialGridChain {
     /// The tier on the stations of `c` (its y, yp are the start; the axial grid at rest, u = 0),
-    /// static tension `c.tension_n`, axial stiffness `ea_eff_n`, `cells` axial cells (1 ≤ cells ≤
-    /// bars; cell J holds bars round(J·N/M)..round((J+1)·N/M)), and the sub-steps (at least 2)
+    /// static tension `c.tension_n`, axial stiffness `ea_eff_n`, about `cells` axial cells (1 ≤
+    /// cells ≤ bars; the grid of [`cell_bounds`]), and the sub-steps (at least 2)
     /// that keep the axial grid within half its own stability limit at the transverse step
     /// `dt_s` with axial wave speed `c_ax_mps`.
     pub fn new(c: Chain, ea_eff_n: f64, cells: usize, dt_s: f64, c_ax_mps: f64) -> AxialGridChain {
         let ne = c.elements();
-        let m = cells.clamp(1, ne);
-        let bounds: Vec<usize> = (0..=m)
-            .map(|j| ((j as f64 * ne as f64 / m as f64).round() as usize).min(ne))
-            .collect();
+        let (m, bounds) = cell_bounds(ne, cells);
         let len: Vec<f64> = (0..m)
             .map(|j| (bounds[j + 1] - bounds[j]) as f64 * c.l0_m)
             .collect();
@@ -98,6 +97,7 @@ impl AxialGridChain {
             up: vec![0.0; m + 1],
             u_mean: vec![0.0; m + 1],
             cell_stretch_m: vec![0.0; m],
+            bar_stretch: vec![0.0; ne],
             tension_n: vec![0.0; m],
             force_n: vec![0.0; m],
             sub_steps,
@@ -114,8 +114,9 @@ impl AxialGridChain {
 
     /// Sets the cell stretch sums and tensions from the current y and u.
     pub fn sync_tension(&mut self) {
-        cell_sums(
+        stretch_sums(
             &self.c.y,
+            [&mut self.c.fx, &mut self.bar_stretch],
             &self.bounds,
             &mut self.cell_stretch_m,
             self.c.l0_m,
@@ -128,7 +129,7 @@ impl AxialGridChain {
     /// EA_eff·e_J of cell `j` with the axial displacements `u` and the stored stretch sums, N.
     #[inline(always)]
     fn cell_force_n(&self, j: usize, u: &[f64]) -> f64 {
-        self.ea_n * ((u[j + 1] - u[j] + self.cell_stretch_m[j]) * self.inv_cell_m[j])
+        cell_force(self.ea_n, u[j], u[j + 1], self.cell_stretch_m[j], self.inv_cell_m[j])
     }
 
     /// The mean cell tension Σ Δa_J T_J / L at the last step, N.
@@ -168,7 +169,8 @@ impl AxialGridChain {
         let mut pot = 0.0;
         for y in [&self.c.y, &self.c.yp] {
             let mut sums = vec![0.0; self.cells()];
-            cell_sums(y, &self.bounds, &mut sums, self.c.l0_m);
+            let (mut dy, mut st) = (vec![0.0; ne], vec![0.0; ne]);
+            stretch_sums(y, [&mut dy, &mut st], &self.bounds, &mut sums, self.c.l0_m);
             for (j, s) in sums.iter().enumerate() {
                 let len = 1.0 / self.inv_cell_m[j];
                 let strain = (um[j + 1] - um[j] + s) / len;
@@ -179,14 +181,59 @@ impl AxialGridChain {
     }
 }
 
-/// Σ_{i∈J} s_i of every cell from `y`, each in the fixed lanes of [`lane_sum`].
-fn cell_sums(y: &[f64], bounds: &[usize], sums: &mut [f64], dx: f64) {
+/// The cells of a grid of about `cells` cells on `ne` bars: q = ⌊N/M⌋ bars each (the shortest
+/// cell of the limit [`crate::config::axial::axial_cells_limit`]), so ⌊N/q⌋ ≥ M cells, the
+/// remainder N mod q split between the first and the last. One cell length keeps the per-cell
+/// loops of the step at one trip count, which the branch predictor learns (docs/physics.md §2.6).
+/// Returns the cell count and the M + 1 bounds (first bar of every cell, then N).
+pub fn cell_bounds(ne: usize, cells: usize) -> (usize, Vec<usize>) {
+    let q = (ne / cells.clamp(1, ne)).max(1);
+    let m = ne / q;
+    let head = (ne - m * q) / 2;
+    let bounds = (0..=m)
+        .map(|j| match j {
+            0 => 0,
+            j if j == m => ne,
+            j => j * q + head,
+        })
+        .collect();
+    (m, bounds)
+}
+
+/// EA_eff·e_J = EA_eff·(u_{J+1} − u_J + Σ_{i∈J} s_i)/Δa_J of one cell, N: the one formula of the
+/// cell force, in one order of operations wherever it is taken.
+#[inline(always)]
+fn cell_force(ea_n: f64, u0: f64, u1: f64, stretch_m: f64, inv_cell_m: f64) -> f64 {
+    ea_n * ((u1 - u0 + stretch_m) * inv_cell_m)
+}
+
+/// Every bar's Δy_i into `dy` and s_i/Δx (the series [`stretch_term`]) into `st`, in one pass over
+/// the span, then Σ_{i∈J} s_i of every cell into `sums`, added in bar order: the same bits on
+/// every instruction set. One long vector pass and short scalar sums of one trip count
+/// ([`cell_bounds`]) cost a fraction of a vector loop per cell, whose set-up and tail dominate
+/// on cells of ten bars.
+#[inline(always)]
+fn stretch_sums(
+    y: &[f64],
+    [dy, st]: [&mut [f64]; 2],
+    bounds: &[usize],
+    sums: &mut [f64],
+    dx: f64,
+) {
+    let ne = bounds[bounds.len() - 1];
     let inv_dx2 = 1.0 / (dx * dx);
+    let (y0, y1, dy, st) = (&y[..ne], &y[1..ne + 1], &mut dy[..ne], &mut st[..ne]);
+    for i in 0..ne {
+        let d = y1[i] - y0[i];
+        dy[i] = d;
+        st[i] = stretch_term(d, inv_dx2);
+    }
     for (j, s) in sums.iter_mut().enumerate() {
-        let (a, b) = (bounds[j], bounds[j + 1]);
-        *s = lane_sum(&y[a..b], &y[a + 1..b + 1], |p, q| {
-            stretch_term(q - p, inv_dx2)
-        }) * dx;
+        let mut acc = 0.0;
+        for &v in &st[bounds[j]..bounds[j + 1]] {
+            acc += v;
+        }
+        *s = acc * dx;
     }
 }
 
@@ -203,30 +250,34 @@ fn axial_sub_steps<const MEASURE: bool>(
     dta_s: f64,
 ) -> f64 {
     let m = s.cells();
-    for v in s.u_mean.iter_mut() {
-        *v = 0.0;
-    }
+    // Local slices of one length: the loops then keep no Vec header in memory to reload after
+    // every store, and the bounds checks go (the chain's u, up, u_mean have M + 1 entries).
+    let (stretch, inv_cell) = (&s.cell_stretch_m[..m], &s.inv_cell_m[..m]);
+    let (force, inv_node) = (&mut s.force_n[..m], &s.inv_node_kg[..m + 1]);
+    let u_mean = &mut s.u_mean[..m + 1];
+    let ea = s.ea_n;
+    u_mean.fill(0.0);
     let mut mv2 = 0.0;
     for _ in 0..s.sub_steps {
+        let (u, up) = (&s.u[..m + 1], &mut s.up[..m + 1]);
         // The cell forces EA_eff·e_J (the static part H0 cancels in T_J − T_{J−1}).
         for j in 0..m {
-            let f = s.ea_n * ((s.u[j + 1] - s.u[j] + s.cell_stretch_m[j]) * s.inv_cell_m[j]);
-            s.force_n[j] = f;
+            force[j] = cell_force(ea, u[j], u[j + 1], stretch[j], inv_cell[j]);
         }
         for j in 1..m {
-            s.u_mean[j] += s.u[j];
-            let f = s.force_n[j] - s.force_n[j - 1];
-            let next = ab * s.inv_node_kg[j] * f + b * s.u[j] - c * s.up[j];
+            u_mean[j] += u[j];
+            let f = force[j] - force[j - 1];
+            let next = ab * inv_node[j] * f + b * u[j] - c * up[j];
             if MEASURE {
-                let du = next - s.up[j];
-                mv2 += du * du / s.inv_node_kg[j];
+                let du = next - up[j];
+                mv2 += du * du / inv_node[j];
             }
-            s.up[j] = next;
+            up[j] = next;
         }
         std::mem::swap(&mut s.u, &mut s.up);
     }
     let inv = 1.0 / s.sub_steps as f64;
-    for v in s.u_mean.iter_mut() {
+    for v in u_mean.iter_mut() {
         *v *= inv;
     }
     if MEASURE {
@@ -252,20 +303,15 @@ pub fn axial_grid_step<W: WindForce, const MEASURE: bool, const FMA: bool>(
     let ne = s.c.elements();
     let n = ne - 1;
     let dx = s.c.l0_m;
-    let inv_dx2 = 1.0 / (dx * dx);
+    let m = s.cells();
     // The bar scratch `fx` holds the bars' Δy, then T_{J(i)}·Δy_i/Δx.
-    {
-        let ch = &mut s.c;
-        let (a, b, d) = (&ch.y[..ne], &ch.y[1..ne + 1], &mut ch.fx[..ne]);
-        for j in 0..ne {
-            d[j] = b[j] - a[j];
-        }
-    }
-    for j in 0..s.cells() {
-        let (a, b) = (s.bounds[j], s.bounds[j + 1]);
-        let d = &s.c.fx[a..b];
-        s.cell_stretch_m[j] = lane_sum(d, d, |d, _| stretch_term(d, inv_dx2)) * dx;
-    }
+    stretch_sums(
+        &s.c.y,
+        [&mut s.c.fx, &mut s.bar_stretch],
+        &s.bounds,
+        &mut s.cell_stretch_m,
+        dx,
+    );
     let dta = co.dt_s / s.sub_steps as f64;
     let den = 2.0 + co.mu_per_s * dta;
     let sub = (
@@ -274,13 +320,21 @@ pub fn axial_grid_step<W: WindForce, const MEASURE: bool, const FMA: bool>(
         (2.0 - co.mu_per_s * dta) / den,
     );
     let axial_mv2 = axial_sub_steps::<MEASURE>(s, sub, dta);
-    for j in 0..s.cells() {
-        let t = s.h0_n + s.cell_force_n(j, &s.u_mean);
-        s.tension_n[j] = t;
-        let g = t / dx;
-        let (a, b) = (s.bounds[j], s.bounds[j + 1]);
-        for d in &mut s.c.fx[a..b] {
-            *d *= g;
+    {
+        let (u, stretch, inv_cell) = (
+            &s.u_mean[..m + 1],
+            &s.cell_stretch_m[..m],
+            &s.inv_cell_m[..m],
+        );
+        let (bounds, tension, fx) = (&s.bounds[..m + 1], &mut s.tension_n[..m], &mut s.c.fx[..ne]);
+        for j in 0..m {
+            // T_J = H0 + EA_eff·e_J with the step's mean u.
+            let t = s.h0_n + cell_force(s.ea_n, u[j], u[j + 1], stretch[j], inv_cell[j]);
+            tension[j] = t;
+            let g = t / dx;
+            for d in &mut fx[bounds[j]..bounds[j + 1]] {
+                *d *= g;
+            }
         }
     }
     let ch = &mut s.c;
