@@ -128,7 +128,7 @@ fn main() {
         let c1 = q * wp.y1 / wp.speed_mps;
         let mut yf1 = vec![0.0; np];
         let mut yf2 = vec![0.0; np];
-        let mut ym2: Vec<f64> = ch.y.clone();
+        let mut ym2: Vec<f64> = ch.y.to_vec();
         let t = Instant::now();
         for _ in 0..steps {
             r.step(dt, mu, |i, y, yp| {

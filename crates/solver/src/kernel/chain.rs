@@ -1,27 +1,45 @@
 //! The particle chain as structure-of-arrays: positions at steps n and n−1, bar forces.
 
+use crate::kernel::line_vec::LineVec;
+
+/// The entry of the chain's arrays at the start of a 64-byte line: particle 1 of the positions
+/// (the vector loops over particles start there), bar 0 of the bar arrays (the bar loop starts
+/// there), entry 0 of the per-particle scratch (particle 1's, as in the wind's state).
+const PARTICLE_1: usize = 1;
+/// See [`PARTICLE_1`].
+const BAR_0: usize = 0;
+/// See [`PARTICLE_1`].
+const INTERIOR_0: usize = 0;
+
 /// Particles `0..=elements` at `x_i = i·Δx`, pinned at both ends; massless bars between them.
 ///
 /// Only the interior particles `1..elements` move. `x, y` hold step n, `xp, yp` step n−1; the
 /// update writes step n+1 over n−1 and swaps, so nothing is allocated after construction.
+///
+/// Every array is a [`LineVec`] with particle 1 of the positions, bar 0 of the bar arrays (the
+/// forces, u) and entry 0 (particle 1) of the per-particle scratch at the start of a 64-byte
+/// line, as the wind's state: the fused step's loops (`kernel/step.rs`) start there, so most of
+/// their AVX-512 loads and stores do not split a line. (Bar 0 rather than bar 1 for u, which the
+/// one pass reads from bar 1, measured faster on AVX2, whose two-pass form reads it from bar 0,
+/// and no slower on AVX-512.)
 #[derive(Clone, Debug)]
 pub struct Chain {
-    pub x: Vec<f64>,
-    pub y: Vec<f64>,
-    pub xp: Vec<f64>,
-    pub yp: Vec<f64>,
+    pub x: LineVec,
+    pub y: LineVec,
+    pub xp: LineVec,
+    pub yp: LineVec,
     /// Bar forces N·e, one per element (scratch of pass 1).
-    pub fx: Vec<f64>,
-    pub fy: Vec<f64>,
+    pub fx: LineVec,
+    pub fy: LineVec,
     /// 1/(√2·l) of every bar at the last step: the warm start of the fused kernel's Newton
     /// reciprocal square root (`kernel/step.rs`; the √2 saves it a product a bar).
     /// [`Chain::sync_lengths`] sets it exactly.
-    pub inv_sqrt2_l: Vec<f64>,
+    pub inv_sqrt2_l: LineVec,
     /// A measuring step's per-particle power terms (scratch of the update, summed in fixed
     /// lanes; the fused step's x velocities).
-    pub power: Vec<f64>,
+    pub power: LineVec,
     /// A measuring step's y velocity of every interior particle (scratch of the fused step).
-    pub vy: Vec<f64>,
+    pub vy: LineVec,
     /// Rest length of every bar l0 (= Δx: the straight pretensioned span is the reference), m.
     pub l0_m: f64,
     /// Pretension T0, N.
@@ -43,17 +61,16 @@ impl Chain {
     ) -> Chain {
         let dx = length_m / elements as f64;
         let x: Vec<f64> = (0..=elements).map(|i| i as f64 * dx).collect();
-        let y = vec![0.0; elements + 1];
         Chain {
-            xp: x.clone(),
-            yp: y.clone(),
-            x,
-            y,
-            fx: vec![0.0; elements],
-            fy: vec![0.0; elements],
-            power: vec![0.0; elements],
-            vy: vec![0.0; elements],
-            inv_sqrt2_l: vec![1.0 / (std::f64::consts::SQRT_2 * dx); elements],
+            xp: LineVec::from_slice(PARTICLE_1, &x),
+            yp: LineVec::zeros(PARTICLE_1, elements + 1),
+            x: LineVec::from_slice(PARTICLE_1, &x),
+            y: LineVec::zeros(PARTICLE_1, elements + 1),
+            fx: LineVec::zeros(BAR_0, elements),
+            fy: LineVec::zeros(BAR_0, elements),
+            power: LineVec::zeros(INTERIOR_0, elements),
+            vy: LineVec::zeros(INTERIOR_0, elements),
+            inv_sqrt2_l: LineVec::filled(BAR_0, elements, 1.0 / (std::f64::consts::SQRT_2 * dx)),
             l0_m: dx,
             tension_n,
             k_n_per_m: ea_n / dx,

@@ -11,6 +11,7 @@ pub mod chain;
 pub mod chain3;
 pub mod coef;
 pub mod element;
+pub mod line_vec;
 pub mod loads;
 pub mod reference;
 pub mod relax;

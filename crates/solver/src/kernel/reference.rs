@@ -107,11 +107,11 @@ impl HandTuned {
     pub fn new(ch: &crate::kernel::chain::Chain, co: &crate::kernel::coef::Coef) -> Self {
         let k = ch.k_n_per_m;
         HandTuned {
-            x: ch.x.clone(),
-            y: ch.y.clone(),
-            xp: ch.xp.clone(),
-            yp: ch.yp.clone(),
-            u: ch.inv_sqrt2_l.clone(),
+            x: ch.x.to_vec(),
+            y: ch.y.to_vec(),
+            xp: ch.xp.to_vec(),
+            yp: ch.yp.to_vec(),
+            u: ch.inv_sqrt2_l.to_vec(),
             v2: vec![0.0; ch.elements()],
             k2: 2.0 * co.a * k,
             t2: std::f64::consts::SQRT_2 * co.a * (ch.tension_n - k * ch.l0_m),

@@ -11,6 +11,7 @@
 use super::power_curve::PowerCurve;
 use super::y1_fit::Y1Table;
 use crate::check::{Check, SceneError};
+use crate::kernel::line_vec::LineVec;
 use crate::kernel::loads::{madd, WindForce, WindStep};
 use num_complex::Complex64 as Complex;
 use serde::{Deserialize, Serialize};
@@ -347,32 +348,6 @@ impl WindStep for LiteralStep {
     }
 }
 
-/// Per-particle state of `len` zeros whose first entry starts a 64-byte cache line, so that a
-/// vector loop from particle 0 reads and writes it without splitting lines (docs/performance.md,
-/// the kernel).
-struct LineVec {
-    buf: Vec<f64>,
-    off: usize,
-    len: usize,
-}
-
-impl LineVec {
-    fn zeros(len: usize) -> Self {
-        let buf = vec![0.0; len + 7];
-        // An f64 allocation is 8-byte aligned: 0..=7 entries reach the next line.
-        let off = (64 - buf.as_ptr() as usize % 64) % 64 / 8;
-        LineVec { buf, off, len }
-    }
-    #[inline(always)]
-    fn get(&self) -> &[f64] {
-        &self.buf[self.off..self.off + self.len]
-    }
-    #[inline(always)]
-    fn get_mut(&mut self) -> &mut [f64] {
-        &mut self.buf[self.off..self.off + self.len]
-    }
-}
-
 /// (b0, a1, a2) of the resonator at Ω = ω_st·Δt with quality factor Q: the bilinear-transform
 /// band-pass with unit gain and zero phase exactly at ω_st (RBJ form), docs/physics.md §3.1.
 fn band_pass(omega_dt: f64, q: f64) -> (f64, f64, f64) {
@@ -391,7 +366,8 @@ pub struct ScanlanBand {
     a1: f64,
     a2: f64,
     /// The resonator's all-pole state p (docs/physics.md §3.1: z = y_f/b0 = p + p_{n−1}) at
-    /// steps n−1 and n−2, per interior particle.
+    /// steps n−1 and n−2, per interior particle (entry 0, particle 1, on a line start, as the
+    /// chain's arrays: `kernel/chain.rs`).
     p1: LineVec,
     p2: LineVec,
 }
@@ -413,8 +389,8 @@ impl ScanlanBand {
             b0,
             a1,
             a2,
-            p1: LineVec::zeros(y_init.len()),
-            p2: LineVec::zeros(y_init.len()),
+            p1: LineVec::zeros(0, y_init.len()),
+            p2: LineVec::zeros(0, y_init.len()),
         }
     }
 }
@@ -432,8 +408,8 @@ impl WindForce for ScanlanBand {
             res: Resonator {
                 na1: -self.a1,
                 na2: -self.a2,
-                p1: &self.p1.get()[..n],
-                p2: &mut self.p2.get_mut()[..n],
+                p1: &self.p1[..n],
+                p2: &mut self.p2[..n],
             },
             cc,
             ce: cc * k.eps_over_d2 * self.b0 * self.b0,
@@ -590,13 +566,13 @@ impl ScanlanCurve {
                 p.air_density_kg_m3,
                 p.turbulence_intensity,
             ),
-            gain: LineVec::zeros(y_init.len()),
+            gain: LineVec::zeros(0, y_init.len()),
             gain_scale: 0.0,
             refresh_steps: ((2.0 * PI / (w0 * Y1_READS_PER_PERIOD)).round() as u32).max(1),
             since_refresh: 0,
             k,
-            p1: LineVec::zeros(y_init.len()),
-            p2: LineVec::zeros(y_init.len()),
+            p1: LineVec::zeros(0, y_init.len()),
+            p2: LineVec::zeros(0, y_init.len()),
         }
     }
 }
@@ -609,8 +585,8 @@ impl WindForce for ScanlanCurve {
         let k = self.k;
         let (na1, na2) = (-self.a1, -self.a2);
         let n = y.len();
-        let (p1, p2) = (&self.p1.get()[..n], &mut self.p2.get_mut()[..n]);
-        let gain = &mut self.gain.get_mut()[..n];
+        let (p1, p2) = (&self.p1[..n], &mut self.p2[..n]);
+        let gain = &mut self.gain[..n];
         // The quadrature's ω/sin Ω and the step's scale ride on the gain, so the step's
         // quadrature is (p cos Ω − p_{n−2}) + (cos Ω − 1)·p_{n−1}: two multiply-adds.
         let sv = scale * self.vq_before;
