@@ -5,9 +5,9 @@ use crate::kernel::line_vec::LineVec;
 /// The entry of the chain's arrays at the start of a 64-byte line: particle 1 of the positions
 /// (the vector loops over particles start there), bar 0 of the bar arrays (the bar loop starts
 /// there), entry 0 of the per-particle scratch (particle 1's, as in the wind's state).
-const PARTICLE_1: usize = 1;
+pub(crate) const PARTICLE_1: usize = 1;
 /// See [`PARTICLE_1`].
-const BAR_0: usize = 0;
+pub(crate) const BAR_0: usize = 0;
 /// See [`PARTICLE_1`].
 const INTERIOR_0: usize = 0;
 

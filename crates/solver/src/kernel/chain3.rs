@@ -8,12 +8,14 @@
 //! in 2-D. With no static load the offsets are zero and the arithmetic is the 2-D kernel's,
 //! operation for operation (a test checks the two paths agree).
 
-use crate::kernel::chain::Chain;
+use crate::kernel::chain::{Chain, BAR_0, PARTICLE_1};
 use crate::kernel::coef::{Coef, PowerSums};
+use crate::kernel::line_vec::LineVec;
 use crate::kernel::loads::{WindForce, WindStep};
 use crate::kernel::step::Stepped;
 
-/// The 3-D chain.
+/// The 3-D chain. Its arrays are [`LineVec`]s on 64-byte lines as the 2-D chain's
+/// (`kernel/chain.rs`): particle 1 of the per-particle ones, bar 0 of the per-bar ones.
 #[derive(Clone, Debug)]
 pub struct Chain3 {
     /// x, y (displacements from the static state: x − x_s, y − y_s; with no static load x is the
@@ -22,20 +24,20 @@ pub struct Chain3 {
     /// dampers (which act vertically), probes and envelopes use it unchanged.
     pub c: Chain,
     /// Lateral displacement from the static state at steps n and n−1, m.
-    pub z: Vec<f64>,
+    pub z: LineVec,
     /// (the n−1 one)
-    pub zp: Vec<f64>,
+    pub zp: LineVec,
     /// z components of the bar forces N·e (scratch of pass 1).
-    pub fz: Vec<f64>,
+    pub fz: LineVec,
     /// Static bar vectors: x_s[j+1] − x_s[j] (0 when x holds absolute positions), ys[j+1] −
     /// ys[j], zs[j+1] − zs[j], m. Keeping x, y, z as small displacements from them keeps the
     /// round-off of the coordinates far below the bar forces' scale.
-    pub dxs: Vec<f64>,
-    pub dys: Vec<f64>,
-    pub dzs: Vec<f64>,
+    pub dxs: LineVec,
+    pub dys: LineVec,
+    pub dzs: LineVec,
     /// Static vertical and lateral positions of every particle, m.
-    pub ys: Vec<f64>,
-    pub zs: Vec<f64>,
+    pub ys: LineVec,
+    pub zs: LineVec,
     /// Bar law `N = max(0, t_r + k (l − l_r))` (paper eq. 18 in total form, docs/physics.md §2; a
     /// slack bar carries nothing): reference tension, N.
     pub t_r_n: f64,
@@ -59,14 +61,14 @@ impl Chain3 {
             t_r_n: c.tension_n,
             k_n_per_m: c.k_n_per_m,
             l_r_m: c.l0_m,
-            z: vec![0.0; np],
-            zp: vec![0.0; np],
-            fz: vec![0.0; ne],
-            dxs: vec![0.0; ne],
-            dys: vec![0.0; ne],
-            dzs: vec![0.0; ne],
-            ys: vec![0.0; np],
-            zs: vec![0.0; np],
+            z: LineVec::zeros(PARTICLE_1, np),
+            zp: LineVec::zeros(PARTICLE_1, np),
+            fz: LineVec::zeros(BAR_0, ne),
+            dxs: LineVec::zeros(BAR_0, ne),
+            dys: LineVec::zeros(BAR_0, ne),
+            dzs: LineVec::zeros(BAR_0, ne),
+            ys: LineVec::zeros(PARTICLE_1, np),
+            zs: LineVec::zeros(PARTICLE_1, np),
             load_y_n: 0.0,
             load_z_n: 0.0,
             c,
