@@ -86,14 +86,14 @@ impl ReferenceChain {
 /// fixed number of Newton iterations and no check of them.
 #[derive(Clone, Debug)]
 pub struct HandTuned {
-    pub x: Vec<f64>,
-    pub y: Vec<f64>,
-    pub xp: Vec<f64>,
-    pub yp: Vec<f64>,
+    pub x: crate::kernel::line_vec::LineVec,
+    pub y: crate::kernel::line_vec::LineVec,
+    pub xp: crate::kernel::line_vec::LineVec,
+    pub yp: crate::kernel::line_vec::LineVec,
     /// 1/(√2·l) of every bar at the last step.
-    u: Vec<f64>,
+    u: crate::kernel::line_vec::LineVec,
     /// A measuring step's |v|² of every particle (summed in fixed lanes, as the kernel's).
-    v2: Vec<f64>,
+    v2: crate::kernel::line_vec::LineVec,
     /// 2a·EA/l0 and √2·a·(T0 − EA): a·N/l = u·(k2·l²·u + t2).
     k2: f64,
     t2: f64,
@@ -107,12 +107,12 @@ impl HandTuned {
     pub fn new(ch: &crate::kernel::chain::Chain, co: &crate::kernel::coef::Coef) -> Self {
         let k = ch.k_n_per_m;
         HandTuned {
-            x: ch.x.to_vec(),
-            y: ch.y.to_vec(),
-            xp: ch.xp.to_vec(),
-            yp: ch.yp.to_vec(),
-            u: ch.inv_sqrt2_l.to_vec(),
-            v2: vec![0.0; ch.elements()],
+            x: ch.x.clone(),
+            y: ch.y.clone(),
+            xp: ch.xp.clone(),
+            yp: ch.yp.clone(),
+            u: ch.inv_sqrt2_l.clone(),
+            v2: crate::kernel::line_vec::LineVec::zeros(0, ch.elements()),
             k2: 2.0 * co.a * k,
             t2: std::f64::consts::SQRT_2 * co.a * (ch.tension_n - k * ch.l0_m),
             b: co.b,
