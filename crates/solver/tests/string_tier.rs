@@ -299,11 +299,12 @@ fn dampers_wind_models_and_self_damping_work_on_the_string_tier() {
         );
         let rel = (o.amplitude_max_m - d.amplitude_max_m).abs() / d.amplitude_max_m;
         eprintln!(
-            "{coupling}: string {:.4} mm, dynamic {:.4} mm ({rel:.2e}); dampers {:.3e} against {:.3e} W",
+            "{coupling}: string {:.4} mm, dynamic {:.4} mm ({rel:.2e}); dampers {:.3e} against {:.3e} W; books {:.2e}",
             1e3 * o.amplitude_max_m,
             1e3 * d.amplitude_max_m,
             o.damper_power_w,
-            d.damper_power_w
+            d.damper_power_w,
+            o.energy_balance_error
         );
         assert!(
             rel < 0.02,

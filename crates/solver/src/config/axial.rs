@@ -191,9 +191,11 @@ pub struct TierStep {
 /// second step (docs/physics.md §2.5).
 pub const STRING_STEPS_PER_PERIOD: f64 = 48.0;
 
-/// Steps a period of the dampers' highest clamp-held frequency in the string tier's default step
-/// (the damper's own time stepping and power books need it: docs/physics.md §2.5).
-pub const DAMPER_STEPS_PER_PERIOD: f64 = 60.0;
+/// Steps a period of the dampers' highest clamp-held frequency f_d in the cheap tiers' default
+/// step (the damper's own central difference and power books need it: docs/physics.md §2.5). At
+/// 30 the damped overnight scenes' a_eq is within 0.2–0.6 % of a step 5–10 times finer (a steady
+/// FR-3 run at 48 Hz, 0.63 %; at 60, 0.15 %), and the FR-3 runs take half the steps of 60.
+pub const DAMPER_STEPS_PER_PERIOD: f64 = 30.0;
 
 /// The stability limit and default step of `axial` on elements of `dx` m; `damper_max_hz` is the
 /// highest clamp-held frequency of the scene's dampers, which the string tier's default step also
@@ -236,8 +238,8 @@ pub fn tier_step(
             // up to 1.4 H0 at aeolian amplitudes, and the local transverse wave with them; and
             // the default grid's highest axial mode, 2c_ax/Δa with Δa = c_ax/(40 f_ref) ≈
             // Δx·c_ax/(2c_t), then has ω·Δt ≈ 1.8 on the transverse step), a 20th of the period
-            // at the frequency of interest and a 60th at the highest clamp-held damper
-            // frequency.
+            // at the frequency of interest and a [`DAMPER_STEPS_PER_PERIOD`]th at the highest
+            // clamp-held damper frequency.
             let c_t = (tension_n / cond.mass_kg_per_m).sqrt();
             let limit_s = crate::kernel::string::string_step_limit_s(dx, c_t);
             TierStep {
