@@ -314,7 +314,15 @@ fn the_tier_is_named_configured_and_refused_where_it_does_not_apply() {
 #[test]
 fn the_cells_are_of_one_length_and_cover_the_span() {
     use aeolian_solver::kernel::axial_grid::cell_bounds;
-    for (ne, want) in [(1600, 144), (100, 11), (100, 8), (100, 40), (7, 3), (10, 1), (10, 10)] {
+    for (ne, want) in [
+        (1600, 144),
+        (100, 11),
+        (100, 8),
+        (100, 40),
+        (7, 3),
+        (10, 1),
+        (10, 10),
+    ] {
         let (m, b) = cell_bounds(ne, want);
         let q = ne / want;
         assert_eq!(b.len(), m + 1);
@@ -326,8 +334,14 @@ fn the_cells_are_of_one_length_and_cover_the_span() {
         }
         let (first, last) = (b[1] - b[0], b[m] - b[m - 1]);
         if m > 1 {
-            assert!(first >= q && last >= q && first + last - 2 * q < q, "{first} {last} {q}");
-            assert!(last - first <= 1, "the remainder split evenly: {first}, {last}");
+            assert!(
+                first >= q && last >= q && first + last - 2 * q < q,
+                "{first} {last} {q}"
+            );
+            assert!(
+                last - first <= 1,
+                "the remainder split evenly: {first}, {last}"
+            );
         }
     }
 }

@@ -129,7 +129,13 @@ impl AxialGridChain {
     /// EA_eff·e_J of cell `j` with the axial displacements `u` and the stored stretch sums, N.
     #[inline(always)]
     fn cell_force_n(&self, j: usize, u: &[f64]) -> f64 {
-        cell_force(self.ea_n, u[j], u[j + 1], self.cell_stretch_m[j], self.inv_cell_m[j])
+        cell_force(
+            self.ea_n,
+            u[j],
+            u[j + 1],
+            self.cell_stretch_m[j],
+            self.inv_cell_m[j],
+        )
     }
 
     /// The mean cell tension Σ Δa_J T_J / L at the last step, N.
@@ -213,13 +219,7 @@ fn cell_force(ea_n: f64, u0: f64, u1: f64, stretch_m: f64, inv_cell_m: f64) -> f
 /// ([`cell_bounds`]) cost a fraction of a vector loop per cell, whose set-up and tail dominate
 /// on cells of ten bars.
 #[inline(always)]
-fn stretch_sums(
-    y: &[f64],
-    [dy, st]: [&mut [f64]; 2],
-    bounds: &[usize],
-    sums: &mut [f64],
-    dx: f64,
-) {
+fn stretch_sums(y: &[f64], [dy, st]: [&mut [f64]; 2], bounds: &[usize], sums: &mut [f64], dx: f64) {
     let ne = bounds[bounds.len() - 1];
     let inv_dx2 = 1.0 / (dx * dx);
     let (y0, y1, dy, st) = (&y[..ne], &y[1..ne + 1], &mut dy[..ne], &mut st[..ne]);
