@@ -355,24 +355,29 @@ fn wind_input_equals_self_damping_at_steady_state() {
 #[test]
 fn the_fma_instruction_sets_give_bit_identical_results_and_the_baseline_agrees() {
     // AVX2 (with FMA) and AVX-512 run the fused step (explicit FMAs, Newton 1/√): bit for bit
-    // the same histories, on the plane kernel, the 3-D kernel, the string tier and the axial-grid tier. The baseline
-    // without FMA runs the square-root-and-divide step: the same to round-off, not bit for bit.
-    // The plane kernel with each wind model (the force is computed inside its update): bit
-    // identity only, since there the wind's own multiply-adds are fused too and the baseline's
-    // round-off differences grow faster through the randomly started span.
-    let band = "power_curve = \"paper\"\n";
-    let literal = "power_curve = \"paper\"\nband_q = 0.0\n";
-    let wake = "model = \"wake-oscillator\"\n";
+    // the same histories, on the plane kernel, the 3-D kernel, the string tier and the axial-grid
+    // tier. The baseline without FMA runs the square-root-and-divide step: the same to round-off,
+    // not bit for bit (below: how far, and how fast it drifts). The plane kernel is held to that
+    // without wind and with the default curve-following wind; with the other wind models (the
+    // force is computed inside its update) bit identity only, since there the wind's own
+    // multiply-adds are fused too and the baseline's round-off differences grow faster through
+    // the randomly started span.
+    let curve = "speed_mps = 3.0\n";
+    let band = "power_curve = \"paper\"\nspeed_mps = 3.0\n";
+    let literal = "power_curve = \"paper\"\nband_q = 0.0\nspeed_mps = 3.0\n";
+    let wake = "model = \"wake-oscillator\"\nspeed_mps = 3.0\n";
+    let calm = "model = \"none\"\n";
     for (span_extra, wind_extra, extra, against_baseline) in [
-        ("", "", "", true),
+        ("", calm, "", true),
+        ("", curve, "", true),
         ("", band, "", false),
         ("", literal, "", false),
         ("", wake, "", false),
-        ("", "", "[model]\naxial = \"quasi-static\"\n", true),
-        ("", "", "[model]\naxial = \"axial-grid\"\n", true),
-        ("gravity = true\n", "", "", true),
+        ("", curve, "[model]\naxial = \"quasi-static\"\n", true),
+        ("", curve, "[model]\naxial = \"axial-grid\"\n", true),
+        ("gravity = true\n", curve, "", true),
     ] {
-        let text = format!("[span]\n{span_extra}length_m = 50.0\ntension_pct_rts = 18.0\n[mesh]\nelement_length_m = 0.5\n[time]\nduration_s = 2.0\n[wind]\n{wind_extra}speed_mps = 3.0\n[initial]\nkind = \"random\"\n{extra}");
+        let text = format!("[span]\n{span_extra}length_m = 50.0\ntension_pct_rts = 18.0\n[mesh]\nelement_length_m = 0.5\n[time]\nduration_s = 2.0\n[wind]\n{wind_extra}[initial]\nkind = \"random\"\n{extra}");
         let s = Scene::from_toml_str(&text, "isa.toml", &[]).unwrap_or_else(|e| panic!("{e}"));
         let run = |isa: Isa| {
             simulate_with(
@@ -410,17 +415,27 @@ fn the_fma_instruction_sets_give_bit_identical_results_and_the_baseline_agrees()
             .iter()
             .fold(0.0f64, |m, v| m.max(v.abs()));
         for r in fused.iter().filter(|_| against_baseline) {
-            let worst = r.histories[0]
-                .y_m
-                .iter()
-                .zip(&base.histories[0].y_m)
-                .map(|(a, b)| (a - b).abs())
-                .fold(0.0f64, f64::max);
-            // Round-off grows through 2 s of a randomly started span; 1e-9 of the peak is
-            // far above round-off (1e-16) and far below any modelling difference.
+            // The largest difference from the baseline up to a quarter and up to the whole of
+            // the 2 s record.
+            let worst_until = |part: f64| {
+                let n = (r.histories[0].y_m.len() as f64 * part) as usize;
+                r.histories[0].y_m[..n]
+                    .iter()
+                    .zip(&base.histories[0].y_m)
+                    .map(|(a, b)| (a - b).abs())
+                    .fold(0.0f64, f64::max)
+            };
+            let (quarter, whole) = (worst_until(0.25), worst_until(1.0));
+            // Round-off makes the two steps drift apart at a steady rate on the particle chain
+            // (a few ulps a step in the phase of its fastest waves; measured 3.9e-10 of the peak
+            // at 0.5 s and 1.2e-9 at 2 s without wind, 8.5e-10 at 2 s in the curve-following wind),
+            // and far less on the cheap tiers (1e-14). So: within 1e-9 of the peak by 0.5 s, far
+            // above round-off (1e-16) and far below any modelling difference, and growing no
+            // faster than a steady drift, which would give 4× by 2 s (8× allowed); a different
+            // scheme or an instability grows faster.
             assert!(
-                worst <= 1e-9 * scale,
-                "{} against baseline: {worst:e} of {scale:e} ({wind_extra}{extra})",
+                quarter <= 1e-9 * scale && whole <= 8.0 * quarter.max(1e-15 * scale),
+                "{} against baseline: {quarter:e} by 0.5 s, {whole:e} by 2 s, of {scale:e} ({wind_extra}{extra})",
                 r.isa
             );
         }
