@@ -122,20 +122,15 @@ impl AxialGridChain {
             self.c.l0_m,
         );
         for j in 0..self.cells() {
-            self.tension_n[j] = self.h0_n + self.cell_force_n(j, &self.u);
+            self.tension_n[j] = self.h0_n
+                + cell_force(
+                    self.ea_n,
+                    self.u[j],
+                    self.u[j + 1],
+                    self.cell_stretch_m[j],
+                    self.inv_cell_m[j],
+                );
         }
-    }
-
-    /// EA_eff·e_J of cell `j` with the axial displacements `u` and the stored stretch sums, N.
-    #[inline(always)]
-    fn cell_force_n(&self, j: usize, u: &[f64]) -> f64 {
-        cell_force(
-            self.ea_n,
-            u[j],
-            u[j + 1],
-            self.cell_stretch_m[j],
-            self.inv_cell_m[j],
-        )
     }
 
     /// The mean cell tension Σ Δa_J T_J / L at the last step, N.
