@@ -187,8 +187,8 @@ pub struct TierStep {
 
 /// Steps a period of f_ref in the string tier's default step: the central difference's own
 /// frequency error (πfΔt)²/6 is then 0.071 %, inside the 0.1 % the string tier must keep against
-/// the particle chain on the same mesh, and the observers' ≥ 24 samples a period fall on every
-/// second step (docs/physics.md §2.5).
+/// the particle chain on the same mesh, and the observers' ≥ 16 samples a period fall on every
+/// third step (docs/physics.md §2.5).
 pub const STRING_STEPS_PER_PERIOD: f64 = 48.0;
 
 /// Steps a period of the dampers' highest clamp-held frequency f_d in the cheap tiers' default

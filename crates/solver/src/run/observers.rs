@@ -16,14 +16,22 @@ use crate::run::start::StartPlan;
 /// irrational-looking, so no standing wave has a node at all of them.
 const FREQ_STATIONS: [f64; 7] = [0.0731, 0.1597, 0.2711, 0.3833, 0.5279, 0.6561, 0.8123];
 
+/// Envelope and power-sum samples a period of f_ref on the cheap tiers, at least (docs/physics.md
+/// §2.4). A window holds ≥ 20 periods, so the extremes see the wave at many phases and the means
+/// of y_f² and of the powers do not depend on the rate; at 24 (the rate before) the FR-3 runs of
+/// the overnight sweep above 5.2 m/s sampled every step (docs/performance.md, "Sixteen samples a
+/// period").
+pub const CHEAP_TIER_SAMPLES_PER_PERIOD: f64 = 16.0;
+
 /// When the loop samples (docs/physics.md §2.4): the envelope and the power sums every
 /// `envelope_stride` steps, the frequency ring on every `freq_every`-th of those; windows of
 /// ≥ 20 periods of f_ref and at least one wave round trip 2L/c (a standing wave needs that long to
 /// form). Every filter, window and ring is set from the envelope's own rate, 1/(stride·Δt).
 ///
 /// The dynamic tier samples ≥ 64 times a period, the ring every fourth sample. The string tier's
-/// default step is a 48th of a period, where that would be every step: it samples ≥ 24 times a
-/// period (every second step there), and never below 2(f_top + f_ref), f_top the highest frequency
+/// default step is a 48th of a period, where that would be every step: the cheap tiers sample
+/// ≥ [`CHEAP_TIER_SAMPLES_PER_PERIOD`] times a period (every third step there), and never below
+/// 2(f_top + f_ref), f_top the highest frequency
 /// its mesh carries, so that the power sums cannot alias the mesh's highest modes to a mean; its
 /// ring keeps the chain's ~16 samples a period (docs/performance.md, "The string tier against the
 /// dynamic tier").
@@ -62,10 +70,10 @@ impl Sampling {
                 // The top mode of the discrete string under the central difference.
                 let dx = l / scene.mesh.elements as f64;
                 let f_top = (c * dt / dx).min(1.0).asin() / (std::f64::consts::PI * dt);
-                // A default step of exactly 48 a period must give every second step: a quotient
+                // A default step of exactly 48 a period must give every third step: a quotient
                 // within 1e-9 below an integer (48/24 in floating point) counts as that integer.
                 let every_q = |rate_hz: f64| (1.0 / (rate_hz * dt) + 1e-9).floor() as u64;
-                let k = every_q(24.0 * f_ref_hz)
+                let k = every_q(CHEAP_TIER_SAMPLES_PER_PERIOD * f_ref_hz)
                     .min(every_q(2.0 * (f_top + f_ref_hz)))
                     .max(1);
                 let samples_per_period = 1.0 / (k as f64 * dt * f_ref_hz);

@@ -274,10 +274,7 @@ impl Y1Table {
     /// same bits, as one value at a time.
     #[inline(always)]
     pub fn eval_a2_in_place(&self, a2: &mut [f64]) {
-        let table: &[f64; TABLE_LEN] = &self.table;
-        for v in a2.iter_mut() {
-            *v = eval_on(table, *v);
-        }
+        eval_slice(&self.table, a2)
     }
 
     /// The reduced power `P/(f³D⁴)` that the table puts into one standing wave of reduced antinode
@@ -347,6 +344,15 @@ fn node_set(first: f64, kinks: &[f64]) -> Vec<f64> {
     u.sort_by(f64::total_cmp);
     u.dedup_by(|a, b| (*a - *b).abs() < 1e-3 * du);
     u
+}
+
+/// [`Y1Table::eval_a2_in_place`]'s loop, out of line and so compiled for the baseline instruction
+/// set whatever the caller's.
+#[inline(never)]
+fn eval_slice(table: &[f64; TABLE_LEN], a2: &mut [f64]) {
+    for v in a2.iter_mut() {
+        *v = eval_on(table, *v);
+    }
 }
 
 /// The body of [`Y1Table::eval_a2`] on its table.
