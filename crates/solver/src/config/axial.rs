@@ -9,8 +9,8 @@
 //! The tier sets the step's stability limit and default: Δx/√(EA/m) and 0.8 of it for the dynamic
 //! tier; Δx/√(T/m) (the transverse wave) for the string tier, whose default step is the smallest
 //! of 0.8 of that limit, a [`STRING_STEPS_PER_PERIOD`]th of the period at the frequency of
-//! interest and a [`DAMPER_STEPS_PER_PERIOD`]th at the highest clamp-held frequency of any damper
-//! (docs/physics.md §2.5).
+//! interest and the dampers' bound from their clamp-held modes ([`damper_step_bound_s`],
+//! docs/physics.md §2.5).
 
 use super::initial::Initial;
 use crate::check::{Check, SceneError};
@@ -191,22 +191,49 @@ pub struct TierStep {
 /// third step (docs/physics.md §2.5).
 pub const STRING_STEPS_PER_PERIOD: f64 = 48.0;
 
-/// Steps a period of the dampers' highest clamp-held frequency f_d in the cheap tiers' default
-/// step (the damper's own central difference and power books need it: docs/physics.md §2.5). At
-/// 30 the damped overnight scenes' a_eq is within 0.2–0.6 % of a step 5–10 times finer (a steady
-/// FR-3 run at 48 Hz, 0.63 %; at 60, 0.15 %), and the FR-3 runs take half the steps of 60.
+/// Steps a period of each clamp-held damper mode at or below [`DAMPER_QUASI_STATIC_RATIO`]·f_ref
+/// in the cheap tiers' default step (the damper's own central difference and power books need
+/// it: docs/physics.md §2.5). At 30 the damped overnight scenes' a_eq is within 0.2–0.6 % of a
+/// step 5–10 times finer (a steady FR-3 run at 48 Hz, 0.63 %; at 60, 0.15 %), and the FR-3 runs
+/// take half the steps of 60.
 pub const DAMPER_STEPS_PER_PERIOD: f64 = 30.0;
 
-/// The stability limit and default step of `axial` on elements of `dx` m; `damper_max_hz` is the
-/// highest clamp-held frequency of the scene's dampers, which the string tier's default step also
-/// resolves ([`DAMPER_STEPS_PER_PERIOD`]).
+/// Steps a period of a clamp-held damper mode above [`DAMPER_QUASI_STATIC_RATIO`]·f_ref: driven at
+/// f_ref or below half its own frequency, such a mode answers nearly statically (its dynamic
+/// amplification 1/(1 − r²) ≤ 4/3), and the scheme's shift of its frequency, (πf_kΔt)²/6 = 1.6 %
+/// at 10 steps, moves that amplification by ≤ 1 % (docs/physics.md §2.5).
+pub const DAMPER_STEPS_PER_PERIOD_QUASI_STATIC: f64 = 10.0;
+
+/// The ratio f_k/f_ref above which a damper mode counts as quasi-static in the default step.
+pub const DAMPER_QUASI_STATIC_RATIO: f64 = 2.0;
+
+/// The cheap tiers' default-step bound from the dampers' clamp-held modes `modes_hz` about
+/// `f_ref_hz`: the smallest 1/(N_k f_k), N_k = [`DAMPER_STEPS_PER_PERIOD`] for a mode at or below
+/// [`DAMPER_QUASI_STATIC_RATIO`]·f_ref and [`DAMPER_STEPS_PER_PERIOD_QUASI_STATIC`] above
+/// (docs/physics.md §2.5); `None` without dampers.
+pub fn damper_step_bound_s(modes_hz: impl IntoIterator<Item = f64>, f_ref_hz: f64) -> Option<f64> {
+    modes_hz
+        .into_iter()
+        .map(|f| {
+            let steps = if f <= DAMPER_QUASI_STATIC_RATIO * f_ref_hz {
+                DAMPER_STEPS_PER_PERIOD
+            } else {
+                DAMPER_STEPS_PER_PERIOD_QUASI_STATIC
+            };
+            1.0 / (steps * f)
+        })
+        .reduce(f64::min)
+}
+
+/// The stability limit and default step of `axial` on elements of `dx` m; `damper_step_s` is the
+/// bound the scene's dampers put on the cheap tiers' default step ([`damper_step_bound_s`]).
 pub fn tier_step(
     axial: AxialModel,
     dx: f64,
     cond: &Conductor,
     tension_n: f64,
     f_ref_hz: f64,
-    damper_max_hz: Option<f64>,
+    damper_step_s: Option<f64>,
 ) -> TierStep {
     match axial {
         AxialModel::Dynamic => {
@@ -224,10 +251,7 @@ pub fn tier_step(
                 limit_s,
                 default_s: (0.8 * limit_s)
                     .min(1.0 / (STRING_STEPS_PER_PERIOD * f_ref_hz))
-                    .min(
-                        damper_max_hz
-                            .map_or(f64::INFINITY, |f| 1.0 / (DAMPER_STEPS_PER_PERIOD * f)),
-                    ),
+                    .min(damper_step_s.unwrap_or(f64::INFINITY)),
                 formula: "Δx/√(T/m) (string tier)",
             }
         }
@@ -238,18 +262,14 @@ pub fn tier_step(
             // up to 1.4 H0 at aeolian amplitudes, and the local transverse wave with them; and
             // the default grid's highest axial mode, 2c_ax/Δa with Δa = c_ax/(40 f_ref) ≈
             // Δx·c_ax/(2c_t), then has ω·Δt ≈ 1.8 on the transverse step), a 20th of the period
-            // at the frequency of interest and a [`DAMPER_STEPS_PER_PERIOD`]th at the highest
-            // clamp-held damper frequency.
+            // at the frequency of interest and the dampers' bound ([`damper_step_bound_s`]).
             let c_t = (tension_n / cond.mass_kg_per_m).sqrt();
             let limit_s = crate::kernel::string::string_step_limit_s(dx, c_t);
             TierStep {
                 limit_s,
                 default_s: (AXIAL_GRID_STEP_FRACTION * limit_s)
                     .min(1.0 / (20.0 * f_ref_hz))
-                    .min(
-                        damper_max_hz
-                            .map_or(f64::INFINITY, |f| 1.0 / (DAMPER_STEPS_PER_PERIOD * f)),
-                    ),
+                    .min(damper_step_s.unwrap_or(f64::INFINITY)),
                 formula: "Δx/√(T/m) (axial-grid tier)",
             }
         }

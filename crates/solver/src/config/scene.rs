@@ -247,10 +247,12 @@ fn resolve(raw: RawScene, file: &str) -> Result<Scene, SceneError> {
         &cond,
         span.tension_n,
         f_ref,
-        dampers
-            .iter()
-            .map(|d| d.params.max_resonance_hz())
-            .fold(None, |m: Option<f64>, f| Some(m.map_or(f, |m| m.max(f)))),
+        axial::damper_step_bound_s(
+            dampers
+                .iter()
+                .flat_map(|d| d.params.sides.iter().flat_map(|s| s.eigenfrequencies_hz())),
+            f_ref,
+        ),
     );
     let mut time = sections::time(&ck, &rt, duration_s, &mesh, &cond, &wind, &initial, &tier)?;
     let self_damping =
