@@ -208,14 +208,15 @@ pub const DAMPER_STEPS_PER_PERIOD_QUASI_STATIC: f64 = 10.0;
 pub const DAMPER_QUASI_STATIC_RATIO: f64 = 2.0;
 
 /// The cheap tiers' default-step bound from the dampers' clamp-held modes `modes_hz` about
-/// `f_ref_hz`: the smallest 1/(N_k f_k), N_k = [`DAMPER_STEPS_PER_PERIOD`] for a mode at or below
-/// [`DAMPER_QUASI_STATIC_RATIO`]·f_ref and [`DAMPER_STEPS_PER_PERIOD_QUASI_STATIC`] above
-/// (docs/physics.md §2.5); `None` without dampers.
-pub fn damper_step_bound_s(modes_hz: impl IntoIterator<Item = f64>, f_ref_hz: f64) -> Option<f64> {
+/// `f_ref_hz`: the smallest 1/(N_k f_k), N_k = [`DAMPER_STEPS_PER_PERIOD`], and with
+/// `by_mode` [`DAMPER_STEPS_PER_PERIOD_QUASI_STATIC`] for a mode above
+/// [`DAMPER_QUASI_STATIC_RATIO`]·f_ref (the axial-grid tier, whose step is set for ≈ 1 %, not the
+/// string tier's 0.1 %: docs/physics.md §2.5, §2.6); `None` without dampers.
+pub fn damper_step_bound_s(modes_hz: &[f64], f_ref_hz: f64, by_mode: bool) -> Option<f64> {
     modes_hz
-        .into_iter()
-        .map(|f| {
-            let steps = if f <= DAMPER_QUASI_STATIC_RATIO * f_ref_hz {
+        .iter()
+        .map(|&f| {
+            let steps = if !by_mode || f <= DAMPER_QUASI_STATIC_RATIO * f_ref_hz {
                 DAMPER_STEPS_PER_PERIOD
             } else {
                 DAMPER_STEPS_PER_PERIOD_QUASI_STATIC
@@ -225,15 +226,16 @@ pub fn damper_step_bound_s(modes_hz: impl IntoIterator<Item = f64>, f_ref_hz: f6
         .reduce(f64::min)
 }
 
-/// The stability limit and default step of `axial` on elements of `dx` m; `damper_step_s` is the
-/// bound the scene's dampers put on the cheap tiers' default step ([`damper_step_bound_s`]).
+/// The stability limit and default step of `axial` on elements of `dx` m; `damper_modes_hz` are
+/// the clamp-held modes of the scene's dampers, which bound the cheap tiers' default step
+/// ([`damper_step_bound_s`]).
 pub fn tier_step(
     axial: AxialModel,
     dx: f64,
     cond: &Conductor,
     tension_n: f64,
     f_ref_hz: f64,
-    damper_step_s: Option<f64>,
+    damper_modes_hz: &[f64],
 ) -> TierStep {
     match axial {
         AxialModel::Dynamic => {
@@ -251,7 +253,10 @@ pub fn tier_step(
                 limit_s,
                 default_s: (0.8 * limit_s)
                     .min(1.0 / (STRING_STEPS_PER_PERIOD * f_ref_hz))
-                    .min(damper_step_s.unwrap_or(f64::INFINITY)),
+                    .min(
+                        damper_step_bound_s(damper_modes_hz, f_ref_hz, false)
+                            .unwrap_or(f64::INFINITY),
+                    ),
                 formula: "Δx/√(T/m) (string tier)",
             }
         }
@@ -269,7 +274,10 @@ pub fn tier_step(
                 limit_s,
                 default_s: (AXIAL_GRID_STEP_FRACTION * limit_s)
                     .min(1.0 / (20.0 * f_ref_hz))
-                    .min(damper_step_s.unwrap_or(f64::INFINITY)),
+                    .min(
+                        damper_step_bound_s(damper_modes_hz, f_ref_hz, true)
+                            .unwrap_or(f64::INFINITY),
+                    ),
                 formula: "Δx/√(T/m) (axial-grid tier)",
             }
         }

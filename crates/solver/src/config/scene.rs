@@ -247,12 +247,10 @@ fn resolve(raw: RawScene, file: &str) -> Result<Scene, SceneError> {
         &cond,
         span.tension_n,
         f_ref,
-        axial::damper_step_bound_s(
-            dampers
-                .iter()
-                .flat_map(|d| d.params.sides.iter().flat_map(|s| s.eigenfrequencies_hz())),
-            f_ref,
-        ),
+        &dampers
+            .iter()
+            .flat_map(|d| d.params.sides.iter().flat_map(|s| s.eigenfrequencies_hz()))
+            .collect::<Vec<f64>>(),
     );
     let mut time = sections::time(&ck, &rt, duration_s, &mesh, &cond, &wind, &initial, &tier)?;
     let self_damping =
