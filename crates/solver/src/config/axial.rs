@@ -322,3 +322,51 @@ pub fn axial_cells_limit(span_m: f64, c_ax_mps: f64, elements: usize, dt_s: f64)
     }
     m
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::damper::stockbridge::catalogue;
+
+    /// The dampers' bound on the cheap tiers' step, written out for the FR-3 surrogate's four
+    /// clamp-held modes (11.48, 18.58, 38.42, 66.86 Hz, docs/physics.md §6).
+    #[test]
+    fn the_dampers_step_bound_resolves_each_mode_as_its_rule_says() {
+        let d = catalogue("FR-3").unwrap();
+        let modes: Vec<f64> = d
+            .sides
+            .iter()
+            .flat_map(|s| s.eigenfrequencies_hz())
+            .collect();
+        let top = modes.iter().cloned().fold(0.0, f64::max);
+        assert!((top - d.max_resonance_hz()).abs() < 1e-12);
+        let near = |a: f64, b: f64| (a / b - 1.0).abs() < 1e-12;
+        // The string tier: 30 steps a period of every mode, so of the highest, at any f_ref.
+        for f_ref in [12.0, 40.0] {
+            let b = damper_step_bound_s(&modes, f_ref, false).unwrap();
+            assert!(near(b, 1.0 / (30.0 * top)), "{b}");
+        }
+        // By mode at f_st = 40 Hz: 66.86 ≤ 80 keeps its 30 steps.
+        assert!(near(
+            damper_step_bound_s(&modes, 40.0, true).unwrap(),
+            1.0 / (30.0 * top)
+        ));
+        // At 28 Hz: 66.86 > 56 takes 10, and 38.42 ≤ 56 with its 30 sets the bound (1/1152.6 s
+        // against 1/668.6 s).
+        let m38 = modes
+            .iter()
+            .cloned()
+            .find(|f| (f - 38.4).abs() < 0.1)
+            .unwrap();
+        assert!(near(
+            damper_step_bound_s(&modes, 28.0, true).unwrap(),
+            1.0 / (30.0 * m38)
+        ));
+        // At 12 Hz both upper modes are quasi-static: the bound is 10 steps of 66.86 Hz.
+        assert!(near(
+            damper_step_bound_s(&modes, 12.0, true).unwrap(),
+            1.0 / (10.0 * top)
+        ));
+        assert_eq!(damper_step_bound_s(&[], 12.0, true), None);
+    }
+}
