@@ -201,7 +201,7 @@ pub const DAMPER_STEPS_PER_PERIOD: f64 = 30.0;
 /// Steps a period of a clamp-held damper mode above [`DAMPER_QUASI_STATIC_RATIO`]·f_ref: driven at
 /// f_ref or below half its own frequency, such a mode answers nearly statically (its dynamic
 /// amplification 1/(1 − r²) ≤ 4/3), and the scheme's shift of its frequency, (πf_kΔt)²/6 = 1.6 %
-/// at 10 steps, moves that amplification by ≤ 1 % (docs/physics.md §2.5).
+/// at 10 steps, moves that amplification by about 1 % at r = 1/2 (docs/physics.md §2.6).
 pub const DAMPER_STEPS_PER_PERIOD_QUASI_STATIC: f64 = 10.0;
 
 /// The ratio f_k/f_ref above which a damper mode counts as quasi-static in the default step.
