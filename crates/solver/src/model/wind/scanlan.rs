@@ -526,12 +526,14 @@ pub struct ScanlanCurve {
 }
 
 /// How often per period of f_st each particle's Y1 is read afresh from its envelope. For a tone
-/// at ω_st the envelope does not depend on the phase, so reading it 16 times a period follows
+/// at ω_st the envelope does not depend on the phase, so reading it 8 times a period follows
 /// every change of amplitude (seconds) while the table look-up, which does not vectorise, stays
-/// out of most steps (docs/physics.md §3.4). The steps between reads are the nearest whole number
-/// (at least 1): on a cheap tier's ≈ 29 steps a period that is every second step, 14.5 reads a
-/// period; a floor made it every step there, twice the look-ups for the same envelope.
-pub const Y1_READS_PER_PERIOD: f64 = 16.0;
+/// out of most steps; the 2f ripple of a mode off f_st is sampled 4 times a ripple period, so no
+/// image of the hold falls on the mean power (4 reads would: docs/physics.md §3.4). The steps
+/// between reads are the nearest whole number (at least 1): on a cheap tier's ≈ 29 steps a
+/// period that is every fourth step, 7.2 reads a period. 16 (the value before) cost 12–23 % of
+/// a damped overnight run in the look-up alone.
+pub const Y1_READS_PER_PERIOD: f64 = 8.0;
 
 impl ScanlanCurve {
     /// `y_init` is the initial interior displacement (one entry a particle; the filter starts at
