@@ -333,11 +333,7 @@ mod tests {
     #[test]
     fn the_dampers_step_bound_resolves_each_mode_as_its_rule_says() {
         let d = catalogue("FR-3").unwrap();
-        let modes: Vec<f64> = d
-            .sides
-            .iter()
-            .flat_map(|s| s.eigenfrequencies_hz())
-            .collect();
+        let modes = d.resonances_hz();
         let top = modes.iter().cloned().fold(0.0, f64::max);
         assert!((top - d.max_resonance_hz()).abs() < 1e-12);
         let near = |a: f64, b: f64| (a / b - 1.0).abs() < 1e-12;

@@ -249,7 +249,7 @@ fn resolve(raw: RawScene, file: &str) -> Result<Scene, SceneError> {
         f_ref,
         &dampers
             .iter()
-            .flat_map(|d| d.params.sides.iter().flat_map(|s| s.eigenfrequencies_hz()))
+            .flat_map(|d| d.params.resonances_hz())
             .collect::<Vec<f64>>(),
     );
     let mut time = sections::time(&ck, &rt, duration_s, &mesh, &cond, &wind, &initial, &tier)?;

@@ -2,6 +2,8 @@
 //! bars scattering forces, one over particles), kept as the benchmark's yardstick and as an
 //! independent check of the fast kernel.
 
+use crate::kernel::line_vec::LineVec;
+
 /// One particle of the reference chain.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Particle {
@@ -86,14 +88,14 @@ impl ReferenceChain {
 /// fixed number of Newton iterations and no check of them.
 #[derive(Clone, Debug)]
 pub struct HandTuned {
-    pub x: crate::kernel::line_vec::LineVec,
-    pub y: crate::kernel::line_vec::LineVec,
-    pub xp: crate::kernel::line_vec::LineVec,
-    pub yp: crate::kernel::line_vec::LineVec,
+    pub x: LineVec,
+    pub y: LineVec,
+    pub xp: LineVec,
+    pub yp: LineVec,
     /// 1/(√2·l) of every bar at the last step.
-    u: crate::kernel::line_vec::LineVec,
+    u: LineVec,
     /// A measuring step's |v|² of every particle (summed in fixed lanes, as the kernel's).
-    v2: crate::kernel::line_vec::LineVec,
+    v2: LineVec,
     /// 2a·EA/l0 and √2·a·(T0 − EA): a·N/l = u·(k2·l²·u + t2).
     k2: f64,
     t2: f64,
@@ -112,7 +114,7 @@ impl HandTuned {
             xp: ch.xp.clone(),
             yp: ch.yp.clone(),
             u: ch.inv_sqrt2_l.clone(),
-            v2: crate::kernel::line_vec::LineVec::zeros(0, ch.elements()),
+            v2: LineVec::zeros(0, ch.elements()),
             k2: 2.0 * co.a * k,
             t2: std::f64::consts::SQRT_2 * co.a * (ch.tension_n - k * ch.l0_m),
             b: co.b,

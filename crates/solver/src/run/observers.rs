@@ -31,9 +31,8 @@ pub const CHEAP_TIER_SAMPLES_PER_PERIOD: f64 = 16.0;
 /// The dynamic tier samples ≥ 64 times a period, the ring every fourth sample. The string tier's
 /// default step is a 48th of a period, where that would be every step: the cheap tiers sample
 /// ≥ [`CHEAP_TIER_SAMPLES_PER_PERIOD`] times a period (every third step there), and never below
-/// 2(f_top + f_ref), f_top the highest frequency
-/// its mesh carries, so that the power sums cannot alias the mesh's highest modes to a mean; its
-/// ring keeps the chain's ~16 samples a period (docs/performance.md, "The string tier against the
+/// 2(f_top + f_ref), f_top the highest frequency its mesh carries, so that the power sums cannot
+/// alias the mesh's highest modes to a mean; its ring keeps the chain's ~16 samples a period (docs/performance.md, "The string tier against the
 /// dynamic tier").
 #[derive(Clone, Copy, Debug)]
 pub struct Sampling {
