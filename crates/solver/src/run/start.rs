@@ -10,7 +10,7 @@ use crate::kernel::chain::Chain;
 use crate::kernel::coef::{Coef, PowerSums};
 use crate::kernel::isa::Isa;
 use crate::kernel::loads::{NoLoads, NoWind};
-use crate::kernel::step::advance;
+use crate::kernel::step::advance_unfused;
 use std::f64::consts::PI;
 
 /// The start a run is set on: which mode, at what amplitude and frequency, and how.
@@ -83,7 +83,10 @@ pub fn stiffened_frequency_hz(scene: &Scene, n: usize, amplitude_m: f64) -> f64 
     let mut prev = q(&ch);
     let mut crossings: Vec<f64> = Vec::with_capacity(8);
     for k in 1..=samples {
-        advance(
+        // The square-root-and-divide step: a mode set as a displacement at rest rings the bars
+        // axially, which moves their lengths by more a step than the fused step's two Newton
+        // iterations follow, so its fix-up would run on every step (10 % of an axial-grid run).
+        advance_unfused(
             isa,
             &mut ch,
             &mut NoWind,
@@ -109,18 +112,48 @@ pub fn stiffened_frequency_hz(scene: &Scene, n: usize, amplitude_m: f64) -> f64 
     (crossings.len() - 1) as f64 / (crossings[crossings.len() - 1] - crossings[0])
 }
 
+/// The stiffened frequencies measured so far for one scene, by mode and amplitude: the Strouhal
+/// search asks for the same mode at the same amplitude more than once, and each measurement is a
+/// run of the particle chain.
+struct Stiffened<'s> {
+    scene: &'s Scene,
+    seen: Vec<(usize, f64, f64)>,
+}
+
+impl<'s> Stiffened<'s> {
+    fn new(scene: &'s Scene) -> Self {
+        Stiffened {
+            scene,
+            seen: Vec::new(),
+        }
+    }
+    /// [`stiffened_frequency_hz`] of mode `n` at `amplitude_m`, measured once.
+    fn hz(&mut self, n: usize, amplitude_m: f64) -> f64 {
+        if let Some(&(_, _, f)) = self
+            .seen
+            .iter()
+            .find(|&&(m, a, _)| m == n && a.to_bits() == amplitude_m.to_bits())
+        {
+            return f;
+        }
+        let f = stiffened_frequency_hz(self.scene, n, amplitude_m);
+        self.seen.push((n, amplitude_m, f));
+        f
+    }
+}
+
 /// The mode (and its stiffened frequency) nearest f_st at `amplitude_m`: the linear nearest mode
 /// corrected by its measured stiffening, then the best of it and its neighbours, each measured.
-fn strouhal_mode(scene: &Scene, f_st: f64, amplitude_m: f64) -> (usize, f64) {
+fn strouhal_mode(stiff: &mut Stiffened, f_st: f64, amplitude_m: f64) -> (usize, f64) {
+    let scene = stiff.scene;
     let ne = scene.mesh.elements;
     let dx = scene.mesh.element_length_m;
     let c = scene.wave_speed_mps();
     let n0 = nearest_linear_mode(f_st, ne, dx, c);
-    let ratio =
-        stiffened_frequency_hz(scene, n0, amplitude_m) / discrete_frequency_hz(n0, ne, dx, c);
+    let ratio = stiff.hz(n0, amplitude_m) / discrete_frequency_hz(n0, ne, dx, c);
     let n1 = nearest_linear_mode(f_st / ratio, ne, dx, c);
     (n1.saturating_sub(1).max(1)..=(n1 + 1).min(ne - 1))
-        .map(|n| (n, stiffened_frequency_hz(scene, n, amplitude_m)))
+        .map(|n| (n, stiff.hz(n, amplitude_m)))
         .min_by(|a, b| (a.1 - f_st).abs().total_cmp(&(b.1 - f_st).abs()))
         .expect("at least one candidate mode")
 }
@@ -178,7 +211,8 @@ pub fn plan(scene: &Scene) -> StartPlan {
                 Some(a) => (a, None),
                 None => balance_amplitude(scene, f_st),
             };
-            let (mut n, mut f) = strouhal_mode(scene, f_st, a);
+            let mut stiff = Stiffened::new(scene);
+            let (mut n, mut f) = strouhal_mode(&mut stiff, f_st, a);
             if amplitude_m.is_none() {
                 // The balance at the mode's own frequency, and the mode again at that amplitude.
                 for _ in 0..2 {
@@ -188,7 +222,7 @@ pub fn plan(scene: &Scene) -> StartPlan {
                     if !moved {
                         break;
                     }
-                    (n, f) = strouhal_mode(scene, f_st, a);
+                    (n, f) = strouhal_mode(&mut stiff, f_st, a);
                 }
             }
             StartPlan {
