@@ -133,14 +133,17 @@ impl SpanEnvelope {
         }
     }
     /// Samples the body; returns the largest magnitudes of this sample (raw NaN if any
-    /// displacement is not finite), transverse and lateral together.
+    /// displacement is not finite), transverse and lateral together. The band-passed motion is
+    /// filtered two samples at a time ([`Envelope::sample_paired_with`]): its magnitude comes
+    /// with every second sample, so a divergence of the band-passed motion is seen at most one
+    /// sample late.
     pub fn sample<B: Body>(&mut self, isa: Isa, body: &B) -> Peaks {
         let ne = body.chain().elements();
-        let p = self.y.sample_with(isa, &body.chain().y[1..ne]);
+        let p = self.y.sample_paired_with(isa, &body.chain().y[1..ne]);
         if !B::LATERAL {
             return p;
         }
-        let pz = self.z.sample_with(isa, &body.lateral()[1..ne]);
+        let pz = self.z.sample_paired_with(isa, &body.lateral()[1..ne]);
         Peaks {
             raw: if p.raw.is_finite() && pz.raw.is_finite() {
                 p.raw.max(pz.raw)
@@ -157,8 +160,11 @@ impl SpanEnvelope {
     pub fn amplitude_eq_m(&self) -> f64 {
         2.0 * (self.y.band_mean_square_sum / self.elements as f64).sqrt()
     }
-    /// Ends the window: the amplitudes of its last closed window are then readable.
-    pub fn close_window(&mut self) {
+    /// Ends the window (with the sample held back, if any: [`Envelope::sample_paired_with`]):
+    /// the amplitudes of its last closed window are then readable.
+    pub fn close_window(&mut self, isa: Isa) {
+        self.y.flush_with(isa);
+        self.z.flush_with(isa);
         self.y.close_window();
         self.z.close_window();
     }

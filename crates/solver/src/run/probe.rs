@@ -30,6 +30,56 @@ impl HighPass {
             a2: (1.0 - alpha) / a0,
         }
     }
+    /// One stage's output from its input x at n, n−1, n−2 and its own output at n−1, n−2, in
+    /// one order of operations wherever it is taken.
+    #[inline(always)]
+    fn stage(&self, x: f64, x1: f64, x2: f64, y1: f64, y2: f64) -> f64 {
+        self.b0 * x + self.b1 * x1 + self.b2 * x2 - self.a1 * y1 - self.a2 * y2
+    }
+}
+
+/// The larger of `v` and `cur`, as a compare-and-select (one instruction); a NaN `v` leaves `cur`,
+/// as `f64::max` would (the extremes start at −∞ and are never NaN).
+#[inline(always)]
+fn above(v: f64, cur: f64) -> f64 {
+    if v > cur {
+        v
+    } else {
+        cur
+    }
+}
+
+/// The smaller of `v` and `cur` (see [`above`]).
+#[inline(always)]
+fn below(v: f64, cur: f64) -> f64 {
+    if v < cur {
+        v
+    } else {
+        cur
+    }
+}
+
+/// |x|'s bit pattern: the largest is the largest magnitude, an integer maximum, which vectorises
+/// where a float max or a finiteness flag would keep the loop scalar; ±∞ and NaN have the
+/// largest patterns, so one reduction also detects them.
+#[inline(always)]
+fn abs_bits(x: f64) -> u64 {
+    x.to_bits() & !(1u64 << 63)
+}
+
+/// The bit pattern of +∞.
+const INF_BITS: u64 = 0x7FF0_0000_0000_0000;
+
+/// [`Peaks`] from the largest raw and band bit patterns of [`abs_bits`].
+fn peaks_of(max_bits: u64, band_bits: u64) -> Peaks {
+    Peaks {
+        raw: if max_bits >= INF_BITS {
+            f64::NAN
+        } else {
+            f64::from_bits(max_bits)
+        },
+        band: f64::from_bits(band_bits.min(INF_BITS)),
+    }
 }
 
 /// The largest magnitudes one envelope sample saw.
@@ -55,6 +105,9 @@ pub struct Envelope {
     /// Σ of the squared band-passed values per channel over the open window.
     band_sq: Vec<f64>,
     samples: u64,
+    /// A sample held back by [`Envelope::sample_paired_with`], to be filtered with the next one.
+    held: Vec<f64>,
+    holding: bool,
     /// Amplitudes of the last closed window.
     pub band_amp: Vec<f64>,
     pub raw_amp: Vec<f64>,
@@ -79,6 +132,8 @@ impl Envelope {
             raw_min: z(),
             band_sq: z(),
             samples: 0,
+            held: z(),
+            holding: false,
             band_amp: z(),
             raw_amp: z(),
             band_mean_square_sum: 0.0,
@@ -139,6 +194,47 @@ impl Envelope {
         isa_dispatch!(isa, body [] (e: &mut Envelope, v: &[f64]) -> Peaks)
     }
 
+    /// As [`Envelope::sample_with`], filtering two samples in one pass: every other call keeps
+    /// `v` back and returns only its raw magnitudes (band 0), the next filters both, as two
+    /// calls of `sample_with` would, bit for bit, and returns their largest magnitudes. Each
+    /// channel's states and extremes are then loaded and stored once for two samples (the pass
+    /// is bound by those loads and stores, not by its arithmetic). A window closes only after
+    /// [`Envelope::flush_with`].
+    pub fn sample_paired_with(&mut self, isa: crate::kernel::isa::Isa, v: &[f64]) -> Peaks {
+        #[inline(always)]
+        fn body(e: &mut Envelope, v: &[f64]) -> Peaks {
+            if e.holding {
+                e.holding = false;
+                let held = std::mem::take(&mut e.held);
+                let p = e.sample_pair(&held, v);
+                e.held = held;
+                p
+            } else {
+                e.holding = true;
+                let n = v.len();
+                let held = &mut e.held[..n];
+                let mut max_bits = 0u64;
+                for i in 0..n {
+                    held[i] = v[i];
+                    max_bits = max_bits.max(abs_bits(v[i]));
+                }
+                peaks_of(max_bits, 0)
+            }
+        }
+        let e = self;
+        isa_dispatch!(isa, body [] (e: &mut Envelope, v: &[f64]) -> Peaks)
+    }
+
+    /// Filters a sample held back by [`Envelope::sample_paired_with`], if there is one.
+    pub fn flush_with(&mut self, isa: crate::kernel::isa::Isa) {
+        if self.holding {
+            self.holding = false;
+            let held = std::mem::take(&mut self.held);
+            self.sample_with(isa, &held);
+            self.held = held;
+        }
+    }
+
     /// Feeds one sample per channel (see [`Envelope::sample_with`]).
     #[inline(always)]
     pub fn sample(&mut self, v: &[f64]) -> Peaks {
@@ -161,47 +257,85 @@ impl Envelope {
             &mut self.band_sq[..n],
         );
         self.samples += 1;
-        // The largest |x| as the largest magnitude bit pattern: an integer max, which vectorises
-        // where a float max or a finiteness flag would keep the loop scalar; ±∞ and NaN have
-        // the largest patterns, so one reduction also detects them.
-        const ABS: u64 = !(1u64 << 63);
-        const INF: u64 = 0x7FF0_0000_0000_0000;
         let mut max_bits = 0u64;
         let mut band_bits = 0u64;
         for i in 0..n {
             let x = v[i];
-            let m = h.b0 * x + h.b1 * x1[i] + h.b2 * x2[i] - h.a1 * m1[i] - h.a2 * m2[i];
-            let o = h.b0 * m + h.b1 * m1[i] + h.b2 * m2[i] - h.a1 * o1[i] - h.a2 * o2[i];
+            let m = h.stage(x, x1[i], x2[i], m1[i], m2[i]);
+            let o = h.stage(m, m1[i], m2[i], o1[i], o2[i]);
             // The newest over the oldest; the states' halves are swapped after the loop.
             x2[i] = x;
             m2[i] = m;
             o2[i] = o;
-            // Compare-and-select: one instruction each; a NaN sample leaves the extremes as they
-            // are, as `f64::max`/`min` would (the extremes start at ∓∞ and are never NaN).
-            bmax[i] = if o > bmax[i] { o } else { bmax[i] };
-            bmin[i] = if o < bmin[i] { o } else { bmin[i] };
-            rmax[i] = if x > rmax[i] { x } else { rmax[i] };
-            rmin[i] = if x < rmin[i] { x } else { rmin[i] };
+            bmax[i] = above(o, bmax[i]);
+            bmin[i] = below(o, bmin[i]);
+            rmax[i] = above(x, rmax[i]);
+            rmin[i] = below(x, rmin[i]);
             sq[i] += o * o;
-            max_bits = max_bits.max(x.to_bits() & ABS);
-            band_bits = band_bits.max(o.to_bits() & ABS);
+            max_bits = max_bits.max(abs_bits(x));
+            band_bits = band_bits.max(abs_bits(o));
         }
         let st = &mut self.st;
         st.swap(0, 1);
         st.swap(2, 3);
         st.swap(4, 5);
-        Peaks {
-            raw: if max_bits >= INF {
-                f64::NAN
-            } else {
-                f64::from_bits(max_bits)
-            },
-            band: f64::from_bits(band_bits.min(INF)),
+        peaks_of(max_bits, band_bits)
+    }
+
+    /// Feeds the samples `a` then `b` in one pass: the same operations in the same order as
+    /// two calls of [`Envelope::sample`], so the same bits.
+    #[inline(always)]
+    fn sample_pair(&mut self, a: &[f64], b: &[f64]) -> Peaks {
+        let h = self.hp;
+        let n = b.len();
+        let a = &a[..n];
+        let [x1, x2, m1, m2, o1, o2] = &mut self.st;
+        let (x1, x2, m1, m2, o1, o2) = (
+            &mut x1[..n],
+            &mut x2[..n],
+            &mut m1[..n],
+            &mut m2[..n],
+            &mut o1[..n],
+            &mut o2[..n],
+        );
+        let (bmax, bmin, rmax, rmin, sq) = (
+            &mut self.band_max[..n],
+            &mut self.band_min[..n],
+            &mut self.raw_max[..n],
+            &mut self.raw_min[..n],
+            &mut self.band_sq[..n],
+        );
+        self.samples += 2;
+        let mut max_bits = 0u64;
+        let mut band_bits = 0u64;
+        for i in 0..n {
+            let (xa, xb) = (a[i], b[i]);
+            let (px1, pm1, po1) = (x1[i], m1[i], o1[i]);
+            let ma = h.stage(xa, px1, x2[i], pm1, m2[i]);
+            let oa = h.stage(ma, pm1, m2[i], po1, o2[i]);
+            let mb = h.stage(xb, xa, px1, ma, pm1);
+            let ob = h.stage(mb, ma, pm1, oa, po1);
+            // Newest (b) at n−1, a at n−2: no swap.
+            (x1[i], x2[i]) = (xb, xa);
+            (m1[i], m2[i]) = (mb, ma);
+            (o1[i], o2[i]) = (ob, oa);
+            bmax[i] = above(ob, above(oa, bmax[i]));
+            bmin[i] = below(ob, below(oa, bmin[i]));
+            rmax[i] = above(xb, above(xa, rmax[i]));
+            rmin[i] = below(xb, below(xa, rmin[i]));
+            sq[i] = (sq[i] + oa * oa) + ob * ob;
+            max_bits = max_bits.max(abs_bits(xa)).max(abs_bits(xb));
+            band_bits = band_bits.max(abs_bits(oa)).max(abs_bits(ob));
         }
+        peaks_of(max_bits, band_bits)
     }
 
     /// Closes the window: stores each channel's amplitudes and starts a new window.
     pub fn close_window(&mut self) {
+        debug_assert!(
+            !self.holding,
+            "a held sample must be flushed before the window closes"
+        );
         let samples = self.samples.max(1) as f64;
         self.band_mean_square_sum = self.band_sq.iter().sum::<f64>() / samples;
         for i in 0..self.band_amp.len() {
@@ -451,6 +585,59 @@ mod envelope_tests {
         for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
             v[9] = bad;
             assert!(e.sample(&v).raw.is_nan(), "{bad}");
+        }
+    }
+
+    /// Two samples filtered in one pass give the bits of two single samples: every state,
+    /// extreme, sum and peak, over an odd count of samples (the last one flushed alone) and
+    /// windows that close after a held sample.
+    #[test]
+    fn paired_samples_give_the_bits_of_single_samples() {
+        use crate::kernel::isa::Isa;
+        let n = 13;
+        let signal = |k: usize, i: usize| {
+            let t = k as f64 * 1.3e-3;
+            1e-3 * (2.0 * std::f64::consts::PI * (31.0 + i as f64) * t + 0.1 * i as f64).sin()
+                + 2e-4 * (2.0 * std::f64::consts::PI * 0.7 * t).cos()
+        };
+        let init: Vec<f64> = (0..n).map(|i| signal(0, i)).collect();
+        for isa in [Isa::Baseline, Isa::detect()] {
+            let (mut one, mut two) = (
+                Envelope::new(&init, 3.1, 770.0),
+                Envelope::new(&init, 3.1, 770.0),
+            );
+            let mut v = vec![0.0; n];
+            let mut holding = false;
+            for k in 1..=301 {
+                v.iter_mut()
+                    .enumerate()
+                    .for_each(|(i, x)| *x = signal(k, i));
+                let p1 = one.sample_with(isa, &v);
+                let p2 = two.sample_paired_with(isa, &v);
+                // A held sample's own raw peak; a pair's, the larger of its two samples'.
+                if holding {
+                    assert!(p2.raw >= p1.raw && p2.band >= p1.band, "peaks at {k}");
+                } else {
+                    assert_eq!(p1.raw.to_bits(), p2.raw.to_bits(), "raw peak at {k}");
+                }
+                holding = !holding;
+                if k % 37 == 0 || k == 301 {
+                    two.flush_with(isa);
+                    holding = false;
+                    one.close_window();
+                    two.close_window();
+                    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                    assert_eq!(bits(&one.band_amp), bits(&two.band_amp), "at {k}");
+                    assert_eq!(bits(&one.raw_amp), bits(&two.raw_amp), "at {k}");
+                    assert_eq!(
+                        one.band_mean_square_sum.to_bits(),
+                        two.band_mean_square_sum.to_bits()
+                    );
+                    for j in 0..6 {
+                        assert_eq!(bits(&one.st[j]), bits(&two.st[j]), "state {j} at {k}");
+                    }
+                }
+            }
         }
     }
 }

@@ -199,7 +199,7 @@ pub fn run_loop<B: Body, W: WindForce, P: PointLoads>(
             continue;
         }
         in_window = 0;
-        span.close_window();
+        span.close_window(isa);
         points.close_window();
         closed_any = true;
         books = EnergyBooks::of(&sums);
@@ -223,7 +223,7 @@ pub fn run_loop<B: Body, W: WindForce, P: PointLoads>(
     };
     let wall_s = started.elapsed().as_secs_f64();
     if !closed_any {
-        span.close_window();
+        span.close_window(isa);
         points.close_window();
         books = EnergyBooks::of(&sums);
     }
