@@ -347,22 +347,52 @@ fn node_set(first: f64, kinks: &[f64]) -> Vec<f64> {
 }
 
 /// [`Y1Table::eval_a2_in_place`]'s loop, out of line and so compiled for the baseline instruction
-/// set whatever the caller's.
+/// set whatever the caller's (a vector gather of the table costs more than scalar loads). In
+/// blocks of [`EVAL_BLOCK`]: every value's cell and position in it first ([`cell_of`], no
+/// memory but the block), then the table's two entries of each and the interpolation, so that the
+/// cell arithmetic of the block's values overlaps; the same arithmetic as [`eval_on`], so the
+/// same bits.
 #[inline(never)]
 fn eval_slice(table: &[f64; TABLE_LEN], a2: &mut [f64]) {
-    for v in a2.iter_mut() {
+    let mut blocks = a2.chunks_exact_mut(EVAL_BLOCK);
+    for b in &mut blocks {
+        let mut cell = [(0usize, 0.0f64); EVAL_BLOCK];
+        for (c, &v) in cell.iter_mut().zip(b.iter()) {
+            *c = cell_of(v);
+        }
+        for (v, &(i, t)) in b.iter_mut().zip(cell.iter()) {
+            *v = interpolate(table, i, t);
+        }
+    }
+    for v in blocks.into_remainder() {
         *v = eval_on(table, *v);
     }
 }
 
+/// Values a block of [`eval_slice`].
+const EVAL_BLOCK: usize = 16;
+
 /// The body of [`Y1Table::eval_a2`] on its table.
 #[inline(always)]
-#[allow(clippy::manual_clamp)] // max/min, not clamp: a NaN envelope reads as the floor
 fn eval_on(table: &[f64; TABLE_LEN], a2: f64) -> f64 {
+    let (i, t) = cell_of(a2);
+    interpolate(table, i, t)
+}
+
+/// The table cell i of `a2` (clamped to the table's range) and its position t ∈ [0, 1) in it.
+#[inline(always)]
+#[allow(clippy::manual_clamp)] // max/min, not clamp: a NaN envelope reads as the floor
+fn cell_of(a2: f64) -> (usize, f64) {
     let x = a2.max(A2_FLOOR).min(A2_TOP);
     let bits = x.to_bits();
     let i = ((bits >> FRAC_BITS).wrapping_sub(OFFSET) as usize).min(TABLE_LEN - 2);
     let t = (f64::from_bits((bits & FRAC_MASK) | ONE_BITS) - 1.0) * K as f64;
+    (i, t)
+}
+
+/// The linear interpolant in cell `i` at `t`.
+#[inline(always)]
+fn interpolate(table: &[f64; TABLE_LEN], i: usize, t: f64) -> f64 {
     let y0 = table[i];
     let y1 = table[i + 1];
     y0 + t * (y1 - y0)
