@@ -548,7 +548,9 @@ fn advance_body_unfused<S: Stepped, W: WindForce, P: PointLoads>(
 }
 
 /// As [`advance`] with the square-root-and-divide step on every instruction set (the kernel
-/// before the fused step): the benchmark's yardstick for what the fused step gains.
+/// before the fused step): the benchmark's yardstick for what the fused step gains, and the
+/// Strouhal start's frequency measurement (`run/start.rs`), whose ringing start the fused step's
+/// Newton iterations do not follow.
 #[allow(clippy::too_many_arguments)]
 pub fn advance_unfused<S: Stepped, W: WindForce, P: PointLoads>(
     isa: Isa,

@@ -135,8 +135,8 @@ impl SpanEnvelope {
     /// Samples the body; returns the largest magnitudes of this sample (raw NaN if any
     /// displacement is not finite), transverse and lateral together. The band-passed motion is
     /// filtered two samples at a time ([`Envelope::sample_paired_with`]): its magnitude comes
-    /// with every second sample, so a divergence of the band-passed motion is seen at most one
-    /// sample late.
+    /// with every second sample and with [`SpanEnvelope::flush`], so a divergence of the
+    /// band-passed motion is seen at most one sample late.
     pub fn sample<B: Body>(&mut self, isa: Isa, body: &B) -> Peaks {
         let ne = body.chain().elements();
         let p = self.y.sample_paired_with(isa, &body.chain().y[1..ne]);
@@ -144,14 +144,13 @@ impl SpanEnvelope {
             return p;
         }
         let pz = self.z.sample_paired_with(isa, &body.lateral()[1..ne]);
-        Peaks {
-            raw: if p.raw.is_finite() && pz.raw.is_finite() {
-                p.raw.max(pz.raw)
-            } else {
-                f64::NAN
-            },
-            band: p.band.max(pz.band),
-        }
+        joined(p, pz)
+    }
+    /// Filters a held sample, if any (the window is about to close); returns its largest
+    /// magnitudes as [`SpanEnvelope::sample`] does (zero if none was held).
+    pub fn flush(&mut self, isa: Isa) -> Peaks {
+        let p = self.y.flush_with(isa);
+        joined(p, self.z.flush_with(isa))
     }
     /// The energy-equivalent antinode amplitude of the last closed window, a_eq = 2·√⟨y_f²⟩:
     /// the band-passed transverse displacement squared, averaged over the window and over the
@@ -160,13 +159,25 @@ impl SpanEnvelope {
     pub fn amplitude_eq_m(&self) -> f64 {
         2.0 * (self.y.band_mean_square_sum / self.elements as f64).sqrt()
     }
-    /// Ends the window (with the sample held back, if any: [`Envelope::sample_paired_with`]):
-    /// the amplitudes of its last closed window are then readable.
+    /// Ends the window (with the sample held back, if any, which [`SpanEnvelope::flush`] has
+    /// not taken): the amplitudes of its last closed window are then readable.
     pub fn close_window(&mut self, isa: Isa) {
-        self.y.flush_with(isa);
-        self.z.flush_with(isa);
+        self.flush(isa);
         self.y.close_window();
         self.z.close_window();
+    }
+}
+
+/// The transverse and lateral magnitudes of one sample together (raw NaN if either is not
+/// finite).
+fn joined(p: Peaks, pz: Peaks) -> Peaks {
+    Peaks {
+        raw: if p.raw.is_finite() && pz.raw.is_finite() {
+            p.raw.max(pz.raw)
+        } else {
+            f64::NAN
+        },
+        band: p.band.max(pz.band),
     }
 }
 

@@ -201,14 +201,11 @@ impl Envelope {
     /// is bound by those loads and stores, not by its arithmetic). A window closes only after
     /// [`Envelope::flush_with`].
     pub fn sample_paired_with(&mut self, isa: crate::kernel::isa::Isa, v: &[f64]) -> Peaks {
+        debug_assert_eq!(v.len(), self.held.len(), "one value a channel");
         #[inline(always)]
         fn body(e: &mut Envelope, v: &[f64]) -> Peaks {
             if e.holding {
-                e.holding = false;
-                let held = std::mem::take(&mut e.held);
-                let p = e.sample_pair(&held, v);
-                e.held = held;
-                p
+                e.with_held(|e, held| e.sample_pair(held, v))
             } else {
                 e.holding = true;
                 let n = v.len();
@@ -225,14 +222,22 @@ impl Envelope {
         isa_dispatch!(isa, body [] (e: &mut Envelope, v: &[f64]) -> Peaks)
     }
 
-    /// Filters a sample held back by [`Envelope::sample_paired_with`], if there is one.
-    pub fn flush_with(&mut self, isa: crate::kernel::isa::Isa) {
-        if self.holding {
-            self.holding = false;
-            let held = std::mem::take(&mut self.held);
-            self.sample_with(isa, &held);
-            self.held = held;
+    /// Filters a sample held back by [`Envelope::sample_paired_with`], if there is one, and
+    /// returns its magnitudes (zero if none was held), for the divergence check.
+    pub fn flush_with(&mut self, isa: crate::kernel::isa::Isa) -> Peaks {
+        if !self.holding {
+            return peaks_of(0, 0);
         }
+        self.with_held(|e, held| e.sample_with(isa, held))
+    }
+
+    /// `f` on the held sample, which it then no longer is.
+    fn with_held(&mut self, f: impl FnOnce(&mut Envelope, &[f64]) -> Peaks) -> Peaks {
+        self.holding = false;
+        let held = std::mem::take(&mut self.held);
+        let p = f(self, &held);
+        self.held = held;
+        p
     }
 
     /// Feeds one sample per channel (see [`Envelope::sample_with`]).
@@ -590,7 +595,7 @@ mod envelope_tests {
 
     /// Two samples filtered in one pass give the bits of two single samples: every state,
     /// extreme, sum and peak, over an odd count of samples (the last one flushed alone) and
-    /// windows that close after a held sample.
+    /// windows that close after a held sample and after a pair.
     #[test]
     fn paired_samples_give_the_bits_of_single_samples() {
         use crate::kernel::isa::Isa;
@@ -621,7 +626,7 @@ mod envelope_tests {
                     assert_eq!(p1.raw.to_bits(), p2.raw.to_bits(), "raw peak at {k}");
                 }
                 holding = !holding;
-                if k % 37 == 0 || k == 301 {
+                if k % 37 == 0 || k % 50 == 0 || k == 301 {
                     two.flush_with(isa);
                     holding = false;
                     one.close_window();

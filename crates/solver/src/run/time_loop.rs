@@ -199,6 +199,11 @@ pub fn run_loop<B: Body, W: WindForce, P: PointLoads>(
             continue;
         }
         in_window = 0;
+        // A sample the span envelope held back is filtered now, and checked, before the window
+        // closes on it.
+        if let Some(cause) = divergence.check(span.flush(isa), t, step) {
+            break StopReason::Diverged(cause);
+        }
         span.close_window(isa);
         points.close_window();
         closed_any = true;

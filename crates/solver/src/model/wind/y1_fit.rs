@@ -269,9 +269,8 @@ impl Y1Table {
         eval_on(&self.table, a2)
     }
 
-    /// [`Self::eval_a2`] of every value of `a2`, in place: the table held in a local, so the loop
-    /// vectorises (to a gather where the instruction set has one) with the same arithmetic, so the
-    /// same bits, as one value at a time.
+    /// [`Self::eval_a2`] of every value of `a2`, in place, with the same arithmetic, so the same
+    /// bits, as one value at a time ([`eval_slice`]).
     #[inline(always)]
     pub fn eval_a2_in_place(&self, a2: &mut [f64]) {
         eval_slice(&self.table, a2)
@@ -571,6 +570,40 @@ mod tests {
 
     const ST: f64 = 0.2;
     const RHO: f64 = 1.225;
+
+    /// The look-up of a slice (in blocks, and their remainder) gives each value's bits as the
+    /// look-up of one value, on every length and on the values at and beyond the table's ends.
+    #[test]
+    fn the_slice_look_up_gives_the_bits_of_one_value_at_a_time() {
+        let fit = Y1Table::fit(&PowerCurve::DianaFalco1971, ST, RHO, 0.0);
+        let special = [
+            f64::NAN,
+            0.0,
+            -1.0,
+            A2_FLOOR,
+            0.5 * A2_FLOOR,
+            A2_TOP,
+            2.0 * A2_TOP,
+            1e9,
+        ];
+        for len in 0..=40 {
+            let v: Vec<f64> = (0..len)
+                .map(|k| match k % 5 {
+                    0 => special[(k / 5) % special.len()],
+                    _ => 1e-6 * 1.37f64.powi(k as i32),
+                })
+                .collect();
+            let mut got = v.clone();
+            fit.eval_a2_in_place(&mut got);
+            for (k, (&x, &g)) in v.iter().zip(&got).enumerate() {
+                assert_eq!(
+                    g.to_bits(),
+                    fit.eval_a2(x).to_bits(),
+                    "length {len}, value {k}: {x}"
+                );
+            }
+        }
+    }
 
     #[test]
     fn gauss_legendre_integrates_polynomials() {
