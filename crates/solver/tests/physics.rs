@@ -662,3 +662,65 @@ fn a_violent_start_is_iterated_to_round_off_and_stays_bit_identical() {
         assert!(rel <= 1e-10, "{rel:e}");
     }
 }
+
+#[test]
+fn a_mode_set_at_rest_rings_the_bars_and_the_extra_iteration_keeps_round_off() {
+    // Mode 60 at 14 mm set at rest on 100 m of 0.25 m bars: the start's uneven stretch rings the
+    // bars axially for the whole run, so two Newton iterations fail the check on most steps. The
+    // fused step then takes a third iteration for `NEWTON_HARD_STEPS` steps after each fix-up.
+    // Over 1000 steps (several such spells) AVX2 and AVX-512 agree bit for bit and both agree with
+    // the square-root-and-divide step to round-off: 3.8e-12 m in x and 1.7e-12 m in y, where the
+    // fix-up on every step gave 3.6e-12 and 2.3e-12 (the residuals here are a little above the
+    // tolerance; the violent start above is the case two iterations alone do not meet).
+    let run = |isa: Isa| {
+        let mut ch = Chain::new(100.0, 400, T18, EA, M);
+        for i in 1..400 {
+            ch.y[i] = 0.014 * (60.0 * PI * i as f64 / 400.0).sin();
+        }
+        ch.yp.copy_from_slice(&ch.y);
+        ch.sync_lengths();
+        let dt = 0.8 * 0.25 / (EA / M).sqrt();
+        let co = Coef::new(dt, 0.0, ch.mass_kg);
+        let mut fw = vec![0.0; ch.elements() - 1];
+        let mut sums = PowerSums::default();
+        let mut hard = 0;
+        for k in 0..1000 {
+            advance(
+                isa,
+                &mut ch,
+                &mut NoWind,
+                &mut NoLoads,
+                &mut fw,
+                &co,
+                k as f64 * dt,
+                1,
+                false,
+                &mut sums,
+            );
+            hard += (ch.newton_hard_steps > 0) as usize;
+        }
+        (ch, hard)
+    };
+    let (base, _) = run(Isa::Baseline);
+    let fused: Vec<_> = [Isa::Avx2, Isa::Avx512]
+        .into_iter()
+        .filter(|i| i.available())
+        .map(run)
+        .collect();
+    for (ch, hard) in &fused {
+        assert_eq!(ch.y, fused[0].0.y);
+        assert_eq!(ch.x, fused[0].0.x);
+        assert!(
+            *hard > 500,
+            "the start rings: {hard} of 1000 steps with the extra iteration"
+        );
+        let dev = |a: &[f64], b: &[f64]| {
+            a.iter()
+                .zip(b)
+                .map(|(p, q)| (p - q).abs())
+                .fold(0.0f64, f64::max)
+        };
+        let (dx, dy) = (dev(&ch.x, &base.x), dev(&ch.y, &base.y));
+        assert!(dx <= 1e-11 && dy <= 1e-11, "x {dx:e}, y {dy:e}");
+    }
+}

@@ -40,6 +40,9 @@ pub struct Chain {
     pub power: LineVec,
     /// A measuring step's y velocity of every interior particle (scratch of the fused step).
     pub vy: LineVec,
+    /// Steps left that the fused step takes with one Newton iteration more, after its fix-up
+    /// last ran (`kernel/step.rs`, [`crate::kernel::step::NEWTON_HARD_STEPS`]).
+    pub newton_hard_steps: u32,
     /// Rest length of every bar l0 (= Δx: the straight pretensioned span is the reference), m.
     pub l0_m: f64,
     /// Pretension T0, N.
@@ -71,6 +74,7 @@ impl Chain {
             power: LineVec::zeros(INTERIOR_0, elements),
             vy: LineVec::zeros(INTERIOR_0, elements),
             inv_sqrt2_l: LineVec::filled(BAR_0, elements, 1.0 / (std::f64::consts::SQRT_2 * dx)),
+            newton_hard_steps: 0,
             l0_m: dx,
             tension_n,
             k_n_per_m: ea_n / dx,

@@ -78,6 +78,12 @@ pub const NEWTON: usize = 2;
 pub const NEWTON_TOL: f64 = 2e-9;
 /// Most extra iterations of one bar in a step (a NaN never passes the check).
 const NEWTON_EXTRA: usize = 8;
+/// Steps after a fix-up that the fused step takes with [`NEWTON`] + 1 iterations in its pass. A
+/// mode set as a displacement at rest rings the bars axially for the whole run, so that two
+/// iterations fail the check on most steps (89 % on a 400 m span of 0.25 m bars started on its
+/// Strouhal mode at 14 mm), and the scalar fix-up, several times the pass's cost, would run on
+/// each; with the third iteration the pass passes the same check, which the fix-up still backs.
+pub const NEWTON_HARD_STEPS: u32 = 64;
 
 /// The fused step (AVX2/AVX-512): one pass over the particles ([`fused_pass`]) that takes each
 /// particle's right bar by [`NEWTON`] warm-started Newton iterations, carries it as the next
@@ -107,45 +113,17 @@ fn fused_step<W: WindForce, const MEASURE: bool>(
         2.0 * co.a * k,
         std::f64::consts::SQRT_2 * co.a * (ch.tension_n - k * ch.l0_m),
     );
-    let worst = if co.one_pass {
-        let mut ws = wind.begin(t_s, co.a, &ch.y[1..ne], &ch.yp[1..ne]);
-        let chain = (
-            [&ch.x[..], &ch.y[..]],
-            [&mut ch.xp[..], &mut ch.yp[..], &mut ch.inv_sqrt2_l[..]],
-        );
-        // A measuring step's velocities and wind forces, for the sums after (and a fix-up).
-        let terms = [&mut ch.power[..n], &mut ch.vy[..n], &mut fw[..n]];
-        if ws.lean() {
-            fused_pass::<_, MEASURE, true>(W::ACTIVE, &mut ws, chain, terms, co, law)
-        } else {
-            fused_pass::<_, MEASURE, false>(W::ACTIVE, &mut ws, chain, terms, co, law)
-        }
+    let worst = if ch.newton_hard_steps > 0 {
+        fused_passes::<W, MEASURE, { NEWTON + 1 }>(ch, wind, fw, co, t_s, law)
     } else {
-        // Two passes: every bar's a·N·e into `fx`, `fy`, then the update (as fast as the one
-        // pass on AVX2, whose lane shuffles for the carried bar cost more there).
-        let xy = [&ch.x[..ne], &ch.x[1..ne + 1], &ch.y[..ne], &ch.y[1..ne + 1]];
-        let (fx, fy, u) = (
-            &mut ch.fx[..ne],
-            &mut ch.fy[..ne],
-            &mut ch.inv_sqrt2_l[..ne],
-        );
-        let worst = newton_bars(xy, fx, fy, u, law);
-        let mut ws = wind.begin(t_s, co.a, &ch.y[1..ne], &ch.yp[1..ne]);
-        let (fxl, fxr, fyl, fyr) = (&ch.fx[..n], &ch.fx[1..ne], &ch.fy[..n], &ch.fy[1..ne]);
-        let (x, y) = (&ch.x[1..ne], &ch.y[1..ne]);
-        let (xp, yp) = (&mut ch.xp[1..ne], &mut ch.yp[1..ne]);
-        let terms = [&mut ch.power[..n], &mut ch.vy[..n], &mut fw[..n]];
-        let args = ([fxl, fxr, fyl, fyr, x, y], [xp, yp], terms);
-        if ws.lean() {
-            fused_update::<_, MEASURE, true>(W::ACTIVE, &mut ws, args, co);
-        } else {
-            fused_update::<_, MEASURE, false>(W::ACTIVE, &mut ws, args, co);
-        }
-        worst
+        fused_passes::<W, MEASURE, NEWTON>(ch, wind, fw, co, t_s, law)
     };
     wind.end();
     if worst > NEWTON_TOL.to_bits() {
         newton_fix_up::<MEASURE>(ch, co, law);
+        ch.newton_hard_steps = NEWTON_HARD_STEPS;
+    } else {
+        ch.newton_hard_steps = ch.newton_hard_steps.saturating_sub(1);
     }
     if MEASURE {
         // The sums of |v|² and of the wind's power, in fixed lanes, from the velocities.
@@ -160,6 +138,57 @@ fn fused_step<W: WindForce, const MEASURE: bool>(
     }
     std::mem::swap(&mut ch.x, &mut ch.xp);
     std::mem::swap(&mut ch.y, &mut ch.yp);
+}
+
+/// The fused step's pass (one pass, or bar forces then the update) with `ITER` Newton
+/// iterations a bar: the largest |e| of the last iteration, as [`fused_pass`] returns it.
+#[inline(always)]
+fn fused_passes<W: WindForce, const MEASURE: bool, const ITER: usize>(
+    ch: &mut Chain,
+    wind: &mut W,
+    fw: &mut [f64],
+    co: &Coef,
+    t_s: f64,
+    law: (f64, f64),
+) -> u64 {
+    let ne = ch.elements();
+    let n = ne - 1;
+    if co.one_pass {
+        let mut ws = wind.begin(t_s, co.a, &ch.y[1..ne], &ch.yp[1..ne]);
+        let chain = (
+            [&ch.x[..], &ch.y[..]],
+            [&mut ch.xp[..], &mut ch.yp[..], &mut ch.inv_sqrt2_l[..]],
+        );
+        // A measuring step's velocities and wind forces, for the sums after (and a fix-up).
+        let terms = [&mut ch.power[..n], &mut ch.vy[..n], &mut fw[..n]];
+        if ws.lean() {
+            fused_pass::<_, MEASURE, true, ITER>(W::ACTIVE, &mut ws, chain, terms, co, law)
+        } else {
+            fused_pass::<_, MEASURE, false, ITER>(W::ACTIVE, &mut ws, chain, terms, co, law)
+        }
+    } else {
+        // Two passes: every bar's a·N·e into `fx`, `fy`, then the update (as fast as the one
+        // pass on AVX2, whose lane shuffles for the carried bar cost more there).
+        let xy = [&ch.x[..ne], &ch.x[1..ne + 1], &ch.y[..ne], &ch.y[1..ne + 1]];
+        let (fx, fy, u) = (
+            &mut ch.fx[..ne],
+            &mut ch.fy[..ne],
+            &mut ch.inv_sqrt2_l[..ne],
+        );
+        let worst = newton_bars::<ITER>(xy, fx, fy, u, law);
+        let mut ws = wind.begin(t_s, co.a, &ch.y[1..ne], &ch.yp[1..ne]);
+        let (fxl, fxr, fyl, fyr) = (&ch.fx[..n], &ch.fx[1..ne], &ch.fy[..n], &ch.fy[1..ne]);
+        let (x, y) = (&ch.x[1..ne], &ch.y[1..ne]);
+        let (xp, yp) = (&mut ch.xp[1..ne], &mut ch.yp[1..ne]);
+        let terms = [&mut ch.power[..n], &mut ch.vy[..n], &mut fw[..n]];
+        let args = ([fxl, fxr, fyl, fyr, x, y], [xp, yp], terms);
+        if ws.lean() {
+            fused_update::<_, MEASURE, true>(W::ACTIVE, &mut ws, args, co);
+        } else {
+            fused_update::<_, MEASURE, false>(W::ACTIVE, &mut ws, args, co);
+        }
+        worst
+    }
 }
 
 /// One bar of the fused step: `ITER` Newton iterations of u = 1/(√2 l) from `u`, the last
@@ -189,7 +218,7 @@ fn newton_bar<const ITER: usize>(
 /// which vectorises and is exact). `LEAN` as [`WindStep::lean`] said for this step.
 #[inline(always)]
 #[allow(clippy::type_complexity)]
-fn fused_pass<S: WindStep, const MEASURE: bool, const LEAN: bool>(
+fn fused_pass<S: WindStep, const MEASURE: bool, const LEAN: bool, const ITER: usize>(
     wind: bool,
     ws: &mut S,
     ([x, y], [xp, yp, u]): ([&[f64]; 2], [&mut [f64]; 3]),
@@ -201,7 +230,7 @@ fn fused_pass<S: WindStep, const MEASURE: bool, const LEAN: bool>(
     let n = ne - 1;
     let (b, c) = (co.b, co.c);
     let half_inv_dt = 0.5 / co.dt_s;
-    let (mut lx, mut ly, r0, e0) = newton_bar::<NEWTON>(x[1] - x[0], y[1] - y[0], u[0], law);
+    let (mut lx, mut ly, r0, e0) = newton_bar::<ITER>(x[1] - x[0], y[1] - y[0], u[0], law);
     u[0] = r0;
     // A signed maximum: |e|'s bits are never negative, and AVX2 has no unsigned 64-bit one.
     let mut worst = e0.abs().to_bits() as i64;
@@ -220,7 +249,7 @@ fn fused_pass<S: WindStep, const MEASURE: bool, const LEAN: bool>(
         // Read once: the wind's state stores come between their uses, and the compiler cannot
         // tell that those do not overlap the chain, so each use would be a load again.
         let (xi, yi, xpi, ypi) = (xa[i], ya[i], xp[i], yp[i]);
-        let (rx, ry, r, e) = newton_bar::<NEWTON>(xb[i] - xi, yb[i] - yi, u[i], law);
+        let (rx, ry, r, e) = newton_bar::<ITER>(xb[i] - xi, yb[i] - yi, u[i], law);
         u[i] = r;
         worst = worst.max(e.abs().to_bits() as i64);
         let (xn, yn) = particle_update::<S, MEASURE, LEAN>(
@@ -243,7 +272,7 @@ fn fused_pass<S: WindStep, const MEASURE: bool, const LEAN: bool>(
 /// overlap): every bar's a·N·e into `fx`, `fy` and its new u, as [`fused_pass`] makes them;
 /// returns the largest |e| of the last Newton iteration as [`fused_pass`] does.
 #[inline(always)]
-fn newton_bars(
+fn newton_bars<const ITER: usize>(
     [xa, xb, ya, yb]: [&[f64]; 4],
     fx: &mut [f64],
     fy: &mut [f64],
@@ -261,7 +290,7 @@ fn newton_bars(
     );
     let mut worst = 0i64;
     for j in 0..n {
-        let (gx, gy, r, e) = newton_bar::<NEWTON>(xb[j] - xa[j], yb[j] - ya[j], u[j], law);
+        let (gx, gy, r, e) = newton_bar::<ITER>(xb[j] - xa[j], yb[j] - ya[j], u[j], law);
         u[j] = r;
         worst = worst.max(e.abs().to_bits() as i64);
         fx[j] = gx;
