@@ -605,6 +605,14 @@ fn clamp_strain_from_the_shape_matches_the_antinode_formula() {
     );
 }
 
+/// The largest |a_i − b_i|.
+fn max_deviation(a: &[f64], b: &[f64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(p, q)| (p - q).abs())
+        .fold(0.0f64, f64::max)
+}
+
 #[test]
 fn a_violent_start_is_iterated_to_round_off_and_stays_bit_identical() {
     // A random start of 30 cm on 1 m bars with the straight chain's 1/l as the Newton warm
@@ -649,13 +657,7 @@ fn a_violent_start_is_iterated_to_round_off_and_stays_bit_identical() {
         );
     }
     for (ch, sums) in &fused {
-        let dev = |a: &[f64], b: &[f64]| {
-            a.iter()
-                .zip(b)
-                .map(|(p, q)| (p - q).abs())
-                .fold(0.0f64, f64::max)
-        };
-        let (dx, dy) = (dev(&ch.x, &base.x), dev(&ch.y, &base.y));
+        let (dx, dy) = (max_deviation(&ch.x, &base.x), max_deviation(&ch.y, &base.y));
         // About 1e-12 m here (x ≈ 100 m); two iterations without the fix-up leave 8e-7 m.
         assert!(dx <= 1e-11 && dy <= 1e-11, "x {dx:e}, y {dy:e}");
         let rel = (sums.self_damping_w - base_sums.self_damping_w).abs() / base_sums.self_damping_w;
@@ -714,13 +716,7 @@ fn a_mode_set_at_rest_rings_the_bars_and_the_extra_iteration_keeps_round_off() {
             *hard > 500,
             "the start rings: {hard} of 1000 steps with the extra iteration"
         );
-        let dev = |a: &[f64], b: &[f64]| {
-            a.iter()
-                .zip(b)
-                .map(|(p, q)| (p - q).abs())
-                .fold(0.0f64, f64::max)
-        };
-        let (dx, dy) = (dev(&ch.x, &base.x), dev(&ch.y, &base.y));
+        let (dx, dy) = (max_deviation(&ch.x, &base.x), max_deviation(&ch.y, &base.y));
         assert!(dx <= 1e-11 && dy <= 1e-11, "x {dx:e}, y {dy:e}");
     }
 }

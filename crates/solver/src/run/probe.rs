@@ -91,6 +91,17 @@ pub struct Peaks {
     pub band: f64,
 }
 
+/// [`Envelope`]'s per-channel arrays for one pass ([`Envelope::channels`]).
+struct Channels<'a> {
+    /// The filter states, in the order of [`Envelope`]'s `st`.
+    st: [&'a mut [f64]; 6],
+    bmax: &'a mut [f64],
+    bmin: &'a mut [f64],
+    rmax: &'a mut [f64],
+    rmin: &'a mut [f64],
+    sq: &'a mut [f64],
+}
+
 /// Zero-to-peak envelope of several channels over a window: (max − min)/2 of the raw signal and
 /// of its high-passed ("band") version, and the mean square of the band-passed signal.
 pub struct Envelope {
@@ -245,23 +256,15 @@ impl Envelope {
     pub fn sample(&mut self, v: &[f64]) -> Peaks {
         let h = self.hp;
         let n = v.len();
-        let [x1, x2, m1, m2, o1, o2] = &mut self.st;
-        let (x1, x2, m1, m2, o1, o2) = (
-            &x1[..n],
-            &mut x2[..n],
-            &m1[..n],
-            &mut m2[..n],
-            &o1[..n],
-            &mut o2[..n],
-        );
-        let (bmax, bmin, rmax, rmin, sq) = (
-            &mut self.band_max[..n],
-            &mut self.band_min[..n],
-            &mut self.raw_max[..n],
-            &mut self.raw_min[..n],
-            &mut self.band_sq[..n],
-        );
         self.samples += 1;
+        let Channels {
+            st: [x1, x2, m1, m2, o1, o2],
+            bmax,
+            bmin,
+            rmax,
+            rmin,
+            sq,
+        } = self.channels(n);
         let mut max_bits = 0u64;
         let mut band_bits = 0u64;
         for i in 0..n {
@@ -294,23 +297,15 @@ impl Envelope {
         let h = self.hp;
         let n = b.len();
         let a = &a[..n];
-        let [x1, x2, m1, m2, o1, o2] = &mut self.st;
-        let (x1, x2, m1, m2, o1, o2) = (
-            &mut x1[..n],
-            &mut x2[..n],
-            &mut m1[..n],
-            &mut m2[..n],
-            &mut o1[..n],
-            &mut o2[..n],
-        );
-        let (bmax, bmin, rmax, rmin, sq) = (
-            &mut self.band_max[..n],
-            &mut self.band_min[..n],
-            &mut self.raw_max[..n],
-            &mut self.raw_min[..n],
-            &mut self.band_sq[..n],
-        );
         self.samples += 2;
+        let Channels {
+            st: [x1, x2, m1, m2, o1, o2],
+            bmax,
+            bmin,
+            rmax,
+            rmin,
+            sq,
+        } = self.channels(n);
         let mut max_bits = 0u64;
         let mut band_bits = 0u64;
         for i in 0..n {
@@ -333,6 +328,27 @@ impl Envelope {
             band_bits = band_bits.max(abs_bits(oa)).max(abs_bits(ob));
         }
         peaks_of(max_bits, band_bits)
+    }
+
+    /// The first `n` channels' filter states and window sums, as slices of one length (so the
+    /// loops over them keep no bounds checks).
+    fn channels(&mut self, n: usize) -> Channels<'_> {
+        let [x1, x2, m1, m2, o1, o2] = &mut self.st;
+        Channels {
+            st: [
+                &mut x1[..n],
+                &mut x2[..n],
+                &mut m1[..n],
+                &mut m2[..n],
+                &mut o1[..n],
+                &mut o2[..n],
+            ],
+            bmax: &mut self.band_max[..n],
+            bmin: &mut self.band_min[..n],
+            rmax: &mut self.raw_max[..n],
+            rmin: &mut self.raw_min[..n],
+            sq: &mut self.band_sq[..n],
+        }
     }
 
     /// Closes the window: stores each channel's amplitudes and starts a new window.
