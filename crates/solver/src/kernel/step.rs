@@ -86,7 +86,8 @@ const NEWTON_EXTRA: usize = 8;
 pub const NEWTON_HARD_STEPS: u32 = 64;
 
 /// The fused step (AVX2/AVX-512): one pass over the particles ([`fused_pass`]) that takes each
-/// particle's right bar by [`NEWTON`] warm-started Newton iterations, carries it as the next
+/// particle's right bar by [`NEWTON`] warm-started Newton iterations (one more for
+/// [`NEWTON_HARD_STEPS`] steps after a fix-up), carries it as the next
 /// particle's left bar and adds the wind force, so no bar force is stored. Step n+1 is written
 /// over n−1 and the buffers swapped, as in the baseline step. The pass keeps the largest Newton
 /// residual; where it exceeds [`NEWTON_TOL`], the rare [`newton_fix_up`] iterates the bars on to
