@@ -32,8 +32,8 @@ pub const CHEAP_TIER_SAMPLES_PER_PERIOD: f64 = 16.0;
 /// default step is a 48th of a period, where that would be every step: the cheap tiers sample
 /// ≥ [`CHEAP_TIER_SAMPLES_PER_PERIOD`] times a period (every third step there), and never below
 /// 2(f_top + f_ref), f_top the highest frequency its mesh carries, so that the power sums cannot
-/// alias the mesh's highest modes to a mean; its ring keeps the chain's ~16 samples a period (docs/performance.md, "The string tier against the
-/// dynamic tier").
+/// alias the mesh's highest modes to a mean; its ring keeps the chain's ~16 samples a period
+/// (docs/performance.md, "The string tier against the dynamic tier").
 #[derive(Clone, Copy, Debug)]
 pub struct Sampling {
     /// Steps of the whole run.

@@ -112,48 +112,26 @@ pub fn stiffened_frequency_hz(scene: &Scene, n: usize, amplitude_m: f64) -> f64 
     (crossings.len() - 1) as f64 / (crossings[crossings.len() - 1] - crossings[0])
 }
 
-/// The stiffened frequencies measured so far for one scene, by mode and amplitude: the Strouhal
-/// search asks for the same mode at the same amplitude more than once, and each measurement is a
-/// run of the particle chain.
-struct Stiffened<'s> {
-    scene: &'s Scene,
-    seen: Vec<(usize, f64, f64)>,
-}
-
-impl<'s> Stiffened<'s> {
-    fn new(scene: &'s Scene) -> Self {
-        Stiffened {
-            scene,
-            seen: Vec::new(),
-        }
-    }
-    /// [`stiffened_frequency_hz`] of mode `n` at `amplitude_m`, measured once.
-    fn hz(&mut self, n: usize, amplitude_m: f64) -> f64 {
-        if let Some(&(_, _, f)) = self
-            .seen
-            .iter()
-            .find(|&&(m, a, _)| m == n && a.to_bits() == amplitude_m.to_bits())
-        {
-            return f;
-        }
-        let f = stiffened_frequency_hz(self.scene, n, amplitude_m);
-        self.seen.push((n, amplitude_m, f));
-        f
-    }
-}
-
 /// The mode (and its stiffened frequency) nearest f_st at `amplitude_m`: the linear nearest mode
-/// corrected by its measured stiffening, then the best of it and its neighbours, each measured.
-fn strouhal_mode(stiff: &mut Stiffened, f_st: f64, amplitude_m: f64) -> (usize, f64) {
-    let scene = stiff.scene;
+/// corrected by its measured stiffening, then the best of it and its neighbours, each measured
+/// once (the first guess is usually one of them; each measurement is a run of the particle chain).
+fn strouhal_mode(scene: &Scene, f_st: f64, amplitude_m: f64) -> (usize, f64) {
     let ne = scene.mesh.elements;
     let dx = scene.mesh.element_length_m;
     let c = scene.wave_speed_mps();
     let n0 = nearest_linear_mode(f_st, ne, dx, c);
-    let ratio = stiff.hz(n0, amplitude_m) / discrete_frequency_hz(n0, ne, dx, c);
+    let f0 = stiffened_frequency_hz(scene, n0, amplitude_m);
+    let ratio = f0 / discrete_frequency_hz(n0, ne, dx, c);
     let n1 = nearest_linear_mode(f_st / ratio, ne, dx, c);
     (n1.saturating_sub(1).max(1)..=(n1 + 1).min(ne - 1))
-        .map(|n| (n, stiff.hz(n, amplitude_m)))
+        .map(|n| {
+            let f = if n == n0 {
+                f0
+            } else {
+                stiffened_frequency_hz(scene, n, amplitude_m)
+            };
+            (n, f)
+        })
         .min_by(|a, b| (a.1 - f_st).abs().total_cmp(&(b.1 - f_st).abs()))
         .expect("at least one candidate mode")
 }
@@ -211,8 +189,7 @@ pub fn plan(scene: &Scene) -> StartPlan {
                 Some(a) => (a, None),
                 None => balance_amplitude(scene, f_st),
             };
-            let mut stiff = Stiffened::new(scene);
-            let (mut n, mut f) = strouhal_mode(&mut stiff, f_st, a);
+            let (mut n, mut f) = strouhal_mode(scene, f_st, a);
             if amplitude_m.is_none() {
                 // The balance at the mode's own frequency, and the mode again at that amplitude.
                 for _ in 0..2 {
@@ -222,7 +199,7 @@ pub fn plan(scene: &Scene) -> StartPlan {
                     if !moved {
                         break;
                     }
-                    (n, f) = strouhal_mode(&mut stiff, f_st, a);
+                    (n, f) = strouhal_mode(scene, f_st, a);
                 }
             }
             StartPlan {
