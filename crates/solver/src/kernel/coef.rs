@@ -71,24 +71,94 @@ pub const LANES: usize = 8;
 /// the same result) on every instruction set, and it vectorises.
 #[inline(always)]
 pub fn lane_sum(a: &[f64], b: &[f64], f: impl Fn(f64, f64) -> f64) -> f64 {
-    let n = a.len().min(b.len());
-    let (a, b) = (&a[..n], &b[..n]);
-    let mut acc = [0.0f64; LANES];
-    for (ca, cb) in a.chunks_exact(LANES).zip(b.chunks_exact(LANES)) {
+    let [s] = lane_sums(a, b, b, |a, b, _| [f(a, b)]);
+    s
+}
+
+/// `K` sums Σ_i f(a_i, b_i, c_i)[k] in one pass over the rows, each in [`LANES`] fixed lanes
+/// as [`lane_sum`] makes it (the same bits): row i adds to lane i mod [`LANES`], and the lanes
+/// are added pairwise at the end.
+#[inline(always)]
+pub fn lane_sums<const K: usize>(
+    a: &[f64],
+    b: &[f64],
+    c: &[f64],
+    f: impl Fn(f64, f64, f64) -> [f64; K],
+) -> [f64; K] {
+    let n = a.len().min(b.len()).min(c.len());
+    let (ra, ta) = a[..n].as_chunks::<LANES>();
+    let (rb, tb) = b[..n].as_chunks::<LANES>();
+    let (rc, tc) = c[..n].as_chunks::<LANES>();
+    let mut acc = [[0.0f64; LANES]; K];
+    for ((ra, rb), rc) in ra.iter().zip(rb).zip(rc) {
         for l in 0..LANES {
-            acc[l] += f(ca[l], cb[l]);
+            let t = f(ra[l], rb[l], rc[l]);
+            for k in 0..K {
+                acc[k][l] += t[k];
+            }
         }
     }
-    let tail = n - n % LANES;
-    for (l, (&x, &y)) in a[tail..].iter().zip(&b[tail..]).enumerate() {
-        acc[l] += f(x, y);
-    }
-    let mut w = LANES;
-    while w > 1 {
-        w /= 2;
-        for l in 0..w {
-            acc[l] += acc[l + w];
+    for (l, ((&a, &b), &c)) in ta.iter().zip(tb).zip(tc).enumerate() {
+        let t = f(a, b, c);
+        for k in 0..K {
+            acc[k][l] += t[k];
         }
     }
-    acc[0]
+    acc.map(|mut acc| {
+        let mut w = LANES;
+        while w > 1 {
+            w /= 2;
+            for l in 0..w {
+                acc[l] += acc[l + w];
+            }
+        }
+        acc[0]
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{lane_sum, lane_sums, LANES};
+
+    /// Row i into lane i mod 8, then the lanes pairwise (0+4, 1+5, …; 0+2, 1+3; 0+1), written
+    /// out as the loop, so the order of the additions is checked, not only the value.
+    fn reference(v: &[f64]) -> f64 {
+        let mut lane = [0.0f64; 8];
+        for (i, x) in v.iter().enumerate() {
+            lane[i % 8] += x;
+        }
+        let q = [
+            lane[0] + lane[4],
+            lane[1] + lane[5],
+            lane[2] + lane[6],
+            lane[3] + lane[7],
+        ];
+        let h = [q[0] + q[2], q[1] + q[3]];
+        h[0] + h[1]
+    }
+
+    #[test]
+    fn one_pass_sums_keep_the_lanes_order_bit_for_bit() {
+        assert_eq!(LANES, 8);
+        // Values over many magnitudes, so a different order of additions gives other bits.
+        let mut s = 0x2545_f491_4f6c_dd1du64;
+        let mut next = || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            ((s >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 10f64.powi((s % 17) as i32 - 8)
+        };
+        for n in [0, 1, 7, 8, 9, 23, 299, 300] {
+            let a: Vec<f64> = (0..n).map(|_| next()).collect();
+            let b: Vec<f64> = (0..n).map(|_| next()).collect();
+            let c: Vec<f64> = (0..n).map(|_| next()).collect();
+            let ab: Vec<f64> = a.iter().zip(&b).map(|(a, b)| a * a + b * b).collect();
+            let cb: Vec<f64> = c.iter().zip(&b).map(|(c, b)| c * b).collect();
+            let [s1, s2] = lane_sums(&a, &b, &c, |a, b, c| [a * a + b * b, c * b]);
+            assert_eq!(s1.to_bits(), reference(&ab).to_bits(), "n = {n}");
+            assert_eq!(s2.to_bits(), reference(&cb).to_bits(), "n = {n}");
+            let s3 = lane_sum(&a, &b, |a, b| a * a + b * b);
+            assert_eq!(s3.to_bits(), s1.to_bits(), "n = {n}");
+        }
+    }
 }

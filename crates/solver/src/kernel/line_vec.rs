@@ -97,9 +97,56 @@ impl PartialEq for LineVec {
     }
 }
 
+/// A per-particle state kept at two steps, n−1 and n−2, as two [`LineVec`]s: a step reads the
+/// one and writes its newest values over the other ([`LinePair::split`]), then
+/// [`LinePair::rotate`] makes the written one the newer. Rotating flips an index: no array
+/// moves, nor the two vectors' headers, whose `std::mem::swap` the compiler made through a
+/// store that the next load could not forward from (a stall every step, docs/performance.md).
+pub struct LinePair {
+    v: [LineVec; 2],
+    newer: usize,
+}
+
+impl LinePair {
+    /// Both steps' values `len` zeros, entry `lead` at the start of a line.
+    pub fn zeros(lead: usize, len: usize) -> Self {
+        LinePair {
+            v: [LineVec::zeros(lead, len), LineVec::zeros(lead, len)],
+            newer: 0,
+        }
+    }
+    /// The first `n` values at step n−1 (to read) and at step n−2 (to overwrite with step n's).
+    #[inline(always)]
+    pub fn split(&mut self, n: usize) -> (&[f64], &mut [f64]) {
+        let [a, b] = &mut self.v;
+        let (newer, older) = if self.newer == 0 { (a, b) } else { (b, a) };
+        (&newer[..n], &mut older[..n])
+    }
+    /// After a step: the values it wrote become the newer (step n−1 of the next step).
+    #[inline(always)]
+    pub fn rotate(&mut self) {
+        self.newer ^= 1;
+    }
+}
+
 #[cfg(test)]
 mod tests {
-    use super::LineVec;
+    use super::{LinePair, LineVec};
+
+    #[test]
+    fn a_pair_reads_what_the_step_before_wrote() {
+        let mut p = LinePair::zeros(0, 5);
+        for step in 1..=4 {
+            let (newer, older) = p.split(5);
+            // Two steps back is what the step before last wrote (zeros at the start).
+            let two_back = if step > 2 { (step - 2) as f64 } else { 0.0 };
+            let one_back = if step > 1 { (step - 1) as f64 } else { 0.0 };
+            assert!(older.iter().all(|&v| v == two_back));
+            assert!(newer.iter().all(|&v| v == one_back));
+            older.fill(step as f64);
+            p.rotate();
+        }
+    }
 
     #[test]
     fn lead_starts_a_line_and_clones_keep_it() {

@@ -22,7 +22,7 @@ pub trait WindForce {
     /// its forces multiplied by `scale` (what must see every particle before any force, such as
     /// a table look-up, happens here).
     fn begin(&mut self, t_s: f64, scale: f64, y: &[f64], yp: &[f64]) -> Self::Step<'_>;
-    /// Ends the step (after every particle's [`WindStep::at`]).
+    /// Ends the step (after every particle's [`WindStep::at`] or [`WindStep::add`]).
     fn end(&mut self) {}
     /// Writes the wind force on each interior particle at step n (N) into `out`, from the
     /// transverse displacements at steps n (`y`) and n−1 (`yp`); no fused multiply-adds.
@@ -51,8 +51,9 @@ pub trait WindStep {
     fn lean(&self) -> bool {
         false
     }
-    /// `acc` plus the scaled force of [`WindStep::at`] (a model may fold the sum into its last
-    /// multiply-add).
+    /// `acc` plus the scaled force of [`WindStep::at`], and that force alone (a model may fold
+    /// the sum into its last multiply-add, and round the force alone once, as `at` does; a caller
+    /// that does not use it leaves its operation out).
     #[inline(always)]
     fn add<const FMA: bool, const LEAN: bool>(
         &mut self,
@@ -60,8 +61,9 @@ pub trait WindStep {
         y: f64,
         yp: f64,
         acc: f64,
-    ) -> f64 {
-        acc + self.at::<FMA>(i, y, yp)
+    ) -> (f64, f64) {
+        let f = self.at::<FMA>(i, y, yp);
+        (acc + f, f)
     }
 }
 

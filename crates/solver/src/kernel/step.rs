@@ -2,7 +2,7 @@
 //! and [`advance`], the inner loop of a run through the run-time instruction-set dispatch.
 
 use crate::kernel::chain::Chain;
-use crate::kernel::coef::{lane_sum, Coef, PowerSums};
+use crate::kernel::coef::{lane_sum, lane_sums, Coef, PowerSums};
 use crate::kernel::element::chain_forces;
 use crate::kernel::isa::Isa;
 use crate::kernel::loads::{PointLoads, WindForce, WindStep};
@@ -97,7 +97,8 @@ pub const NEWTON_HARD_STEPS: u32 = 64;
 /// u = 1/(√2 l) (`Chain::inv_sqrt2_l`) and h = dx² + dy² = l², u ← u + u(½ − h u²), and
 /// a·N/l = u·(2aEA/l0·h·u + √2·a·(T0 − EA)), two products and a fused multiply-add; the bar and
 /// wind forces come out times a (eq. 20's coefficient of F), so the update is
-/// d_{n+1} = b·d_n + (a·F − c·d_{n−1}).
+/// d_{n+1} = b·d_n + (a·F_bars − c·d_{n−1}), and in y then + a·F_wind, the wind's last
+/// multiply-add ([`particle_update`]).
 #[inline(always)]
 fn fused_step<W: WindForce, const MEASURE: bool>(
     ch: &mut Chain,
@@ -128,14 +129,14 @@ fn fused_step<W: WindForce, const MEASURE: bool>(
     }
     if MEASURE {
         // The sums of |v|² and of the wind's power, in fixed lanes, from the velocities.
+        // One pass for both where there is wind.
         let (vx, vy) = (&ch.power[..n], &ch.vy[..n]);
-        let pd = lane_sum(vx, vy, |vx, vy| vx * vx + vy * vy);
-        let pw = if W::ACTIVE {
-            lane_sum(&fw[..n], vy, |f, vy| f * vy) / co.a
+        let [pd, pw] = if W::ACTIVE {
+            lane_sums(vx, vy, &fw[..n], |vx, vy, f| [vx * vx + vy * vy, f * vy])
         } else {
-            0.0
+            [lane_sum(vx, vy, |vx, vy| vx * vx + vy * vy), 0.0]
         };
-        sums.book(pw, pd, co);
+        sums.book(pw / co.a, pd, co);
     }
     std::mem::swap(&mut ch.x, &mut ch.xp);
     std::mem::swap(&mut ch.y, &mut ch.yp);
@@ -343,9 +344,11 @@ fn fused_update<S: WindStep, const MEASURE: bool, const LEAN: bool>(
     }
 }
 
-/// The update of particle `i` in both forms of [`fused_step`]: its bar force (a·F, x and y),
-/// the wind's added to y, eq. 20 as d_{n+1} = b·d_n + (a·F − c·d_{n−1}) (the wind's force is
-/// times a too); a measuring step's velocities and wind force into `terms`. Returns step n+1.
+/// The update of particle `i` in both forms of [`fused_step`]: its bar force (a·F_bars, x and
+/// y), eq. 20 as d_{n+1} = b·d_n + (a·F_bars − c·d_{n−1}), and the wind's force (times a too) added to
+/// y last, in its own last multiply-add ([`WindStep::add`]), so that the chain of dependent
+/// operations through the wind's state ends there; a measuring step's velocities and wind force
+/// (rounded alone) into `terms`. Returns step n+1.
 #[inline(always)]
 #[allow(clippy::type_complexity)]
 fn particle_update<S: WindStep, const MEASURE: bool, const LEAN: bool>(
@@ -357,18 +360,20 @@ fn particle_update<S: WindStep, const MEASURE: bool, const LEAN: bool>(
     (b, c, half_inv_dt): (f64, f64, f64),
     (vxs, vys, fws): (&mut [f64], &mut [f64], &mut [f64]),
 ) -> (f64, f64) {
-    let fy = if wind {
-        ws.add::<true, LEAN>(i, yi, ypi, fb)
-    } else {
-        fb
-    };
     let xn = b.mul_add(xi, c.mul_add(-xpi, fx));
-    let yn = b.mul_add(yi, c.mul_add(-ypi, fy));
+    // The bare update first, the wind's force added onto it last: its chain of dependent
+    // operations (resonator, force) then ends in one multiply-add, not three.
+    let bare = b.mul_add(yi, c.mul_add(-ypi, fb));
+    let (yn, fw) = if wind {
+        ws.add::<true, LEAN>(i, yi, ypi, bare)
+    } else {
+        (bare, 0.0)
+    };
     if MEASURE {
         vxs[i] = (xn - xpi) * half_inv_dt;
         vys[i] = (yn - ypi) * half_inv_dt;
         if wind {
-            fws[i] = fy - fb;
+            fws[i] = fw;
         }
     }
     (xn, yn)

@@ -15,7 +15,7 @@
 
 use crate::kernel::body::Body;
 use crate::kernel::chain::Chain;
-use crate::kernel::coef::{lane_sum, Coef, PowerSums};
+use crate::kernel::coef::{lane_sum, lane_sums, Coef, PowerSums};
 use crate::kernel::loads::{WindForce, WindStep};
 use crate::kernel::step::Stepped;
 
@@ -189,12 +189,13 @@ pub fn string_step<W: WindForce, const MEASURE: bool, const FMA: bool>(
 /// velocity `v`, in fixed lanes: the string and axial-grid tiers' books.
 #[inline(always)]
 pub(crate) fn measured_sums(wind: bool, fw: &[f64], v: &[f64], co: &Coef, sums: &mut PowerSums) {
-    let pw = if wind {
-        lane_sum(fw, v, |f, v| f * v)
+    debug_assert_eq!(fw.len(), v.len(), "one wind force a velocity");
+    // One pass for both where there is wind.
+    let [pw, pd] = if wind {
+        lane_sums(fw, v, v, |f, v, _| [f * v, v * v])
     } else {
-        0.0
+        [0.0, lane_sum(v, v, |v, _| v * v)]
     };
-    let pd = lane_sum(v, v, |v, _| v * v);
     sums.book(pw, pd, co);
 }
 

@@ -11,7 +11,7 @@
 use super::power_curve::PowerCurve;
 use super::y1_fit::Y1Table;
 use crate::check::{Check, SceneError};
-use crate::kernel::line_vec::LineVec;
+use crate::kernel::line_vec::{LinePair, LineVec};
 use crate::kernel::loads::{madd, WindForce, WindStep};
 use num_complex::Complex64 as Complex;
 use serde::{Deserialize, Serialize};
@@ -329,7 +329,7 @@ impl WindStep for LiteralStep {
     #[inline(always)]
     fn at<const FMA: bool>(&mut self, i: usize, y: f64, yp: f64) -> f64 {
         // The force alone is `add` onto nothing (0 + lift = lift).
-        self.add::<FMA, false>(i, y, yp, 0.0)
+        self.add::<FMA, false>(i, y, yp, 0.0).0
     }
     #[inline(always)]
     fn lean(&self) -> bool {
@@ -342,9 +342,9 @@ impl WindStep for LiteralStep {
         y: f64,
         yp: f64,
         acc: f64,
-    ) -> f64 {
+    ) -> (f64, f64) {
         let g = madd::<FMA>(-(self.ce * y), y, self.c1);
-        madd::<FMA>(y - yp, g, rest::<FMA, LEAN>(self.c2, y, self.lift, acc))
+        last::<FMA, LEAN>(y - yp, g, (self.c2, y, self.lift), acc)
     }
 }
 
@@ -368,8 +368,7 @@ pub struct ScanlanBand {
     /// The resonator's all-pole state p (docs/physics.md §3.1: z = y_f/b0 = p + p_{n−1}) at
     /// steps n−1 and n−2, per interior particle (entry 0, particle 1, on a line start, as the
     /// chain's arrays: `kernel/chain.rs`).
-    p1: LineVec,
-    p2: LineVec,
+    p: LinePair,
 }
 
 impl ScanlanBand {
@@ -389,8 +388,7 @@ impl ScanlanBand {
             b0,
             a1,
             a2,
-            p1: LineVec::zeros(0, y_init.len()),
-            p2: LineVec::zeros(0, y_init.len()),
+            p: LinePair::zeros(0, y_init.len()),
         }
     }
 }
@@ -401,15 +399,15 @@ impl WindForce for ScanlanBand {
     #[inline(always)]
     fn begin(&mut self, t_s: f64, scale: f64, y: &[f64], _yp: &[f64]) -> BandStep<'_> {
         let k = self.k;
-        let n = y.len();
+        let (p1, p2) = self.p.split(y.len());
         // F = c1 (1 − ε y_f²/D²) ẏ_f with y_f = b0·z and ẏ_f = b0 (z − z_{n−1})/Δt.
         let cc = scale * k.c1 * self.b0 * k.inv_dt;
         BandStep {
             res: Resonator {
                 na1: -self.a1,
                 na2: -self.a2,
-                p1: &self.p1[..n],
-                p2: &mut self.p2[..n],
+                p1,
+                p2,
             },
             cc,
             ce: cc * k.eps_over_d2 * self.b0 * self.b0,
@@ -420,7 +418,7 @@ impl WindForce for ScanlanBand {
     #[inline(always)]
     fn end(&mut self) {
         // The newest p was written over the oldest.
-        std::mem::swap(&mut self.p1, &mut self.p2);
+        self.p.rotate();
     }
 }
 
@@ -453,7 +451,7 @@ impl Resonator<'_> {
     fn advance<const FMA: bool>(&mut self, i: usize, y: f64, yp: f64) -> (f64, f64, f64) {
         let (p1, p2) = (self.p1[i], self.p2[i]);
         let p = madd::<FMA>(self.na1, p1, madd::<FMA>(self.na2, p2, y - yp));
-        // The newest p over the oldest; the caller swaps the two arrays.
+        // The newest p over the oldest; the caller rotates the pair (`LinePair::rotate`).
         self.p2[i] = p;
         (p, p1, p2)
     }
@@ -469,11 +467,26 @@ fn rest<const FMA: bool, const LEAN: bool>(c2: f64, y: f64, lift: f64, acc: f64)
     }
 }
 
+/// The last operation of a Scanlan force `u·v + c2·y + lift` ([`WindStep::add`]): `acc` plus
+/// it, and it alone (each rounded as the multiply-add onto [`rest`] of `acc`, and of 0).
+#[inline(always)]
+fn last<const FMA: bool, const LEAN: bool>(
+    u: f64,
+    v: f64,
+    (c2, y, lift): (f64, f64, f64),
+    acc: f64,
+) -> (f64, f64) {
+    (
+        madd::<FMA>(u, v, rest::<FMA, LEAN>(c2, y, lift, acc)),
+        madd::<FMA>(u, v, rest::<FMA, LEAN>(c2, y, lift, 0.0)),
+    )
+}
+
 impl WindStep for BandStep<'_> {
     #[inline(always)]
     fn at<const FMA: bool>(&mut self, i: usize, y: f64, yp: f64) -> f64 {
         // The force alone is `add` onto nothing (0 + lift = lift).
-        self.add::<FMA, false>(i, y, yp, 0.0)
+        self.add::<FMA, false>(i, y, yp, 0.0).0
     }
     #[inline(always)]
     fn lean(&self) -> bool {
@@ -486,11 +499,11 @@ impl WindStep for BandStep<'_> {
         y: f64,
         yp: f64,
         acc: f64,
-    ) -> f64 {
+    ) -> (f64, f64) {
         let (p, p1, p2) = self.res.advance::<FMA>(i, y, yp);
         let z = p + p1;
         let g = madd::<FMA>(-(self.ce * z), z, self.cc);
-        madd::<FMA>(p - p2, g, rest::<FMA, LEAN>(self.c2, y, self.lift, acc))
+        last::<FMA, LEAN>(p - p2, g, (self.c2, y, self.lift), acc)
     }
 }
 
@@ -521,8 +534,7 @@ pub struct ScanlanCurve {
     refresh_steps: u32,
     since_refresh: u32,
     /// The resonator's p at steps n−1 and n−2 (as [`ScanlanBand`]).
-    p1: LineVec,
-    p2: LineVec,
+    p: LinePair,
 }
 
 /// How often per period of f_st each particle's Y1 is read afresh from its envelope. For a tone
@@ -573,8 +585,7 @@ impl ScanlanCurve {
             refresh_steps: ((2.0 * PI / (w0 * Y1_READS_PER_PERIOD)).round() as u32).max(1),
             since_refresh: 0,
             k,
-            p1: LineVec::zeros(0, y_init.len()),
-            p2: LineVec::zeros(0, y_init.len()),
+            p: LinePair::zeros(0, y_init.len()),
         }
     }
 }
@@ -587,7 +598,7 @@ impl WindForce for ScanlanCurve {
         let k = self.k;
         let (na1, na2) = (-self.a1, -self.a2);
         let n = y.len();
-        let (p1, p2) = (&self.p1[..n], &mut self.p2[..n]);
+        let (p1, p2) = self.p.split(n);
         let gain = &mut self.gain[..n];
         // The quadrature's ω/sin Ω and the step's scale ride on the gain, so the step's
         // quadrature is (p cos Ω − p_{n−2}) + (cos Ω − 1)·p_{n−1}: two multiply-adds.
@@ -634,7 +645,7 @@ impl WindForce for ScanlanCurve {
     }
     #[inline(always)]
     fn end(&mut self) {
-        std::mem::swap(&mut self.p1, &mut self.p2);
+        self.p.rotate();
     }
 }
 
@@ -657,7 +668,7 @@ impl WindStep for CurveStep<'_> {
     #[inline(always)]
     fn at<const FMA: bool>(&mut self, i: usize, y: f64, yp: f64) -> f64 {
         // The force alone is `add` onto nothing (0 + lift = lift).
-        self.add::<FMA, false>(i, y, yp, 0.0)
+        self.add::<FMA, false>(i, y, yp, 0.0).0
     }
     #[inline(always)]
     fn lean(&self) -> bool {
@@ -670,13 +681,91 @@ impl WindStep for CurveStep<'_> {
         y: f64,
         yp: f64,
         acc: f64,
-    ) -> f64 {
+    ) -> (f64, f64) {
         let (p, p1, p2) = self.res.advance::<FMA>(i, y, yp);
         let vf = madd::<FMA>(self.cos_w_m1, p1, madd::<FMA>(self.cos_w, p, -p2));
-        madd::<FMA>(
-            self.gain[i],
-            vf,
-            rest::<FMA, LEAN>(self.c2, y, self.lift, acc),
+        last::<FMA, LEAN>(self.gain[i], vf, (self.c2, y, self.lift), acc)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::wind::Wind;
+
+    /// `add`'s second value is the force alone that a measuring step books: the same bits as
+    /// `at` from the same state, lean or not (with and without a displacement and a forced
+    /// term), fused or not; its first is `acc` plus that force to within its roundings (lean:
+    /// one fused multiply-add, against two roundings of `acc + f`, so within an ulp of
+    /// |acc| + |f|).
+    #[test]
+    fn add_gives_at_s_force_alone_and_the_sum_within_its_roundings() {
+        let scene = crate::Scene::from_toml_str(
+            include_str!("../../../../../examples/paper.toml"),
+            "examples/paper.toml",
+            &[],
         )
+        .unwrap();
+        let Wind::Scanlan(wp) = scene.wind.clone() else {
+            panic!("the paper's scene has the Scanlan wind")
+        };
+        let (d, l, dt, n) = (scene.conductor.diameter_m, 1.0, 1e-4, 16);
+        let y0 = vec![0.0; n];
+        // A travelling wave of 5 mm, so the resonators' states are not zero.
+        let y_at = |k: usize| -> Vec<f64> {
+            (0..n)
+                .map(|i| 5e-3 * (0.3 * i as f64 - 0.05 * k as f64).sin())
+                .collect()
+        };
+        // `lean` as the model says: with `want_lean`, the paper's scene (no displacement or
+        // forced term); else with both terms, so the sum goes through `rest`.
+        fn check<W: WindForce, const FMA: bool>(
+            mut a: W,
+            mut b: W,
+            y_at: &dyn Fn(usize) -> Vec<f64>,
+            want_lean: bool,
+        ) {
+            for k in 1..200 {
+                let (y, yp) = (y_at(k), y_at(k - 1));
+                let t = k as f64 * 1e-4;
+                let (mut sa, mut sb) = (a.begin(t, 0.7, &y, &yp), b.begin(t, 0.7, &y, &yp));
+                let lean = sa.lean();
+                assert_eq!(lean, want_lean);
+                for i in 0..y.len() {
+                    let acc = 1e-3 * (i as f64 - 7.5);
+                    let (sum, f) = if lean {
+                        sa.add::<FMA, true>(i, y[i], yp[i], acc)
+                    } else {
+                        sa.add::<FMA, false>(i, y[i], yp[i], acc)
+                    };
+                    let g = sb.at::<FMA>(i, y[i], yp[i]);
+                    assert_eq!(f.to_bits(), g.to_bits(), "step {k}, particle {i}");
+                    // Lean: one fused multiply-add against f's rounding and acc + f's (below
+                    // an ulp of |acc| + |f|). Not lean: the sum also rounds acc + lift and
+                    // c2·y onto it, f rounds c2·y + lift: a few ulps more of the same terms.
+                    let two = acc + f;
+                    let ulps = if lean { 1.0 } else { 4.0 };
+                    let bound = ulps * (acc.abs() + f.abs()) * f64::EPSILON;
+                    assert!((sum - two).abs() <= bound, "{sum} {two}");
+                }
+                drop((sa, sb));
+                a.end();
+                b.end();
+            }
+        }
+        let mut forced = wp.clone();
+        forced.y2 = 0.05;
+        forced.lift_coefficient = 0.2;
+        for (wp, lean) in [(&wp, true), (&forced, false)] {
+            let band = || ScanlanBand::new(wp, d, l, dt, &y0);
+            check::<_, true>(band(), band(), &y_at, lean);
+            check::<_, false>(band(), band(), &y_at, lean);
+            let curve = || ScanlanCurve::new(wp, PowerCurve::DianaFalco1971, d, l, dt, &y0);
+            check::<_, true>(curve(), curve(), &y_at, lean);
+            check::<_, false>(curve(), curve(), &y_at, lean);
+            let literal = || ScanlanLiteral::new(wp, d, l, dt);
+            check::<_, true>(literal(), literal(), &y_at, lean);
+            check::<_, false>(literal(), literal(), &y_at, lean);
+        }
     }
 }
