@@ -216,7 +216,10 @@ impl Envelope {
         #[inline(always)]
         fn body(e: &mut Envelope, v: &[f64]) -> Peaks {
             if e.holding {
-                e.with_held(|e, held| e.sample_pair(held, v))
+                let held = e.take_held();
+                let p = e.sample_pair(&held, v);
+                e.put_back(held);
+                p
             } else {
                 e.holding = true;
                 let n = v.len();
@@ -239,16 +242,25 @@ impl Envelope {
         if !self.holding {
             return peaks_of(0, 0);
         }
-        self.with_held(|e, held| e.sample_with(isa, held))
+        let held = self.take_held();
+        let p = self.sample_with(isa, &held);
+        self.put_back(held);
+        p
     }
 
-    /// `f` on the held sample, which it then no longer is.
-    fn with_held(&mut self, f: impl FnOnce(&mut Envelope, &[f64]) -> Peaks) -> Peaks {
+    /// The held sample, which it then no longer is; [`Envelope::put_back`] returns its buffer.
+    /// (A helper taking a closure instead ran the closure as a function of its own, outside its
+    /// caller's instruction-set copy: as baseline x86-64 code, 33 % of an axial-grid run's CPU.)
+    #[inline(always)]
+    fn take_held(&mut self) -> Vec<f64> {
         self.holding = false;
-        let held = std::mem::take(&mut self.held);
-        let p = f(self, &held);
+        std::mem::take(&mut self.held)
+    }
+
+    /// Returns the buffer [`Envelope::take_held`] took.
+    #[inline(always)]
+    fn put_back(&mut self, held: Vec<f64>) {
         self.held = held;
-        p
     }
 
     /// Feeds one sample per channel (see [`Envelope::sample_with`]).
