@@ -62,6 +62,11 @@ pub struct AxialGridChain {
     pub tension_n: Vec<f64>,
     /// EA_eff·e_J of every cell at the current sub-step (scratch of the sub-steps), N.
     pub force_n: Vec<f64>,
+    /// T_J/Δx of every cell at the last step (scratch of the bars' scaling), N/m.
+    pub cell_scale_n_per_m: Vec<f64>,
+    /// Every node's (Δu)²/(1/m_J) at the current sub-step (scratch of a measuring step's sum
+    /// Σ m v², which is then added in node order), kg·m².
+    pub node_mdu2: Vec<f64>,
     /// Axial sub-steps per transverse step (≥ 2).
     pub sub_steps: usize,
 }
@@ -100,6 +105,8 @@ impl AxialGridChain {
             bar_stretch: vec![0.0; ne],
             tension_n: vec![0.0; m],
             force_n: vec![0.0; m],
+            cell_scale_n_per_m: vec![0.0; m],
+            node_mdu2: vec![0.0; m + 1],
             sub_steps,
             c,
         };
@@ -211,8 +218,8 @@ fn cell_force(ea_n: f64, u0: f64, u1: f64, stretch_m: f64, inv_cell_m: f64) -> f
 /// Every bar's Δy_i into `dy` and s_i/Δx (the series [`stretch_term`]) into `st`, in one pass over
 /// the span, then Σ_{i∈J} s_i of every cell into `sums`, added in bar order: the same bits on
 /// every instruction set. One long vector pass and short scalar sums of one trip count
-/// ([`cell_bounds`]) cost a fraction of a vector loop per cell, whose set-up and tail dominate
-/// on cells of ten bars.
+/// ([`cell_bounds`]), four cells at a time, cost a fraction of a vector loop per cell, whose
+/// set-up and tail dominate on cells of ten bars.
 #[inline(always)]
 fn stretch_sums(y: &[f64], [dy, st]: [&mut [f64]; 2], bounds: &[usize], sums: &mut [f64], dx: f64) {
     let ne = bounds[bounds.len() - 1];
@@ -223,12 +230,44 @@ fn stretch_sums(y: &[f64], [dy, st]: [&mut [f64]; 2], bounds: &[usize], sums: &m
         dy[i] = d;
         st[i] = stretch_term(d, inv_dx2);
     }
-    for (j, s) in sums.iter_mut().enumerate() {
+    let st = &st[..];
+    // Four cells at a time, each in its own accumulator and in bar order (the same additions as
+    // one cell after the other, so the same bits): four chains of dependent additions overlap
+    // where one cell's chain, about ten additions long, left the adder waiting.
+    let mut cells = sums.chunks_exact_mut(4);
+    let mut j = 0;
+    for s4 in &mut cells {
+        let b = &bounds[j..j + 5];
+        let cell = [
+            &st[b[0]..b[1]],
+            &st[b[1]..b[2]],
+            &st[b[2]..b[3]],
+            &st[b[3]..b[4]],
+        ];
+        let mut acc = [0.0f64; 4];
+        // Up to the shortest of the four, then each one's rest.
+        for (((&v0, &v1), &v2), &v3) in cell[0].iter().zip(cell[1]).zip(cell[2]).zip(cell[3]) {
+            acc[0] += v0;
+            acc[1] += v1;
+            acc[2] += v2;
+            acc[3] += v3;
+        }
+        let common = cell.iter().map(|c| c.len()).min().unwrap_or(0);
+        for k in 0..4 {
+            for &v in &cell[k][common..] {
+                acc[k] += v;
+            }
+            s4[k] = acc[k] * dx;
+        }
+        j += 4;
+    }
+    for s in cells.into_remainder() {
         let mut acc = 0.0;
         for &v in &st[bounds[j]..bounds[j + 1]] {
             acc += v;
         }
         *s = acc * dx;
+        j += 1;
     }
 }
 
@@ -249,7 +288,7 @@ fn axial_sub_steps<const MEASURE: bool>(
     // every store, and the bounds checks go (the chain's u, up, u_mean have M + 1 entries).
     let (stretch, inv_cell) = (&s.cell_stretch_m[..m], &s.inv_cell_m[..m]);
     let (force, inv_node) = (&mut s.force_n[..m], &s.inv_node_kg[..m + 1]);
-    let u_mean = &mut s.u_mean[..m + 1];
+    let (u_mean, mdu2) = (&mut s.u_mean[..m + 1], &mut s.node_mdu2[..m + 1]);
     let ea = s.ea_n;
     u_mean.fill(0.0);
     let mut mv2 = 0.0;
@@ -265,9 +304,16 @@ fn axial_sub_steps<const MEASURE: bool>(
             let next = ab * inv_node[j] * f + b * u[j] - c * up[j];
             if MEASURE {
                 let du = next - up[j];
-                mv2 += du * du / inv_node[j];
+                mdu2[j] = du * du / inv_node[j];
             }
             up[j] = next;
+        }
+        if MEASURE {
+            // In node order, after the loop: the same additions as inside it, and the loop,
+            // free of the chain of additions, vectorises.
+            for &v in &mdu2[1..m] {
+                mv2 += v;
+            }
         }
         std::mem::swap(&mut s.u, &mut s.up);
     }
@@ -322,11 +368,16 @@ pub fn axial_grid_step<W: WindForce, const MEASURE: bool, const FMA: bool>(
             &s.inv_cell_m[..m],
         );
         let (bounds, tension, fx) = (&s.bounds[..m + 1], &mut s.tension_n[..m], &mut s.c.fx[..ne]);
+        let scale = &mut s.cell_scale_n_per_m[..m];
+        // Every cell's T_J and T_J/Δx first (the divisions vectorise), then the bars' scaling.
         for j in 0..m {
             // T_J = H0 + EA_eff·e_J with the step's mean u.
             let t = s.h0_n + cell_force(s.ea_n, u[j], u[j + 1], stretch[j], inv_cell[j]);
             tension[j] = t;
-            let g = t / dx;
+            scale[j] = t / dx;
+        }
+        for j in 0..m {
+            let g = scale[j];
             for d in &mut fx[bounds[j]..bounds[j + 1]] {
                 *d *= g;
             }
