@@ -13,8 +13,9 @@ Strouhal mode at the energy-balance amplitude and run to steady:
 The error of a_eq and of the clamp strain of `before` and `default` against `reference`, CPU
 (wall) seconds of each, and the order of the two positions per damper in each column.
 
-    python3 scripts/damped_convergence.py target/release/aeolian [--quick]
+    python3 scripts/damped_convergence.py target/release/aeolian [--quick | --winds W,W...]
 
+`--winds 2.0,1.5` runs only the cases at those winds (2.0 is the paper span's).
 `--quick` runs only the paper span's four cases (a few minutes on two cores); the whole study
 takes about an hour there (the references on the 400 m span at 5 m/s, some 20 000 particles at
 3.6 µs, take most of it)."""
@@ -54,6 +55,10 @@ mirror = true
 SPANS = [(300.0, 2.0, [1.0, 2.0])]
 if not QUICK:
     SPANS += [(400.0, w, [1.3, 2.1]) for w in (1.5, 3.0, 5.0)]
+if "--winds" in sys.argv:
+    WINDS = [float(w) for w in sys.argv[sys.argv.index("--winds") + 1].split(",")]
+    SPANS = [(300.0, 2.0, [1.0, 2.0])] + [(400.0, w, [1.3, 2.1]) for w in (1.5, 3.0, 5.0)]
+    SPANS = [s for s in SPANS if s[1] in WINDS]
 DAMPERS = ["FR-3", "FR-4"]
 
 os.makedirs("target/damped_convergence", exist_ok=True)
@@ -110,8 +115,12 @@ def main():
     def err(a, b):
         return 100.0 * (a / b - 1.0)
 
-    print("| span, wind | damper at x_d | before: a_eq (mm) | error | strain error | CPU (s) | default: a_eq (mm) | error | strain error | Δx (m) | CPU (s) | reference: a_eq (mm) | strain (µε) | span max / a_eq | CPU (s) |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    def rng(o):
+        lo, hi = o["bending_strain_pp_range"]
+        return f"{lo * 1e6:.3f}–{hi * 1e6:.3f}"
+
+    print("| span, wind | damper at x_d | before: a_eq (mm) | error | strain error | CPU (s) | default: a_eq (mm) | error | strain error | strain range (µε) | stop | Δx (m) | CPU (s) | reference: a_eq (mm) | strain (µε) | range (µε) | stop | span max / a_eq | CPU (s) |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     worst = 0.0
     for case, before, default, ref in rows:
         length, wind, damper, pos = case
@@ -121,8 +130,10 @@ def main():
         print(f"| {length:.0f} m, {wind} m/s | {damper} {pos} m "
               f"| {before['amplitude_m'] * 1e3:.4f} | {err(before['amplitude_m'], ref['amplitude_m']):+.1f} % "
               f"| {err(before['bending_strain_pp'], ref['bending_strain_pp']):+.1f} % | {before['wall_s']:.2f} "
-              f"| {default['amplitude_m'] * 1e3:.4f} | {ea:+.2f} % | {es:+.2f} % | {default['element_length_m']:.4f} "
+              f"| {default['amplitude_m'] * 1e3:.4f} | {ea:+.2f} % | {es:+.2f} % | {rng(default)} | {default['stop_reason']} "
+              f"| {default['element_length_m']:.4f} "
               f"| {default['wall_s']:.2f} | {ref['amplitude_m'] * 1e3:.4f} | {ref['bending_strain_pp'] * 1e6:.3f} "
+              f"| {rng(ref)} | {ref['stop_reason']} "
               f"| {ref['amplitude_max_m'] / ref['amplitude_m']:.2f} | {ref['wall_s']:.1f} |")
     print()
     print(f"worst |error| of the default, a_eq or strain: {worst:.2f} %")

@@ -111,6 +111,62 @@ impl fmt::Display for RunSummary<'_> {
         },
         fa.bending_stress_antinode_pa * 1e-6
     )?;
+        if let Some([lo, hi]) = o.bending_strain_pp_range {
+            writeln!(
+                w,
+                "strain range      {:.1}–{:.1} µε pp over the windows the steady test judged{}",
+                lo * 1e6,
+                hi * 1e6,
+                if o.stop_reason == aeolian_solver::StopReason::Wandering {
+                    " (wandering: the clamp never settled; the strain is the greatest)"
+                } else {
+                    ""
+                }
+            )?;
+        }
+        if let (Some(a), Some(r)) = (o.ebm_amplitude_m, o.td_over_ebm) {
+            writeln!(
+                w,
+                "energy balance    {} on the same scene: time domain / EBM = {r:.3}{}{}",
+                mm(a),
+                if o.td_ebm_differ == Some(true) {
+                    " (MORE than 10 % apart, docs/physics.md §5.2)"
+                } else {
+                    ""
+                },
+                if o.mixture == Some(true) {
+                    "; a MIXTURE of modes (span max > 1.5 a_eq): read the strain, not a_eq"
+                } else {
+                    ""
+                }
+            )?;
+        }
+        if !o.modes.is_empty() {
+            let list: Vec<String> = o
+                .modes
+                .iter()
+                .take(3)
+                .map(|m| {
+                    format!(
+                        "{} ({:.3} Hz, {}, {:.0} %)",
+                        m.mode,
+                        m.frequency_hz,
+                        mm(m.amplitude_m),
+                        100.0 * m.energy_share
+                    )
+                })
+                .collect();
+            writeln!(
+                w,
+                "modes             {}{}",
+                list.join(", "),
+                o.wind_input_vs_curve
+                    .map(|r| format!(
+                        "; wind input / the curve's for these modes one by one = {r:.3}"
+                    ))
+                    .unwrap_or_default()
+            )?;
+        }
         if let (Some(n), Some(h)) = (fa.safe_border_line_cycles, fa.safe_border_line_hours) {
             writeln!(
                 w,
@@ -120,8 +176,9 @@ impl fmt::Display for RunSummary<'_> {
         if scene.three_d.is_some() {
             writeln!(
                 w,
-                "3-D               lateral amplitude {} (broadband, span max)",
-                mm(o.amplitude_lateral_m.unwrap_or(f64::NAN))
+                "3-D               lateral amplitude {} (energy-equivalent, as above), span max {} (broadband)",
+                mm(o.amplitude_lateral_m.unwrap_or(f64::NAN)),
+                mm(o.amplitude_lateral_max_broadband_m.unwrap_or(f64::NAN))
             )?;
             writeln!(
         w,

@@ -49,7 +49,7 @@ fn example3_writes_the_trajectory_as_csv_and_png() {
     assert!((ts / (h * h + (0.5 * w * l).powi(2)).sqrt() - 1.0).abs() < 5e-3);
     // The drag is a step at t = 0: the static state is not blown out, the run swings.
     assert_eq!(v["blowout_m"].as_f64(), Some(0.0));
-    assert!(v["amplitude_lateral_m"].as_f64().unwrap() > 0.01);
+    assert!(v["amplitude_lateral_max_broadband_m"].as_f64().unwrap() > 0.01);
     assert!(v["relaxation_steps"].as_u64().unwrap() > 0);
     let csv = std::fs::read_to_string(out.join("history.csv")).unwrap();
     let mut lines = csv.lines();
@@ -106,6 +106,7 @@ fn a_plane_scene_reports_null_3d_fields_and_keeps_its_csv() {
     let v: Value = serde_json::from_str(&stdout).unwrap();
     for k in [
         "amplitude_lateral_m",
+        "amplitude_lateral_max_broadband_m",
         "sag_m",
         "blowout_m",
         "support_tension_n",

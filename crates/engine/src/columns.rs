@@ -125,7 +125,7 @@ pub const COLUMNS: &[Column] = &[
     col("frequency_hz", F64(|r| r.ok()?.frequency_hz)),
     col("steady", Bool(|r| Some(r.ok()?.steady))),
     col("steady_time_s", F64(|r| r.ok()?.steady_time_s)),
-    // "duration", "steady", "decayed", "diverged", "failed" or "cancelled" (any run that ran).
+    // "duration", "steady", "wandering", "decayed", "diverged", "failed" or "cancelled" (any run that ran).
     col("stop_reason", Str(|r| Some(r.outcome()?.stop_reason.name().to_string()))),
     // The Strouhal (or mode) start: its mode number and antinode amplitude.
     col("start_mode", I64(|r| r.outcome()?.start_mode.map(|n| n as i64))),
@@ -150,6 +150,7 @@ pub const COLUMNS: &[Column] = &[
     col("cycles_to_limit", F64(|r| r.ok()?.fatigue.safe_border_line_cycles)),
     // 3-D runs only (null for a plane run).
     col("amplitude_lateral_m", F64(|r| r.ok()?.amplitude_lateral_m)),
+    col("amplitude_lateral_max_broadband_m", F64(|r| r.ok()?.amplitude_lateral_max_broadband_m)),
     col("sag_m", F64(|r| r.ok()?.sag_m)),
     col("blowout_m", F64(|r| r.ok()?.blowout_m)),
     col("support_tension_n", F64(|r| r.ok()?.support_tension_n)),
@@ -163,6 +164,19 @@ pub const COLUMNS: &[Column] = &[
     col("bending_strain_pp_band_low", F64(|r| Some(r.ok()?.bending_strain_pp_band?[0]))),
     col("bending_strain_pp_band_high", F64(|r| Some(r.ok()?.bending_strain_pp_band?[1]))),
     col("endurance_verdict_holds_across_band", Bool(|r| r.ok()?.endurance_verdict_holds_across_band)),
+    // The clamp strain's spread over the windows the steady test judged (docs/physics.md §2.4).
+    col("bending_strain_pp_range_low", F64(|r| Some(r.ok()?.bending_strain_pp_range?[0]))),
+    col("bending_strain_pp_range_high", F64(|r| Some(r.ok()?.bending_strain_pp_range?[1]))),
+    // The energy balance beside the time domain, and the mixture flag (docs/physics.md §5.2).
+    col("ebm_amplitude_m", F64(|r| r.ok()?.ebm_amplitude_m)),
+    col("td_over_ebm", F64(|r| r.ok()?.td_over_ebm)),
+    col("td_ebm_differ", Bool(|r| r.ok()?.td_ebm_differ)),
+    col("mixture", Bool(|r| r.ok()?.mixture)),
+    // The mode with the largest energy share at the end, its share, and the wind's input against
+    // the curve's for every mode at its own amplitude (docs/physics.md §2.4, "Modes").
+    col("dominant_mode", I64(|r| Some(r.ok()?.modes.first()?.mode as i64))),
+    col("dominant_mode_share", F64(|r| Some(r.ok()?.modes.first()?.energy_share))),
+    col("wind_input_vs_curve", F64(|r| r.ok()?.wind_input_vs_curve)),
     // The axial model that ran ("dynamic", "quasi-static" or "axial-grid", `model.axial`): the outcome's, else the scene's.
     col("axial_model", Str(|r| r.outcome().map(|o| o.axial_model.to_string()).or_else(|| Some(r.scene()?.model.axial.name().to_string())))),
     required("wall_s", F64(|r| Some(r.wall_s))),

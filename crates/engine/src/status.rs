@@ -10,7 +10,7 @@ use std::fmt;
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum RunStatus {
-    /// The run ran to its end (duration, steady or decayed): its figures are measured.
+    /// The run ran to its end (duration, steady, wandering or decayed): its figures are measured.
     Ok,
     /// The vibration grew past the divergence bound, or a value stopped being finite.
     Diverged,

@@ -191,6 +191,69 @@ fn first_swing_frequency_of_the_sagged_span_is_irvines() {
     assert!((f / f_irvine - 1.0).abs() < 0.02, "{f} vs {f_irvine}");
 }
 
+/// The quasi-steady drag damps the lateral motion (docs/physics.md §3.3): a taut 100 m span blown
+/// out by a 4 m/s wind, given a first lateral mode of 5 mm about that state and let go with no
+/// other damping, decays as exp(−c·t/(2m)) with the linearised aerodynamic damping per length
+/// c = ∂/∂ż [½ρD·C_D(U − ż)²] = ρU·D·C_D (the drag's slope at ż = 0). The rate is the slope of
+/// ln|peak| over the swings' peaks, 60 s (about 36 swings); with the constant drag the swing
+/// does not decay.
+#[test]
+fn lateral_free_decay_follows_the_linearised_aerodynamic_damping() {
+    let (l, ne, t) = (100.0, 100usize, 0.18 * RTS);
+    let (rho, u, d, cd) = (1.225, 4.0, 0.03, 1.0);
+    let q = 0.5 * rho * u * u * d * cd;
+    let rate = |relative: f64| {
+        let mut b = Chain3::from_chain(Chain::new(l, ne, t, EA, M));
+        relax(
+            &mut b,
+            &StaticLoad {
+                weight_n_per_m: 0.0,
+                drag_n_per_m: q,
+                mass_kg_per_m: M,
+                ea_n: EA,
+                horizontal_tension_n: t,
+                tolerance: 1e-6,
+                max_steps: 5_000_000,
+            },
+        )
+        .unwrap();
+        b.drag_u_mps = u;
+        b.drag_relative = relative;
+        for i in 1..ne {
+            b.z[i] = 0.005 * (PI * i as f64 / ne as f64).sin();
+        }
+        b.zp.copy_from_slice(&b.z);
+        let dt = 0.8 * b.step_limit_s();
+        let (z, y) = free_run(&mut b, dt, (60.0 / dt) as usize);
+        assert!(
+            y.iter().all(|v| v.abs() < 1e-9),
+            "the vertical stays at rest"
+        );
+        // The swings' peaks: local maxima of |z|, with their times.
+        let peaks: Vec<(f64, f64)> = (1..z.len() - 1)
+            .filter(|&k| z[k].abs() > z[k - 1].abs() && z[k].abs() >= z[k + 1].abs())
+            .map(|k| (k as f64 * dt, z[k].abs().ln()))
+            .collect();
+        assert!(peaks.len() > 40, "{} peaks", peaks.len());
+        // Least-squares slope of ln|peak| against t.
+        let n = peaks.len() as f64;
+        let (st, sv) = peaks
+            .iter()
+            .fold((0.0, 0.0), |(a, b), p| (a + p.0, b + p.1));
+        let (mt, mv) = (st / n, sv / n);
+        let (num, den) = peaks.iter().fold((0.0, 0.0), |(a, b), p| {
+            (a + (p.0 - mt) * (p.1 - mv), b + (p.0 - mt) * (p.0 - mt))
+        });
+        -num / den
+    };
+    let want = rho * u * d * cd / (2.0 * M);
+    let got = rate(1.0);
+    eprintln!("lateral decay rate {got:.5} 1/s against ρUDC_D/(2m) = {want:.5} 1/s");
+    assert!((got / want - 1.0).abs() < 0.05, "{got} vs {want}");
+    let constant = rate(0.0);
+    assert!(constant.abs() < 0.02 * want, "constant drag: {constant}");
+}
+
 /// Exact frequency of mode n of the discrete chain (docs/physics.md §2).
 fn chain_freq(n: usize, dx: f64, l: f64, t: f64) -> f64 {
     let c = (t / M).sqrt();
@@ -244,6 +307,7 @@ impl With3d for Scene {
             gravity_mps2: G,
             drag_coefficient: 0.0,
             drag_start: aeolian_solver::config::DragStart::Static,
+            drag_model: aeolian_solver::config::DragModel::QuasiSteady,
             relaxation_tolerance: 1e-6,
             relaxation_max_steps: 1000,
         });

@@ -75,6 +75,7 @@ pub struct PaperRow {
     pub frequency_hz: Option<f64>,
     pub steady: Option<bool>,
     pub steady_time_s: Option<f64>,
+    pub stop_reason: Option<String>,
     pub damper_power_w: Option<f64>,
     pub bending_strain_pp: Option<f64>,
     pub within_endurance_limit: Option<bool>,
@@ -97,6 +98,7 @@ const PAPER_COLUMNS: &[&str] = &[
     "frequency_hz",
     "steady",
     "steady_time_s",
+    "stop_reason",
     "damper_power_w",
     "bending_strain_pp",
     "within_endurance_limit",
@@ -126,6 +128,7 @@ pub fn read_paper_rows(dir: &Path) -> Result<Vec<PaperRow>> {
             frequency_hz: r.f64("frequency_hz"),
             steady: r.bool("steady"),
             steady_time_s: r.f64("steady_time_s"),
+            stop_reason: r.str("stop_reason").map(String::from),
             damper_power_w: r.f64("damper_power_w"),
             bending_strain_pp: r.f64("bending_strain_pp"),
             within_endurance_limit: r.bool("within_endurance_limit"),
@@ -237,10 +240,12 @@ fn mm(v: Option<f64>) -> String {
         .unwrap_or_else(|| "-".into())
 }
 
-/// Seconds to steady, or "no".
+/// Seconds to steady, "wander" for a run whose energy settled and clamp never did
+/// (docs/physics.md §2.4), or "no".
 fn steady(r: &PaperRow) -> String {
     match (r.steady, r.steady_time_s) {
         (Some(true), Some(t)) => format!("{t:.0}"),
+        _ if r.stop_reason.as_deref() == Some("wandering") => "wander".into(),
         _ => "no".into(),
     }
 }

@@ -192,7 +192,7 @@ pub fn plot(dir: &Path, out_png: &Path, run_id: Option<&str>) -> Result<()> {
         format!("all {steady} runs steady")
     } else {
         format!(
-            "{steady} of {} runs steady (the others end at their duration or decayed: read as bounds)",
+            "{steady} of {} runs steady (the others end at their duration, wandering or decayed: read as bounds)",
             plotted.len()
         )
     };

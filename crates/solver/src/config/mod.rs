@@ -12,6 +12,6 @@ pub mod stand_ins;
 pub use axial::{AxialModel, AxialRequest, ModelSettings};
 pub use ebm_settings::{DamperPowerForm, EbmSettings};
 pub use initial::Initial;
-pub use scene::{DragStart, Mesh, Output, Scene, Span, ThreeD, Time};
+pub use scene::{DragModel, DragStart, Mesh, Output, Scene, Span, ThreeD, Time};
 pub use set::{parse_value, set_path};
 pub use stand_ins::stand_ins;

@@ -10,7 +10,7 @@ use super::axial::{self, ModelSettings, RawModel};
 use super::ebm_settings::{self, EbmSettings, RawEbm};
 use super::initial::{self, Initial, RawInitial};
 use super::sections::{self, RawMesh, RawOutput, RawRelaxation, RawSpan, RawTime};
-pub use super::sections::{DragStart, Mesh, Output, Span, ThreeD, Time};
+pub use super::sections::{DragModel, DragStart, Mesh, Output, Span, ThreeD, Time};
 use super::set::{parse_value, set_path};
 use crate::check::{first_line, Check, InputError};
 use crate::model::conductor::{self, Conductor, RawConductor};

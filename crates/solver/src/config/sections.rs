@@ -23,6 +23,10 @@ pub struct ThreeD {
     /// Whether the drag is in the static equilibrium the run starts from (`static`) or applied
     /// suddenly at t = 0 to the span at rest under its weight (`step`, the paper's start).
     pub drag_start: DragStart,
+    /// How the drag sees the conductor's motion (docs/physics.md §3.3): `quasi-steady` (default)
+    /// on the velocity relative to the wind, which damps the lateral motion; `constant`, the
+    /// paper's eq. 21 as written, a fixed force.
+    pub drag_model: DragModel,
     /// Dynamic relaxation stops when the largest residual force on a particle is below this
     /// fraction of the largest static load on a particle.
     pub relaxation_tolerance: f64,
@@ -38,6 +42,17 @@ pub enum DragStart {
     Static,
     /// A step at t = 0 on the span at rest under gravity only (what the paper's Example 3 does).
     Step,
+}
+
+/// How the lateral drag depends on the conductor's motion (docs/physics.md §3.3).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum DragModel {
+    /// `½ρD·C_D·|U − ż|(U − ż)` per length: the velocity relative to the wind, which for ż ≪ U is
+    /// the constant drag less an aerodynamic damping ρU·D·C_D·ż.
+    QuasiSteady,
+    /// `½ρU²D·C_D`, whatever the conductor does (the paper's eq. 21).
+    Constant,
 }
 
 impl ThreeD {
@@ -154,6 +169,7 @@ pub struct RawRelaxation {
 pub struct RawDrag {
     drag_coefficient: Option<f64>,
     drag_start: Option<String>,
+    drag_model: Option<String>,
 }
 
 /// Whether the scene runs the plane path or the 3-D one, and with gravity.
@@ -258,7 +274,7 @@ pub fn span(
 /// Takes the drag keys out of `[wind]` (the wind models do not see them).
 pub fn take_drag(ck: &Check, wind: &mut toml::Table) -> Result<RawDrag, InputError> {
     let mut t = toml::Table::new();
-    for key in ["drag_coefficient", "drag_start"] {
+    for key in ["drag_coefficient", "drag_start", "drag_model"] {
         if let Some(v) = wind.remove(key) {
             t.insert(key.to_string(), v);
         }
@@ -299,6 +315,16 @@ pub fn three_d(
                 ))
             }
         };
+        let drag_model = match drag.drag_model.as_deref().unwrap_or("quasi-steady") {
+            "quasi-steady" => DragModel::QuasiSteady,
+            "constant" => DragModel::Constant,
+            other => {
+                return Err(ck.err(
+                    "wind.drag_model",
+                    format!("unknown value \"{other}\"; known: quasi-steady, constant"),
+                ))
+            }
+        };
         let tol = raw_relaxation.tolerance.unwrap_or(1e-6);
         if !(tol.is_finite() && tol > 0.0 && tol < 1.0) {
             return Err(ck.err(
@@ -322,6 +348,7 @@ pub fn three_d(
                 drag_coefficient
             },
             drag_start,
+            drag_model,
             relaxation_tolerance: tol,
             relaxation_max_steps: max_steps as u64,
         })
@@ -329,6 +356,7 @@ pub fn three_d(
         for (key, given) in [
             ("wind.drag_coefficient", drag_coefficient.is_some()),
             ("wind.drag_start", drag_start.is_some()),
+            ("wind.drag_model", drag.drag_model.is_some()),
             ("relaxation.tolerance", raw_relaxation.tolerance.is_some()),
             ("relaxation.max_steps", raw_relaxation.max_steps.is_some()),
         ] {

@@ -47,8 +47,14 @@ pub struct Chain3 {
     pub l_r_m: f64,
     /// Constant load on every interior particle along y (gravity, −M g), N.
     pub load_y_n: f64,
-    /// Constant load on every interior particle along z (the drag of eq. 21 × tributary length), N.
+    /// Load on every interior particle along z at rest (the drag of eq. 21 × tributary length), N.
     pub load_z_n: f64,
+    /// The wind speed U the drag is of, m/s (0: no drag).
+    pub drag_u_mps: f64,
+    /// 1 where the drag acts on the velocity relative to the wind (`quasi-steady`,
+    /// docs/physics.md §3.3): `load_z_n·(1 − ż/U)|1 − ż/U|`; 0 where it is the constant
+    /// `load_z_n` (`constant`, bit for bit the force without the term).
+    pub drag_relative: f64,
 }
 
 impl Chain3 {
@@ -71,6 +77,8 @@ impl Chain3 {
             zs: LineVec::zeros(PARTICLE_1, np),
             load_y_n: 0.0,
             load_z_n: 0.0,
+            drag_u_mps: 0.0,
+            drag_relative: 0.0,
             c,
         }
     }
@@ -134,9 +142,11 @@ impl Chain3 {
 }
 
 /// One time step of the 3-D chain (paper eq. 20 on x, y and z): bar forces (pass 1), then the
-/// update of every interior particle (pass 2) with the constant loads and the wind's vertical
-/// force from the vertical displacement history, computed there per particle (its multiply-adds
-/// fused where `FMA`). Point loads (dampers, the impulse) are added by the caller on `b.c`, as in
+/// update of every interior particle (pass 2) with the loads and the wind's vertical force from
+/// the vertical displacement history, computed there per particle (its multiply-adds fused where
+/// `FMA`). The quasi-steady drag reads the lateral velocity of the half step before,
+/// (z_n − z_{n−1})/Δt (explicit; its damping rate ρU·D·C_D/m is some 1e-6 of 1/Δt); its work
+/// beyond the drag at rest counts in the wind's power, the net the air puts in. Point loads (dampers, the impulse) are added by the caller on `b.c`, as in
 /// 2-D. Nothing allocates.
 #[inline(always)]
 pub fn step3<W: WindForce, const MEASURE: bool, const FMA: bool>(
@@ -169,6 +179,16 @@ pub fn step3<W: WindForce, const MEASURE: bool, const FMA: bool>(
     let mut ws = wind.begin(t_s, 1.0, &b.c.y[1..ne], &b.c.yp[1..ne]);
     let (a, bb, c) = (co.a, co.b, co.c);
     let (ly, lz) = (b.load_y_n, b.load_z_n);
+    // F_z = lz·w|w| with w = 1 − s·ż/U (s = drag_relative): lz at rest, the constant when s = 0.
+    let (s_rel, inv_u) = (
+        b.drag_relative,
+        if b.drag_u_mps > 0.0 {
+            1.0 / b.drag_u_mps
+        } else {
+            0.0
+        },
+    );
+    let inv_dt = 1.0 / co.dt_s;
     let ch = &mut b.c;
     let (fxl, fxr, fyl, fyr) = (&ch.fx[..n], &ch.fx[1..ne], &ch.fy[..n], &ch.fy[1..ne]);
     let (fzl, fzr) = (&b.fz[..n], &b.fz[1..ne]);
@@ -187,7 +207,9 @@ pub fn step3<W: WindForce, const MEASURE: bool, const FMA: bool>(
         if W::ACTIVE {
             fy += fw;
         }
-        let fz = (fzr[i] - fzl[i]) + lz;
+        let w = 1.0 - s_rel * (z[i] - zp[i]) * inv_dt * inv_u;
+        let fd = lz + s_rel * (lz * w * w.abs() - lz);
+        let fz = (fzr[i] - fzl[i]) + fd;
         let xn = a * fx + bb * x[i] - c * xp[i];
         let yn = a * fy + bb * y[i] - c * yp[i];
         let zn = a * fz + bb * z[i] - c * zp[i];
@@ -198,6 +220,7 @@ pub fn step3<W: WindForce, const MEASURE: bool, const FMA: bool>(
             if W::ACTIVE {
                 pw += fw * vy;
             }
+            pw += (fd - lz) * vz;
             pd += vx * vx + vy * vy + vz * vz;
         }
         xp[i] = xn;

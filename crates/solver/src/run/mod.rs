@@ -1,6 +1,7 @@
 //! Scene → Outcome: [`setup`] builds only the parts the scene needs, [`time_loop`] runs them
 //! with the [`observers`] and [`stop`] rules, and [`outcome`] is what comes back.
 
+pub mod modes;
 pub mod observers;
 pub mod outcome;
 pub mod probe;

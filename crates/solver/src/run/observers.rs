@@ -159,6 +159,10 @@ impl SpanEnvelope {
     pub fn amplitude_eq_m(&self) -> f64 {
         2.0 * (self.y.band_mean_square_sum / self.elements as f64).sqrt()
     }
+    /// The same of the band-passed lateral displacement (3-D; 0 in a plane run: no channels), m.
+    pub fn amplitude_lateral_eq_m(&self) -> f64 {
+        2.0 * (self.z.band_mean_square_sum / self.elements as f64).sqrt()
+    }
     /// Its section of the outcome, from the last closed window: a_eq, the span maximum in the
     /// band and where it is on `chain`, the broadband maximum, and (3-D) the lateral maximum.
     pub fn report(&self, o: &mut Outcome, chain: &Chain, three_d: bool) {
@@ -167,7 +171,8 @@ impl SpanEnvelope {
         o.amplitude_max_m = amp;
         o.amplitude_max_position_m = chain.station_m(imax + 1);
         o.amplitude_max_broadband_m = self.y.raw_peak();
-        o.amplitude_lateral_m = three_d.then(|| self.z.raw_peak());
+        o.amplitude_lateral_m = three_d.then(|| self.amplitude_lateral_eq_m());
+        o.amplitude_lateral_max_broadband_m = three_d.then(|| self.z.raw_peak());
     }
     /// Ends the window (with the sample held back, if any, which [`SpanEnvelope::flush`] has
     /// not taken): the amplitudes of its last closed window are then readable.

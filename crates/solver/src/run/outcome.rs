@@ -35,6 +35,10 @@ pub enum StopReason {
     Cancelled,
     /// Not a time-domain run: the energy balance of a sweep with `method = "ebm"`.
     EnergyBalance,
+    /// Its energy became steady but its clamp amplitude kept moving over the steady test's whole
+    /// history (a slowly beating mixture of modes, with `time.stop_when_steady`): the strain is the
+    /// greatest over that history, `bending_strain_pp_range` its spread (docs/physics.md §2.4).
+    Wandering,
 }
 
 impl StopReason {
@@ -45,6 +49,7 @@ impl StopReason {
             StopReason::Duration
             | StopReason::Steady
             | StopReason::Decayed
+            | StopReason::Wandering
             | StopReason::EnergyBalance => Status::Ok,
             StopReason::Diverged => Status::Diverged,
             StopReason::Failed => Status::Failed,
@@ -61,6 +66,7 @@ impl StopReason {
             StopReason::Failed => "failed",
             StopReason::Cancelled => "cancelled",
             StopReason::EnergyBalance => "energy-balance",
+            StopReason::Wandering => "wandering",
         }
     }
 }
@@ -74,6 +80,15 @@ pub struct ProbeHistory {
     /// Lateral displacement from the static state (3-D runs; empty for a plane run), m.
     pub z_m: Vec<f64>,
 }
+
+/// The span maximum over a_eq above which a run is flagged a mixture (docs/physics.md §5.2): one
+/// standing wave reads 1 bare and up to 1.35 with dampers (their travelling part); a mixture of
+/// neighbouring modes beats up to 2.
+pub const MIXTURE_RATIO: f64 = 1.5;
+
+/// The relative difference between the time domain's a_eq and the energy balance's amplitude
+/// above which a run is flagged (docs/physics.md §5.2).
+pub const TD_EBM_TOLERANCE: f64 = 0.10;
 
 /// Everything a run reports. Amplitudes are over the last envelope window; the `band` values
 /// ignore motion below `band_low_hz` (the slow swinging of low span modes), the `broadband`
@@ -118,6 +133,28 @@ pub struct Outcome {
     pub bending_strain_pp_band: Option<[f64; 2]>,
     /// Whether the endurance-limit verdict is the same at both ends of the strain band.
     pub endurance_verdict_holds_across_band: Option<bool>,
+    /// The least and greatest `bending_strain_pp` of the windows the steady test looked back
+    /// over (every window it held, on a `wandering` stop): how far the clamp strain moved while
+    /// it was judged (docs/physics.md §2.4). Null before a window closed.
+    pub bending_strain_pp_range: Option<[f64; 2]>,
+    /// The energy balance's amplitude on the same scene (docs/physics.md §5), m: what the
+    /// industry's method says beside the time domain. Null where the balance cannot take the scene.
+    pub ebm_amplitude_m: Option<f64>,
+    /// `amplitude_m` over `ebm_amplitude_m`.
+    pub td_over_ebm: Option<f64>,
+    /// The two differ by more than [`TD_EBM_TOLERANCE`] (docs/physics.md §5.2).
+    pub td_ebm_differ: Option<bool>,
+    /// The span maximum is more than [`MIXTURE_RATIO`] times a_eq: a mixture of modes, whose
+    /// a_eq falls while its clamp strain rises (docs/physics.md §5.2). Null for a failed run.
+    pub mixture: Option<bool>,
+    /// The modes that carry the vibration at the end of the run, the largest energy share first
+    /// (at most five; docs/physics.md §2.4, "Modes"). Empty for a failed run.
+    pub modes: Vec<crate::run::modes::ModeShare>,
+    /// The wind's power over the last window over the sum, over the modes projected, of what the
+    /// wind model gives each as one standing wave at its own amplitude and frequency (the energy
+    /// balance's input, docs/physics.md §5): 1 for one clean wave on the curve; below 1 where the
+    /// force feeds a mixture less than the curve would its modes one by one. Null without wind.
+    pub wind_input_vs_curve: Option<f64>,
     /// Dominant frequency of the last window, ignoring motion below `band_low_hz`, Hz.
     pub frequency_hz: Option<f64>,
     /// Dominant frequency over all frequencies, Hz.
@@ -173,9 +210,13 @@ pub struct Outcome {
     pub start_amplitude_m: Option<f64>,
     /// The start mode's free frequency at that amplitude, measured on the chain, Hz.
     pub start_frequency_hz: Option<f64>,
-    /// 3-D runs: span maximum of the zero-to-peak lateral (z) envelope over the last window,
-    /// broadband (the lateral motion is a low-frequency swing), m. Null for a plane run.
+    /// 3-D runs: the energy-equivalent amplitude of the band-passed lateral (z) motion over the
+    /// last window, 2·√⟨z_f²⟩, as `amplitude_m` is of the vertical (docs/physics.md §2.4), m. Null
+    /// for a plane run.
     pub amplitude_lateral_m: Option<f64>,
+    /// 3-D runs: span maximum of the zero-to-peak lateral envelope over the last window,
+    /// broadband (with the low-frequency swing), m. Null for a plane run.
+    pub amplitude_lateral_max_broadband_m: Option<f64>,
     /// 3-D runs: static mid-span sag below the clamps' chord (vertical), m. Null for a plane run.
     pub sag_m: Option<f64>,
     /// 3-D runs: static lateral mid-span displacement under the drag, m. Null for a plane run.
@@ -233,6 +274,13 @@ impl Outcome {
             amplitude_band_m: None,
             bending_strain_pp_band: None,
             endurance_verdict_holds_across_band: None,
+            bending_strain_pp_range: None,
+            ebm_amplitude_m: None,
+            td_over_ebm: None,
+            td_ebm_differ: None,
+            mixture: None,
+            modes: Vec::new(),
+            wind_input_vs_curve: None,
             frequency_hz: None,
             frequency_broadband_hz: None,
             frequency_resolution_hz: None,
@@ -263,6 +311,7 @@ impl Outcome {
             start_amplitude_m: None,
             start_frequency_hz: None,
             amplitude_lateral_m: None,
+            amplitude_lateral_max_broadband_m: None,
             sag_m: None,
             blowout_m: None,
             support_tension_n: None,

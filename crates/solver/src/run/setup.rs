@@ -1,7 +1,7 @@
 //! Everything a run needs before its first step: the start chain with the scene's initial
 //! disturbance, the static state of a 3-D run (dynamic relaxation), and the choice of the wind and point-load types.
 
-use crate::config::{DragStart, Scene};
+use crate::config::{DragModel, DragStart, Scene};
 use crate::kernel::body::Body;
 use crate::kernel::chain3::Chain3;
 use crate::kernel::loads::{NoLoads, WindForce};
@@ -98,6 +98,15 @@ fn static_3d(scene: &Scene, plan: &StartPlan) -> Result<(Chain3, f64, StaticInfo
     }
     // The drag acts in the run whether it was in the static state or starts now.
     body.load_z_n = drag * trib;
+    body.drag_u_mps = if drag > 0.0 {
+        scene.wind.speed_mps().unwrap_or(0.0)
+    } else {
+        0.0
+    };
+    body.drag_relative = match td.drag_model {
+        DragModel::QuasiSteady => 1.0,
+        DragModel::Constant => 0.0,
+    };
     // The scene's initial disturbance, as a displacement from the static state.
     body.c.y.copy_from_slice(&start.y);
     body.c.yp.copy_from_slice(&start.yp);

@@ -76,34 +76,74 @@ impl DecayDetector {
 /// Windows the steady test looks back over at most (docs/physics.md §2.4).
 pub const STEADY_HISTORY: usize = 64;
 
+/// How far apart the clamp amplitudes of the windows looked back over may be (relative to the
+/// larger) for the clamp to be still: 2 %, the accuracy asked of the strain. As for a_eq, a
+/// departure from the balance changes by at most this over τ_a, so at most 2 %/(e − 1) = 1.2 %
+/// is left to come (docs/physics.md §2.4).
+pub const CLAMP_TOLERANCE: f64 = 0.02;
+
+/// What the steady test made of a closed window.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Settled {
+    /// Still moving: the energy, or the clamp, or the books.
+    No,
+    /// Steady: the energy and the clamp amplitude both flat over the look-back.
+    Steady,
+    /// The energy steady over the look-back, and over the whole history (the ring full), but the
+    /// clamp amplitude still moving by more than [`CLAMP_TOLERANCE`]: a mixture of modes whose beat is slower than
+    /// the windows (docs/physics.md §2.4).
+    Wandering,
+}
+
 /// The steady test (docs/physics.md §2.4): the window amplitude it is given (the time loop gives
 /// the energy-equivalent a_eq) within 1 % over three consecutive windows, the wind input within
 /// 2 % of the dissipation over the last, and no trend: where the span's relaxation time τ_a (the
 /// time its dissipation takes the amplitude down by a factor e, 2E/P_diss) is longer than three
 /// windows, every window over the last τ_a (⌈τ_a/window⌉ + 1 windows, at most [`STEADY_HISTORY`])
-/// within 1 % of the newest. A slow drift passes from window to window; it shows over the time a departure from
-/// the balance takes to die out.
+/// within 1 % of the newest. A slow drift passes from window to window; it shows over the time a
+/// departure from the balance takes to die out. The clamp amplitude (the strain's source) must be
+/// flat in the same way over the same windows, within [`CLAMP_TOLERANCE`]: a mixture can hold its energy while its modes
+/// trade places, and its strain with them.
 #[derive(Clone, Copy, Debug)]
 pub struct SteadyDetector {
     /// The window amplitudes, a ring: the newest at `head − 1`; `count` of them are filled.
     hist: [f64; STEADY_HISTORY],
+    /// The window clamp amplitudes, the same ring.
+    clamp: [f64; STEADY_HISTORY],
+    /// The window lateral a_eq (3-D; zeros in a plane run), the same ring.
+    lateral: [f64; STEADY_HISTORY],
     head: usize,
     count: usize,
     /// The time the current steady stretch began, s.
     pub since_s: Option<f64>,
     /// The windows the last test looked back over (3 to [`STEADY_HISTORY`]).
     pub windows_needed: usize,
+    /// The last verdict.
+    pub last: Settled,
+    /// Consecutive windows, up to the newest, whose energy passed the test.
+    energy_run: usize,
 }
 
 impl Default for SteadyDetector {
     fn default() -> Self {
         SteadyDetector {
             hist: [0.0; STEADY_HISTORY],
+            clamp: [0.0; STEADY_HISTORY],
+            lateral: [0.0; STEADY_HISTORY],
             head: 0,
             count: 0,
             since_s: None,
             windows_needed: 3,
+            last: Settled::No,
+            energy_run: 0,
         }
+    }
+}
+
+impl Settled {
+    /// Whether it is [`Settled::Steady`].
+    pub fn is_steady(self) -> bool {
+        self == Settled::Steady
     }
 }
 
@@ -113,21 +153,48 @@ impl SteadyDetector {
         o.steady = self.since_s.is_some();
         o.steady_time_s = self.since_s;
     }
-    /// The amplitude `k` windows back (0: the newest).
-    fn back(&self, k: usize) -> f64 {
-        self.hist[(self.head + STEADY_HISTORY - 1 - k) % STEADY_HISTORY]
+    /// The ring `r`'s value `k` windows back (0: the newest).
+    fn back(&self, r: &[f64; STEADY_HISTORY], k: usize) -> f64 {
+        r[(self.head + STEADY_HISTORY - 1 - k) % STEADY_HISTORY]
     }
-    /// Takes a closed window's amplitude and books at time `t_s`, with the span's relaxation time
-    /// in windows `relax_windows` (τ_a over the window length; infinite where nothing
-    /// dissipates); returns whether steady now.
+    /// The clamp amplitudes the strain is judged on: the windows the last test looked back over
+    /// (every window held, on a wandering stop, `wandering_stop`), m. Empty before the first
+    /// window.
+    pub fn clamp_windows_m(&self, wandering_stop: bool) -> impl Iterator<Item = f64> + '_ {
+        let n = if wandering_stop && self.last == Settled::Wandering {
+            self.count
+        } else {
+            self.windows_needed.min(self.count)
+        };
+        (0..n).map(|k| self.back(&self.clamp, k))
+    }
+    /// The clamp amplitude the strain is given from, m: the newest window's; on a wandering stop
+    /// (`wandering_stop`) the greatest over the history (what a recorder over that time reads as
+    /// its largest).
+    pub fn clamp_for_strain_m(&self, wandering_stop: bool) -> f64 {
+        if wandering_stop && self.last == Settled::Wandering {
+            self.clamp_windows_m(true).fold(0.0, f64::max)
+        } else {
+            self.back(&self.clamp, 0)
+        }
+    }
+    /// Takes a closed window's amplitude, clamp amplitude, lateral a_eq (0 in a plane run) and
+    /// books at time `t_s`, with the span's relaxation time in windows `relax_windows` (τ_a over
+    /// the window length; infinite where nothing dissipates); returns the verdict.
     pub fn close_window(
         &mut self,
         amplitude_m: f64,
+        clamp_m: f64,
+        lateral_m: f64,
         books: &EnergyBooks,
         t_s: f64,
         relax_windows: f64,
-    ) -> bool {
+    ) -> Settled {
         self.hist[self.head] = amplitude_m;
+        self.clamp[self.head] = clamp_m;
+        // A sideways motion under 1 % of the vertical a_eq is held at that floor, which follows
+        // a_eq: too small to judge, it neither blocks nor passes the test on its own.
+        self.lateral[self.head] = lateral_m.max(0.01 * amplitude_m);
         self.head = (self.head + 1) % STEADY_HISTORY;
         self.count = (self.count + 1).min(STEADY_HISTORY);
         // `need` windows span need − 1 window spacings: one more than τ_a's windows.
@@ -137,19 +204,36 @@ impl SteadyDetector {
             (relax_windows.ceil() + 1.0).clamp(3.0, STEADY_HISTORY as f64) as usize
         };
         self.windows_needed = need;
-        let within = |a: f64, b: f64| (a - b).abs() <= 0.01 * a.max(b);
-        let newest = self.back(0);
-        let steady = self.count >= need
-            && within(self.back(0), self.back(1))
-            && within(self.back(1), self.back(2))
-            && (need <= 3 || (2..need).all(|k| within(newest, self.back(k))))
+        let flat = |r: &[f64; STEADY_HISTORY], tol: f64| {
+            let within = |a: f64, b: f64| (a - b).abs() <= tol * a.max(b);
+            let newest = self.back(r, 0);
+            within(self.back(r, 0), self.back(r, 1))
+                && within(self.back(r, 1), self.back(r, 2))
+                && (need <= 3 || (2..need).all(|k| within(newest, self.back(r, k))))
+        };
+        // The sideways motion (3-D) is watched as the energy is: a whirl still growing, or
+        // still handing energy back, is neither steady nor a settled mixture.
+        let energy = self.count >= need
+            && flat(&self.hist, 0.01)
+            && flat(&self.lateral, 0.01)
             && books.balanced();
-        if steady {
+        let clamp_still = flat(&self.clamp, CLAMP_TOLERANCE);
+        self.energy_run = if energy { self.energy_run + 1 } else { 0 };
+        // Wandering only once every window the ring holds lies in the energy's steady stretch
+        // (the first steady window's look-back and every window since): its strain is then
+        // judged on a settled energy, not on the approach to it.
+        let settled_history = self.energy_run + need - 1 >= STEADY_HISTORY;
+        self.last = match (energy, clamp_still) {
+            (true, true) => Settled::Steady,
+            (true, false) if settled_history => Settled::Wandering,
+            _ => Settled::No,
+        };
+        if self.last == Settled::Steady {
             self.since_s.get_or_insert(t_s);
         } else {
             self.since_s = None;
         }
-        steady
+        self.last
     }
 }
 
@@ -201,22 +285,24 @@ mod tests {
     fn steady_needs_three_windows_within_one_percent_and_balanced_books() {
         let mut s = SteadyDetector::default();
         let ok = books(1.0, 1.01);
-        assert!(!s.close_window(1.000, &ok, 1.0, 0.0));
-        assert!(!s.close_window(1.005, &ok, 2.0, 0.0));
+        assert!(!s.close_window(1.000, 1.000, 0.0, &ok, 1.0, 0.0).is_steady());
+        assert!(!s.close_window(1.005, 1.005, 0.0, &ok, 2.0, 0.0).is_steady());
         assert!(
-            s.close_window(1.009, &ok, 3.0, 0.0),
+            s.close_window(1.009, 1.009, 0.0, &ok, 3.0, 0.0).is_steady(),
             "three windows within 1 %"
         );
         assert_eq!(s.since_s, Some(3.0));
-        assert!(s.close_window(1.010, &ok, 4.0, 0.0));
+        assert!(s.close_window(1.010, 1.010, 0.0, &ok, 4.0, 0.0).is_steady());
         assert_eq!(s.since_s, Some(3.0), "the stretch keeps its start");
         // Books 3 % apart: not steady, and the stretch restarts.
-        assert!(!s.close_window(1.010, &books(1.0, 1.03), 5.0, 0.0));
+        assert!(!s
+            .close_window(1.010, 1.010, 0.0, &books(1.0, 1.03), 5.0, 0.0)
+            .is_steady());
         assert_eq!(s.since_s, None);
         // A 2 % jump between windows breaks it too.
         let mut s = SteadyDetector::default();
         for (k, a) in [1.0, 1.0, 1.02].iter().enumerate() {
-            assert!(!s.close_window(*a, &ok, k as f64, 0.0));
+            assert!(!s.close_window(*a, *a, 0.0, &ok, k as f64, 0.0).is_steady());
         }
     }
 
@@ -228,13 +314,24 @@ mod tests {
         let mut s = SteadyDetector::default();
         for k in 0..40 {
             let a = 1.0 - 0.002 * k as f64;
-            assert!(!s.close_window(a, &ok, k as f64, 10.0), "window {k}: {a}");
+            assert!(
+                !s.close_window(a, a, 0.0, &ok, k as f64, 10.0).is_steady(),
+                "window {k}: {a}"
+            );
         }
         assert_eq!(s.windows_needed, 11);
         // With a relaxation time of three windows the same drift is steady at once.
         let mut s3 = SteadyDetector::default();
         for k in 0..3 {
-            s3.close_window(1.0 - 0.002 * k as f64, &ok, k as f64, 2.0);
+            s3.close_window(
+                1.0 - 0.002 * k as f64,
+                1.0 - 0.002 * k as f64,
+                0.0,
+                &ok,
+                k as f64,
+                2.0,
+            )
+            .is_steady();
         }
         assert!(s3.since_s.is_some());
         // Flat at 0.92 from window 40: steady once the eleven windows looked back over (ten
@@ -242,7 +339,10 @@ mod tests {
         // 1 %; 35, 0.930, not).
         let mut steady_at = None;
         for k in 40..60 {
-            if s.close_window(0.92, &ok, k as f64, 10.0) && steady_at.is_none() {
+            if s.close_window(0.92, 0.92, 0.0, &ok, k as f64, 10.0)
+                .is_steady()
+                && steady_at.is_none()
+            {
                 steady_at = Some(k);
             }
         }
@@ -250,8 +350,77 @@ mod tests {
         // Nothing dissipates: the whole history is asked for.
         let mut s = SteadyDetector::default();
         for k in 0..STEADY_HISTORY {
-            let last = s.close_window(1.0, &ok, k as f64, f64::INFINITY);
+            let last = s
+                .close_window(1.0, 1.0, 0.0, &ok, k as f64, f64::INFINITY)
+                .is_steady();
             assert_eq!(last, k + 1 == STEADY_HISTORY, "window {k}");
+        }
+    }
+
+    /// Energy flat, the clamp amplitude trading ±5 % over eight windows (a slow beat): never
+    /// steady; once the whole history is held, a wandering stop whose strain comes from the
+    /// greatest clamp window. A clamp flat within 2 % with the energy is steady at once; a
+    /// growing lateral motion stops neither.
+    #[test]
+    fn a_wandering_clamp_is_not_steady_and_stops_only_on_the_full_history() {
+        let ok = books(1.0, 1.0);
+        let clamp = |k: usize| 1.0 + 0.05 * (2.0 * std::f64::consts::PI * k as f64 / 8.0).sin();
+        let mut s = SteadyDetector::default();
+        for k in 0..STEADY_HISTORY {
+            let v = s.close_window(1.0, clamp(k), 0.0, &ok, k as f64, 10.0);
+            let want = if k + 1 == STEADY_HISTORY {
+                Settled::Wandering
+            } else {
+                Settled::No
+            };
+            assert_eq!(v, want, "window {k}");
+        }
+        assert_eq!(s.since_s, None, "a wandering stop is not steady");
+        let max = (0..STEADY_HISTORY).map(clamp).fold(0.0, f64::max);
+        assert_eq!(s.clamp_for_strain_m(true), max);
+        assert_eq!(s.clamp_for_strain_m(false), clamp(STEADY_HISTORY - 1));
+        assert_eq!(s.clamp_windows_m(true).count(), STEADY_HISTORY);
+        assert_eq!(
+            s.clamp_windows_m(false).count(),
+            11,
+            "the look-back, on any other stop"
+        );
+        // The energy falling 1 % a window for 60 windows, then flat, the clamp still moving: the
+        // energy first passes at window 69 (its look-back 59–69, window 59 at 1.01 within 1 %),
+        // and the wandering stop waits until the ring holds only that stretch, the first
+        // look-back of eleven windows and 53 after it: window 122.
+        let mut s = SteadyDetector::default();
+        let mut wandering_at = None;
+        for k in 0..200 {
+            let a = if k < 60 {
+                1.0 + 0.01 * (60 - k) as f64
+            } else {
+                1.0
+            };
+            if s.close_window(a, clamp(k), 0.0, &ok, k as f64, 10.0) == Settled::Wandering {
+                wandering_at.get_or_insert(k);
+            }
+        }
+        assert_eq!(wandering_at, Some(69 + 53));
+        // A clamp within 1 % that follows the energy: steady on the third window.
+        let mut s = SteadyDetector::default();
+        let v: Vec<Settled> = (0..3)
+            .map(|k| s.close_window(1.0, 0.2 * (1.0 + 0.004 * k as f64), 0.0, &ok, k as f64, 2.0))
+            .collect();
+        assert_eq!(v, [Settled::No, Settled::No, Settled::Steady]);
+        assert_eq!(
+            s.clamp_for_strain_m(true),
+            0.2 * 1.008,
+            "the newest window's"
+        );
+        // Energy and clamp flat, the lateral a_eq (3-D) growing 0.5 % a window (5 % over the
+        // eleven windows a relaxation time of ten asks for): never steady
+        // and never a wandering stop, however long it runs.
+        let mut s = SteadyDetector::default();
+        for k in 0..2 * STEADY_HISTORY {
+            let lateral = 0.1 * 1.005f64.powi(k as i32);
+            let v = s.close_window(1.0, 0.2, lateral, &ok, k as f64, 10.0);
+            assert_eq!(v, Settled::No, "window {k}");
         }
     }
 

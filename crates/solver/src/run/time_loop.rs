@@ -9,12 +9,17 @@ use crate::kernel::isa::Isa;
 use crate::kernel::loads::{PointLoads, WindForce};
 use crate::model::fatigue;
 use crate::model::self_damping;
+use crate::run::modes::{modal_content, Snapshot, MODES_LISTED};
 use crate::run::observers::{
     EnergyBooks, FrequencyRing, Histories, PointEnvelope, Sampling, SpanEnvelope,
 };
-use crate::run::outcome::{DamperReport, Outcome, Status, StopReason};
+use crate::run::outcome::{
+    DamperReport, Outcome, Status, StopReason, MIXTURE_RATIO, TD_EBM_TOLERANCE,
+};
 use crate::run::start::StartPlan;
-use crate::run::stop::{relaxation_windows, Cancel, DecayDetector, Divergence, SteadyDetector};
+use crate::run::stop::{
+    relaxation_windows, Cancel, DecayDetector, Divergence, Settled, SteadyDetector,
+};
 use std::sync::atomic::AtomicBool;
 use std::time::Instant;
 
@@ -230,7 +235,14 @@ pub fn run_loop<B: Body, W: WindForce, P: PointLoads>(
             books.dissipated_w,
             plan.window_s,
         );
-        let steady_now = steady.close_window(amp, &books, t, relax);
+        let settled = steady.close_window(
+            amp,
+            points.next_to_clamps_m(),
+            span.amplitude_lateral_eq_m(),
+            &books,
+            t,
+            relax,
+        );
         let decayed = decay.close_window(amp);
         if let Some(mu) = damping.update(amp) {
             coef = Coef::new(dt, mu, body.chain().mass_kg);
@@ -242,8 +254,12 @@ pub fn run_loop<B: Body, W: WindForce, P: PointLoads>(
                 Some(format!("cancelled at t = {t:.4} s")),
             );
         }
-        if scene.time.stop_when_steady && steady_now {
-            break (StopReason::Steady, None);
+        if scene.time.stop_when_steady {
+            match settled {
+                Settled::Steady => break (StopReason::Steady, None),
+                Settled::Wandering => break (StopReason::Wandering, None),
+                Settled::No => {}
+            }
         }
         if scene.time.stop_when_steady && decayed {
             break (StopReason::Decayed, None);
@@ -293,19 +309,32 @@ pub fn run_loop<B: Body, W: WindForce, P: PointLoads>(
     start.report(&mut o);
     info.report(&mut o);
     histories.report(&mut o);
-    let slope = fatigue::clamp_slope_rad(
-        points.next_to_clamps_m(),
-        ch.station_m(1),
-        f,
-        scene.wave_speed_mps(),
-    );
+    // The clamp amplitude the strain is judged on: the last window's, or on a wandering stop the
+    // greatest the steady test held (docs/physics.md §2.4); without a closed window, the run's.
+    let clamp_m = if closed_any {
+        steady.clamp_for_strain_m(stop_reason == StopReason::Wandering)
+    } else {
+        points.next_to_clamps_m()
+    };
+    let slope =
+        |y1_m: f64| fatigue::clamp_slope_rad(y1_m, ch.station_m(1), f, scene.wave_speed_mps());
     o.fatigue = fatigue::indicators(
         &scene.conductor,
         scene.span.tension_n,
         f,
         o.amplitude_max_m,
-        slope,
+        slope(clamp_m),
     );
+    // Strain is linear in the clamp amplitude: the windows' spread scales the figure.
+    if closed_any && clamp_m > 0.0 {
+        let (lo, hi) = steady
+            .clamp_windows_m(stop_reason == StopReason::Wandering)
+            .fold((f64::INFINITY, 0.0f64), |(lo, hi), a| {
+                (lo.min(a), hi.max(a))
+            });
+        let e = o.fatigue.bending_strain_pp;
+        o.bending_strain_pp_range = Some([e * lo / clamp_m, e * hi / clamp_m]);
+    }
     // Below the curve's data the force runs on the extrapolated tail (docs/physics.md §3.4).
     let (below, below_line) = scene
         .wind
@@ -322,6 +351,29 @@ pub fn run_loop<B: Body, W: WindForce, P: PointLoads>(
     if scene.wind.model().force_curve().is_some() {
         crate::ebm::band::fill_outcome(scene, &mut o);
     }
+    compare_with_ebm(scene, &mut o);
+    if o.status == Status::Ok {
+        let snap = Snapshot {
+            y: &ch.y[..=ch.elements()],
+            y_prev: &ch.yp[..=ch.elements()],
+            dt_s: dt,
+            length_m: scene.span.length_m,
+            wave_speed_mps: scene.wave_speed_mps(),
+            ea_over_t: scene.conductor.axial_stiffness_n() / scene.span.tension_n,
+        };
+        let all = modal_content(&snap, f, plan.band_low_hz);
+        // The wind model's input to each mode as one wave at its own amplitude (§5's P_w).
+        let curve_w: f64 = all
+            .iter()
+            .map(|m| {
+                scene.span.length_m
+                    * crate::ebm::wind_power_w_per_m(scene, m.amplitude_m, m.frequency_hz)
+            })
+            .sum();
+        o.wind_input_vs_curve =
+            (curve_w > 0.0 && o.wind_power_w.is_finite()).then(|| o.wind_power_w / curve_w);
+        o.modes = all.into_iter().take(MODES_LISTED).collect();
+    }
     o.dampers = scene
         .dampers
         .iter()
@@ -332,4 +384,23 @@ pub fn run_loop<B: Body, W: WindForce, P: PointLoads>(
         })
         .collect();
     o
+}
+
+/// The energy balance beside the time domain, and the mixture flag (docs/physics.md §5.2): a run
+/// that measured an amplitude gets the balance's amplitude on the same scene (milliseconds), the
+/// ratio, and whether they differ by more than 10 %.
+fn compare_with_ebm(scene: &Scene, o: &mut Outcome) {
+    if o.status != Status::Ok || !(o.amplitude_m > 0.0) {
+        return;
+    }
+    o.mixture = Some(o.amplitude_max_m > MIXTURE_RATIO * o.amplitude_m);
+    if let Ok(r) = crate::ebm::solve(scene, &scene.ebm) {
+        let a = r.amplitude_max_m;
+        if a.is_finite() && a > 0.0 {
+            let ratio = o.amplitude_m / a;
+            o.ebm_amplitude_m = Some(a);
+            o.td_over_ebm = Some(ratio);
+            o.td_ebm_differ = Some((ratio - 1.0).abs() > TD_EBM_TOLERANCE);
+        }
+    }
 }
