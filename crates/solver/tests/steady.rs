@@ -220,7 +220,11 @@ fn a_sagged_span_started_on_its_strouhal_mode_at_20_mm_agrees_with_the_plane_spa
     // question (docs/physics.md §3.3). Both spans settle into a beating mixture whose clamp
     // never stills (the steady test's clamp condition, docs/physics.md §2.4), so both are run for
     // the same 400 s and compared there.
-    let plane = windy(2.0, 1.0, "[time]\nduration_s = 400.0\n[initial]\nkind = \"strouhal\"\namplitude_m = 0.02\n");
+    let plane = windy(
+        2.0,
+        1.0,
+        "[time]\nduration_s = 400.0\n[initial]\nkind = \"strouhal\"\namplitude_m = 0.02\n",
+    );
     let s3 = Scene::from_toml_str(
         "[conductor]\npreset = \"LGJ-500/45-paper\"\n[span]\nlength_m = 300.0\ntension_pct_rts = 18.0\ngravity = true\n[mesh]\nelement_length_m = 1.0\n[wind]\nmodel = \"scanlan\"\nspeed_mps = 2.0\ndrag_coefficient = 0.0\n[self_damping]\nlaw = \"paper\"\nh_c = 1000.0\n[time]\nduration_s = 400.0\n[initial]\nkind = \"strouhal\"\namplitude_m = 0.02\n",
         "sagged.toml",

@@ -76,6 +76,8 @@ pub struct PaperRow {
     pub steady: Option<bool>,
     pub steady_time_s: Option<f64>,
     pub stop_reason: Option<String>,
+    /// A mixture of modes (span maximum above 1.5 a_eq, docs/physics.md §5.2).
+    pub mixture: Option<bool>,
     pub damper_power_w: Option<f64>,
     pub bending_strain_pp: Option<f64>,
     pub within_endurance_limit: Option<bool>,
@@ -99,6 +101,7 @@ const PAPER_COLUMNS: &[&str] = &[
     "steady",
     "steady_time_s",
     "stop_reason",
+    "mixture",
     "damper_power_w",
     "bending_strain_pp",
     "within_endurance_limit",
@@ -129,6 +132,7 @@ pub fn read_paper_rows(dir: &Path) -> Result<Vec<PaperRow>> {
             steady: r.bool("steady"),
             steady_time_s: r.f64("steady_time_s"),
             stop_reason: r.str("stop_reason").map(String::from),
+            mixture: r.bool("mixture"),
             damper_power_w: r.f64("damper_power_w"),
             bending_strain_pp: r.f64("bending_strain_pp"),
             within_endurance_limit: r.bool("within_endurance_limit"),
@@ -262,7 +266,7 @@ impl fmt::Display for Tables {
     fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
         writeln!(
             f,
-            "Table III (no damper): zero-to-peak amplitudes in mm. Ours: a_eq, the energy-equivalent antinode amplitude (docs/physics.md §2.4), and the span maximum."
+            "Table III (no damper): the clamp strain first (what the strands feel), then zero-to-peak amplitudes in mm. Ours: a_eq, the energy-equivalent antinode amplitude (docs/physics.md §2.4), and the span maximum."
         )?;
         writeln!(
             f,
@@ -270,9 +274,10 @@ impl fmt::Display for Tables {
         )?;
         writeln!(
             f,
-            "{:>6} {:>8} {:>7} {:>9} {:>9} {:>8} {:>9} {:>7} {:>6} {:>6} {:>10}",
+            "{:>6} {:>8} {:>11} {:>7} {:>9} {:>9} {:>8} {:>9} {:>7} {:>6} {:>6}",
             "U m/s",
             "f_st Hz",
+            "clamp µε",
             "a_eq",
             "span max",
             "mid-span",
@@ -280,16 +285,22 @@ impl fmt::Display for Tables {
             "steady s",
             "wall s",
             "EBM",
-            "paper",
-            "clamp µε"
+            "paper"
         )?;
+        let mut mixtures = Vec::new();
         for e in PAPER_TABLE_III {
             let (u, paper) = (e.wind_speed_mps, e.amplitude_mm);
             match self.undamped(u) {
                 Some(r) => writeln!(
                     f,
-                    "{u:>6.1} {:>8.2} {:>7} {:>9} {:>9} {:>8} {:>9} {:>7.1} {:>6} {paper:>6.1} {:>10}",
+                    "{u:>6.1} {:>8.2} {:>11} {:>7} {:>9} {:>9} {:>8} {:>9} {:>7.1} {:>6} {paper:>6.1}",
                     r.strouhal_frequency_hz.unwrap_or(f64::NAN),
+                    {
+                        if r.mixture == Some(true) {
+                            mixtures.push(u);
+                        }
+                        strain(r)
+                    },
                     mm(r.amplitude_m),
                     mm(r.amplitude_max_m),
                     mm(r.amplitude_midspan_m),
@@ -299,33 +310,41 @@ impl fmt::Display for Tables {
                     steady(r),
                     r.wall_s.unwrap_or(f64::NAN),
                     mm(r.ebm_amplitude_m()),
-                    strain(r),
                 )?,
                 None => writeln!(f, "{u:>6.1} (not in the dataset)")?,
             }
+        }
+        if !mixtures.is_empty() {
+            let list: Vec<String> = mixtures.iter().map(|u| format!("{u}")).collect();
+            writeln!(
+                f,
+                "Mixtures of modes at {} m/s (span max > 1.5 a_eq): a_eq reads low there while the clamp strain rises; read the strain (docs/physics.md §5.2).",
+                list.join(", ")
+            )?;
         }
         writeln!(f)?;
         writeln!(f, "Table IV (U = 2 m/s, one damper x_d from each clamp). FR-3/FR-4 are SURROGATE parameter sets (docs/physics.md §6).")?;
         writeln!(
             f,
-            "{:>6} {:>6} {:>7} {:>9} {:>9} {:>11} {:>9} {:>6} {:>6} {:>10}",
+            "{:>6} {:>6} {:>10} {:>7} {:>9} {:>9} {:>11} {:>9} {:>6} {:>6}",
             "damper",
             "x_d m",
+            "clamp µε",
             "a_eq",
             "span max",
             "at damper",
             "damper W",
             "steady s",
             "EBM",
-            "paper",
-            "clamp µε"
+            "paper"
         )?;
         for e in PAPER_TABLE_IV {
             let (kind, x, paper) = (e.damper_type, e.position_m, e.amplitude_mm);
             match self.damped(kind, x) {
                 Some(r) => writeln!(
                     f,
-                    "{kind:>6} {x:>6.1} {:>7} {:>9} {:>9} {:>11.3e} {:>9} {:>6} {paper:>6.1} {:>10}",
+                    "{kind:>6} {x:>6.1} {:>10} {:>7} {:>9} {:>9} {:>11.3e} {:>9} {:>6} {paper:>6.1}",
+                    strain(r),
                     mm(r.amplitude_m),
                     mm(r.amplitude_max_m),
                     r.amplitude_at_first_damper_m
@@ -334,7 +353,6 @@ impl fmt::Display for Tables {
                     r.damper_power_w.unwrap_or(f64::NAN),
                     steady(r),
                     mm(r.ebm_amplitude_m()),
-                    strain(r),
                 )?,
                 None => writeln!(f, "{kind:>6} {x:>6.1} (not in the dataset)")?,
             }
