@@ -55,7 +55,7 @@ pub struct Snapshot<'a> {
 /// none at or above the chain's cut-off), largest energy share first.
 pub fn modal_content(s: &Snapshot, f_ref_hz: f64, band_low_hz: f64) -> Vec<ModeShare> {
     let ne = s.y.len() - 1;
-    if ne < 2 || !(s.dt_s > 0.0) {
+    if ne < 2 || s.dt_s.is_nan() || s.dt_s <= 0.0 {
         return vec![];
     }
     let dx = s.length_m / ne as f64;

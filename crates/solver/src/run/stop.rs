@@ -222,7 +222,7 @@ impl SteadyDetector {
         // Wandering only once every window the ring holds lies in the energy's steady stretch
         // (the first steady window's look-back and every window since): its strain is then
         // judged on a settled energy, not on the approach to it.
-        let settled_history = self.energy_run + need - 1 >= STEADY_HISTORY;
+        let settled_history = self.energy_run + need > STEADY_HISTORY;
         self.last = match (energy, clamp_still) {
             (true, true) => Settled::Steady,
             (true, false) if settled_history => Settled::Wandering,

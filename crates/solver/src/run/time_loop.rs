@@ -390,7 +390,7 @@ pub fn run_loop<B: Body, W: WindForce, P: PointLoads>(
 /// that measured an amplitude gets the balance's amplitude on the same scene (milliseconds), the
 /// ratio, and whether they differ by more than 10 %.
 fn compare_with_ebm(scene: &Scene, o: &mut Outcome) {
-    if o.status != Status::Ok || !(o.amplitude_m > 0.0) {
+    if o.status != Status::Ok || o.amplitude_m.is_nan() || o.amplitude_m <= 0.0 {
         return;
     }
     o.mixture = Some(o.amplitude_max_m > MIXTURE_RATIO * o.amplitude_m);
