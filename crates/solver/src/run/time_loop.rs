@@ -4,6 +4,7 @@
 
 use crate::config::{stand_ins, Initial, Scene};
 use crate::kernel::body::Body;
+use crate::kernel::chain::Chain;
 use crate::kernel::coef::{Coef, PowerSums};
 use crate::kernel::isa::Isa;
 use crate::kernel::loads::{PointLoads, WindForce};
@@ -316,14 +317,13 @@ pub fn run_loop<B: Body, W: WindForce, P: PointLoads>(
     } else {
         points.next_to_clamps_m()
     };
-    let slope =
-        |y1_m: f64| fatigue::clamp_slope_rad(y1_m, ch.station_m(1), f, scene.wave_speed_mps());
+    let slope = fatigue::clamp_slope_rad(clamp_m, ch.station_m(1), f, scene.wave_speed_mps());
     o.fatigue = fatigue::indicators(
         &scene.conductor,
         scene.span.tension_n,
         f,
         o.amplitude_max_m,
-        slope(clamp_m),
+        slope,
     );
     // Strain is linear in the clamp amplitude: the windows' spread scales the figure.
     if closed_any && clamp_m > 0.0 {
@@ -352,28 +352,7 @@ pub fn run_loop<B: Body, W: WindForce, P: PointLoads>(
         crate::ebm::band::fill_outcome(scene, &mut o);
     }
     compare_with_ebm(scene, &mut o);
-    if o.status == Status::Ok {
-        let snap = Snapshot {
-            y: &ch.y[..=ch.elements()],
-            y_prev: &ch.yp[..=ch.elements()],
-            dt_s: dt,
-            length_m: scene.span.length_m,
-            wave_speed_mps: scene.wave_speed_mps(),
-            ea_over_t: scene.conductor.axial_stiffness_n() / scene.span.tension_n,
-        };
-        let all = modal_content(&snap, f, plan.band_low_hz);
-        // The wind model's input to each mode as one wave at its own amplitude (§5's P_w).
-        let curve_w: f64 = all
-            .iter()
-            .map(|m| {
-                scene.span.length_m
-                    * crate::ebm::wind_power_w_per_m(scene, m.amplitude_m, m.frequency_hz)
-            })
-            .sum();
-        o.wind_input_vs_curve =
-            (curve_w > 0.0 && o.wind_power_w.is_finite()).then(|| o.wind_power_w / curve_w);
-        o.modes = all.into_iter().take(MODES_LISTED).collect();
-    }
+    modal_books(scene, ch, dt, f, plan.band_low_hz, &mut o);
     o.dampers = scene
         .dampers
         .iter()
@@ -384,6 +363,34 @@ pub fn run_loop<B: Body, W: WindForce, P: PointLoads>(
         })
         .collect();
     o
+}
+
+/// The modes that carry the vibration at the end of an ok run, and the wind's power against what
+/// the wind model gives each of them as one wave at its own amplitude (§5's P_w;
+/// docs/physics.md §2.4, "Modes").
+fn modal_books(scene: &Scene, ch: &Chain, dt: f64, f_hz: f64, band_low_hz: f64, o: &mut Outcome) {
+    if o.status != Status::Ok {
+        return;
+    }
+    let snap = Snapshot {
+        y: &ch.y[..=ch.elements()],
+        y_prev: &ch.yp[..=ch.elements()],
+        dt_s: dt,
+        length_m: scene.span.length_m,
+        wave_speed_mps: scene.wave_speed_mps(),
+        ea_over_t: scene.conductor.axial_stiffness_n() / scene.span.tension_n,
+    };
+    let all = modal_content(&snap, f_hz, band_low_hz);
+    let curve_w: f64 = all
+        .iter()
+        .map(|m| {
+            scene.span.length_m
+                * crate::ebm::wind_power_w_per_m(scene, m.amplitude_m, m.frequency_hz)
+        })
+        .sum();
+    o.wind_input_vs_curve =
+        (curve_w > 0.0 && o.wind_power_w.is_finite()).then(|| o.wind_power_w / curve_w);
+    o.modes = all.into_iter().take(MODES_LISTED).collect();
 }
 
 /// The energy balance beside the time domain, and the mixture flag (docs/physics.md §5.2): a run
